@@ -1,0 +1,358 @@
+//! Bodies and revolute joints as a rapier multibody (reduced coordinates).
+//!
+//! Conventions: every body frame is parallel to the world frame in the zero
+//! configuration (all joint angles zero); a joint places the child so that its
+//! anchor coincides with the parent's anchor. Rapier's multibody joint
+//! coordinates start at zero whatever the bodies' initial poses, so the
+//! initial configuration is set explicitly with
+//! [`Mechanism::set_joint_angles`].
+//!
+//! Rapier set-up is kept lean (DESIGN.md Numerics): no colliders, no
+//! sleeping, one solver iteration (reduced coordinates need no joint
+//! constraint iterations; there are no contacts).
+
+use rapier3d_f64::prelude::*;
+
+/// 3-vector of rapier's math (glam `DVec3`), SI units.
+pub type Vec3 = rapier3d_f64::math::Vector;
+
+/// Index of a body in a [`Mechanism`]; [`BodyId::GROUND`] is the fixed ground.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct BodyId(pub usize);
+
+impl BodyId {
+    /// The fixed ground body, at the world origin.
+    pub const GROUND: BodyId = BodyId(0);
+}
+
+/// Index of a revolute joint in a [`Mechanism`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct JointId(pub usize);
+
+/// A rigid body.
+#[derive(Clone, Debug)]
+pub struct BodySpec {
+    /// Name, for messages.
+    pub name: String,
+    /// Mass [kg].
+    pub mass: f64,
+    /// Centre of gravity in the body frame [m].
+    pub com: Vec3,
+    /// Principal moments of inertia about the centre of gravity, along the body axes [kg m^2].
+    pub inertia: Vec3,
+}
+
+/// A revolute joint between a parent and a child body.
+#[derive(Clone, Debug)]
+pub struct RevoluteSpec {
+    /// Parent body (closer to the ground in the tree).
+    pub parent: BodyId,
+    /// Child body; each body has exactly one parent joint.
+    pub child: BodyId,
+    /// Joint point in the parent frame [m].
+    pub anchor_parent: Vec3,
+    /// Joint point in the child frame [m].
+    pub anchor_child: Vec3,
+    /// Rotation axis (unit), the same in both frames at zero angle.
+    pub axis: Vec3,
+    /// Rotational spring stiffness [N m/rad], integrated implicitly by rapier (0: none).
+    pub stiffness: f64,
+    /// Angle at which the spring is relaxed [rad].
+    pub rest_angle: f64,
+    /// Rotational viscous damping [N m s/rad], integrated implicitly by rapier.
+    pub damping: f64,
+}
+
+impl RevoluteSpec {
+    /// A free hinge about `axis` (no spring, no damping).
+    pub fn hinge(parent: BodyId, child: BodyId, anchor_parent: Vec3, anchor_child: Vec3, axis: Vec3) -> Self {
+        Self { parent, child, anchor_parent, anchor_child, axis, stiffness: 0.0, rest_angle: 0.0, damping: 0.0 }
+    }
+}
+
+/// Collects bodies and joints, then builds a [`Mechanism`].
+#[derive(Clone, Debug)]
+pub struct MechanismBuilder {
+    bodies: Vec<BodySpec>,
+    joints: Vec<RevoluteSpec>,
+    gravity: Vec3,
+    dt: f64,
+}
+
+impl MechanismBuilder {
+    /// Starts with the ground only. `gravity` [m/s^2], `dt` the mechanical step [s].
+    pub fn new(gravity: Vec3, dt: f64) -> Self {
+        let ground = BodySpec { name: "ground".into(), mass: 0.0, com: Vec3::ZERO, inertia: Vec3::ZERO };
+        Self { bodies: vec![ground], joints: Vec::new(), gravity, dt }
+    }
+
+    /// Adds a body, returns its id.
+    pub fn body(&mut self, spec: BodySpec) -> BodyId {
+        self.bodies.push(spec);
+        BodyId(self.bodies.len() - 1)
+    }
+
+    /// Adds a revolute joint, returns its id.
+    pub fn revolute(&mut self, spec: RevoluteSpec) -> JointId {
+        self.joints.push(spec);
+        JointId(self.joints.len() - 1)
+    }
+
+    /// The body declared under `id`.
+    pub fn body_spec(&self, id: BodyId) -> &BodySpec {
+        &self.bodies[id.0]
+    }
+
+    /// Builds the rapier world. Panics if a body has no parent joint or two
+    /// (a description error, not a run-time condition).
+    pub fn build(self) -> Mechanism {
+        let mut world = PhysicsWorld::new();
+        world.gravity = self.gravity;
+        world.integration_parameters.dt = self.dt;
+        world.integration_parameters.num_solver_iterations = 1;
+
+        // Zero-configuration poses: child origin = parent origin + anchor_parent - anchor_child.
+        let mut origin = vec![Vec3::ZERO; self.bodies.len()];
+        let mut parent_joint = vec![None; self.bodies.len()];
+        for (j, spec) in self.joints.iter().enumerate() {
+            assert!(spec.child.0 > 0 && spec.child.0 < self.bodies.len(), "joint {j}: bad child");
+            assert!(parent_joint[spec.child.0].is_none(), "body {} has two parent joints", spec.child.0);
+            assert!(spec.parent.0 < spec.child.0, "joint {j}: parents must be declared before children");
+            parent_joint[spec.child.0] = Some(j);
+            origin[spec.child.0] = origin[spec.parent.0] + spec.anchor_parent - spec.anchor_child;
+        }
+        let mut handles = Vec::with_capacity(self.bodies.len());
+        for (i, b) in self.bodies.iter().enumerate() {
+            let rb = if i == 0 {
+                RigidBodyBuilder::fixed().build()
+            } else {
+                assert!(parent_joint[i].is_some(), "body `{}` has no parent joint", b.name);
+                RigidBodyBuilder::dynamic()
+                    .translation(origin[i])
+                    .additional_mass_properties(MassProperties::new(b.com, b.mass, b.inertia))
+                    .can_sleep(false)
+                    .build()
+            };
+            handles.push(world.bodies.insert(rb));
+        }
+        let mut joint_handles = Vec::with_capacity(self.joints.len());
+        for spec in &self.joints {
+            let joint = RevoluteJointBuilder::new(spec.axis)
+                .local_anchor1(spec.anchor_parent)
+                .local_anchor2(spec.anchor_child)
+                .contacts_enabled(false);
+            let h = world
+                .multibody_joints
+                .insert(handles[spec.parent.0], handles[spec.child.0], joint, true)
+                .expect("the joint tree must be a tree");
+            joint_handles.push(h);
+        }
+        let mut mech = Mechanism { world, bodies: self.bodies, joints: self.joints, handles, joint_handles };
+        mech.apply_joint_properties();
+        // Bring poses and world mass properties up to date (rapier computes
+        // them lazily at the first step otherwise).
+        mech.set_joint_angles(&[]);
+        mech
+    }
+}
+
+/// A built multibody: a rapier world plus the descriptions it came from.
+pub struct Mechanism {
+    world: PhysicsWorld,
+    bodies: Vec<BodySpec>,
+    joints: Vec<RevoluteSpec>,
+    handles: Vec<RigidBodyHandle>,
+    joint_handles: Vec<MultibodyJointHandle>,
+}
+
+/// Index of the angular DoF of a revolute joint in rapier's 6-DoF joint
+/// coordinates: the free axis of a revolute joint is its local X (AngX = 3).
+const REVOLUTE_DOF: usize = 3;
+
+impl Mechanism {
+    /// Sets the implicit springs and the damping of every joint, replacing
+    /// rapier's default stabilisation damping (0.1 N m s/rad per angular DoF),
+    /// which would otherwise be an unaccounted energy sink.
+    fn apply_joint_properties(&mut self) {
+        for (j, spec) in self.joints.iter().enumerate() {
+            let (mb, link_id) = self.world.multibody_joints.get_mut(self.joint_handles[j]).expect("joint exists");
+            let link = mb.link_mut(link_id).expect("link exists");
+            link.joint.set_spring(REVOLUTE_DOF, spec.stiffness, spec.rest_angle);
+            let dof = link.assembly_id();
+            mb.damping_mut()[dof] = spec.damping;
+        }
+    }
+
+    /// Mechanical step [s].
+    pub fn dt(&self) -> f64 {
+        self.world.integration_parameters.dt
+    }
+
+    /// Gravity [m/s^2].
+    pub fn gravity(&self) -> Vec3 {
+        self.world.gravity
+    }
+
+    /// Number of bodies including the ground.
+    pub fn num_bodies(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// The description of body `id`.
+    pub fn body_spec(&self, id: BodyId) -> &BodySpec {
+        &self.bodies[id.0]
+    }
+
+    /// Sets joint angles [rad] (others unchanged) and all joint rates to zero,
+    /// then updates the body poses by forward kinematics.
+    pub fn set_joint_angles(&mut self, angles: &[(JointId, f64)]) {
+        for &(j, angle) in angles {
+            let (mb, link_id) = self.world.multibody_joints.get_mut(self.joint_handles[j.0]).expect("joint exists");
+            let link = mb.link(link_id).expect("link exists");
+            let current = link.joint.coords()[REVOLUTE_DOF];
+            let dof = link.assembly_id();
+            let mut disp = vec![0.0; mb.ndofs()];
+            disp[dof] = angle - current;
+            mb.apply_displacements(&disp);
+        }
+        for &h in &self.joint_handles {
+            let (mb, _) = self.world.multibody_joints.get_mut(h).expect("joint exists");
+            mb.generalized_velocity_mut().fill(0.0);
+            mb.forward_kinematics(&self.world.bodies, false);
+            mb.update_rigid_bodies(&mut self.world.bodies, true);
+        }
+        for &h in &self.handles[1..] {
+            let rb = &mut self.world.bodies[h];
+            rb.set_linvel(Vec3::ZERO, false);
+            rb.set_angvel(Vec3::ZERO, false);
+        }
+    }
+
+    /// Angle of joint `j` [rad].
+    pub fn joint_angle(&self, j: JointId) -> f64 {
+        let (mb, link_id) = self.world.multibody_joints.get(self.joint_handles[j.0]).expect("joint exists");
+        mb.link(link_id).expect("link exists").joint.coords()[REVOLUTE_DOF]
+    }
+
+    /// Angular rate of joint `j` [rad/s].
+    pub fn joint_rate(&self, j: JointId) -> f64 {
+        let (mb, link_id) = self.world.multibody_joints.get(self.joint_handles[j.0]).expect("joint exists");
+        let dof = mb.link(link_id).expect("link exists").assembly_id();
+        mb.generalized_velocity()[dof]
+    }
+
+    /// World position of a point given in the frame of `body` [m].
+    pub fn point(&self, body: BodyId, local: Vec3) -> Vec3 {
+        self.world.bodies[self.handles[body.0]].position().transform_point(local)
+    }
+
+    /// World velocity of a point given in the frame of `body` [m/s].
+    pub fn point_velocity(&self, body: BodyId, local: Vec3) -> Vec3 {
+        let rb = &self.world.bodies[self.handles[body.0]];
+        rb.velocity_at_point(rb.position().transform_point(local))
+    }
+
+    /// Removes the external forces applied since the last step.
+    pub fn clear_forces(&mut self) {
+        for &h in &self.handles[1..] {
+            // rapier keeps user forces and torques until reset, separately.
+            let rb = &mut self.world.bodies[h];
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+        }
+    }
+
+    /// Adds an external force [N] (world frame) at a point given in the frame
+    /// of `body`; ignored on the ground. Acts during the next [`Self::step`].
+    pub fn add_force_at(&mut self, body: BodyId, local: Vec3, force: Vec3) {
+        if body == BodyId::GROUND {
+            return;
+        }
+        let rb = &mut self.world.bodies[self.handles[body.0]];
+        let p = rb.position().transform_point(local);
+        rb.add_force_at_point(force, p, false);
+    }
+
+    /// Advances the multibody by one step of [`Self::dt`].
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+
+    /// Kinetic energy of all bodies [J].
+    pub fn kinetic_energy(&self) -> f64 {
+        self.handles[1..].iter().map(|&h| self.world.bodies[h].kinetic_energy()).sum()
+    }
+
+    /// Gravitational potential energy of all bodies relative to the world origin [J].
+    pub fn potential_energy(&self) -> f64 {
+        let g = self.world.gravity;
+        self.handles[1..]
+            .iter()
+            .zip(&self.bodies[1..])
+            .map(|(&h, spec)| {
+                let com = self.world.bodies[h].position().transform_point(spec.com);
+                -spec.mass * g.dot(com)
+            })
+            .sum()
+    }
+
+    /// Elastic energy in the joint springs [J]: sum of k/2 (q - rest)^2.
+    pub fn elastic_energy(&self) -> f64 {
+        self.joints
+            .iter()
+            .enumerate()
+            .map(|(j, s)| 0.5 * s.stiffness * (self.joint_angle(JointId(j)) - s.rest_angle).powi(2))
+            .sum()
+    }
+
+    /// Power dissipated in the joint dampers [W]: sum of c q_dot^2.
+    pub fn damping_power(&self) -> f64 {
+        self.joints
+            .iter()
+            .enumerate()
+            .map(|(j, s)| s.damping * self.joint_rate(JointId(j)).powi(2))
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A point-mass pendulum (compound pendulum with tiny inertia) released
+    /// from small angle swings with the analytic period 2π sqrt(L/g).
+    #[test]
+    fn pendulum_period_and_energy() {
+        let (l, g) = (2.0, 9.81);
+        let dt = 1e-3;
+        let mut b = MechanismBuilder::new(Vec3::new(0.0, -g, 0.0), dt);
+        let bob = b.body(BodySpec { name: "bob".into(), mass: 3.0, com: Vec3::ZERO, inertia: Vec3::splat(1e-6) });
+        let j = b.revolute(RevoluteSpec::hinge(BodyId::GROUND, bob, Vec3::ZERO, Vec3::new(0.0, l, 0.0), Vec3::Z));
+        let mut m = b.build();
+        m.set_joint_angles(&[(j, 0.05)]);
+        // Positive angle about +Z moves the bob towards +x.
+        assert!(m.point(bob, Vec3::ZERO).x > 0.0);
+        let e0 = m.potential_energy() + m.kinetic_energy();
+        let mut crossings = Vec::new();
+        let mut prev = m.joint_angle(j);
+        let mut emax_dev: f64 = 0.0;
+        for i in 1..=8000 {
+            m.step();
+            let a = m.joint_angle(j);
+            if prev > 0.0 && a <= 0.0 {
+                crossings.push(i as f64 * dt - dt * a / (a - prev));
+            }
+            prev = a;
+            emax_dev = emax_dev.max((m.potential_energy() + m.kinetic_energy() - e0).abs());
+        }
+        let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+        let analytic = 2.0 * std::f64::consts::PI * (l / g).sqrt() * (1.0 + 0.05f64.powi(2) / 16.0);
+        // 0.2 %: the symplectic step's period error at omega*dt = 2.2e-3 is ~1e-6;
+        // the allowance covers crossing interpolation.
+        assert!((period / analytic - 1.0).abs() < 2e-3, "period {period} vs {analytic}");
+        // Energy drift below 0.5 % of the swing energy (symplectic Euler oscillates, does not drift).
+        let swing = 3.0 * g * l * (1.0 - 0.05f64.cos());
+        eprintln!("pendulum: period {period} analytic {analytic}, energy deviation {emax_dev} of swing {swing}");
+        assert!(emax_dev < 5e-3 * swing, "energy deviation {emax_dev} of swing {swing}");
+    }
+}
