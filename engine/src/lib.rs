@@ -1,5 +1,10 @@
 //! cranesim engine: hydraulic components, rapier multibody mechanics, the
 //! coupled stepping, recording and metrics. Nothing crane-specific lives here.
 
+pub mod control;
+pub mod hydraulics;
 pub mod mechanics;
+pub mod metrics;
+pub mod output;
 pub mod params;
+pub mod sim;

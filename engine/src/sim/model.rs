@@ -1,0 +1,91 @@
+//! The interface every crane model implements, so the CLI, the batch runner
+//! and the measured-data workflow treat all cranes alike.
+
+use crate::params::{ParamEntry, ParamError};
+use crate::sim::recorder::Recording;
+use std::fmt;
+
+/// One scalar result of a cycle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metric {
+    /// Name, e.g. `supply_energy`.
+    pub name: &'static str,
+    /// Value in SI units.
+    pub value: f64,
+    /// Unit, e.g. `J`.
+    pub unit: &'static str,
+    /// One-line description.
+    pub doc: &'static str,
+}
+
+/// What one simulated cycle produced.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CycleOutput {
+    /// Scalar metrics.
+    pub metrics: Vec<Metric>,
+    /// Recorded channels (empty if recording was off).
+    pub recording: Recording,
+}
+
+impl CycleOutput {
+    /// The value of metric `name`.
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        self.metrics.iter().find(|m| m.name == name).map(|m| m.value)
+    }
+}
+
+/// How to run a cycle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOptions {
+    /// Record channels at this interval [s]; `None`: record nothing.
+    pub record_interval: Option<f64>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self { record_interval: Some(0.01) }
+    }
+}
+
+/// Why a cycle could not be completed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// A parameter assignment was rejected.
+    Param(ParamError),
+    /// The parameters are individually valid but inconsistent together.
+    Invalid(String),
+    /// The simulation left its sanity bounds (NaN, pressure, velocity) at `time`.
+    Diverged { time: f64, reason: String },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::Param(e) => write!(f, "{e}"),
+            ModelError::Invalid(msg) => write!(f, "{msg}"),
+            ModelError::Diverged { time, reason } => write!(f, "diverged at t = {time:.4} s: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+impl From<ParamError> for ModelError {
+    fn from(e: ParamError) -> Self {
+        ModelError::Param(e)
+    }
+}
+
+/// A simulation model addressed by name, its parameters by dotted path.
+pub trait Model: Sync {
+    /// Short name used on the command line, e.g. `boom`.
+    fn name(&self) -> &'static str;
+    /// One-line description with its seed reference.
+    fn description(&self) -> &'static str;
+    /// Every parameter with its default, unit, range and source.
+    fn parameters(&self) -> Vec<ParamEntry>;
+    /// The recorded channels.
+    fn channels(&self) -> Vec<super::recorder::ChannelInfo>;
+    /// Runs one cycle with the given `path = value` overrides on the defaults.
+    fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError>;
+}

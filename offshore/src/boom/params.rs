@@ -1,0 +1,126 @@
+//! Parameters of the single-boom crane of seed 000 paper III, each declared
+//! once with unit, default, range and source. Dotted paths: `cbv.psi`,
+//! `cylinder.friction.fs`, `cycle.move_time`, ...
+
+use engine::hydraulics::{ConstantPressureSupply, CounterbalanceValve, Cylinder, DirectionalValve, Fluid};
+use engine::parameters;
+
+parameters! {
+    /// Boom geometry and mass (paper III §2, Fig. 1; DESIGN.md assumptions).
+    pub struct BoomGeometry {
+        /// Height of the cylinder base B below the pivot A
+        base_below_pivot: "m" = 1.13, [0.1, 10.0], "seed 000 paper III Fig. 1 (B = (0, -1.13) m, DESIGN.md)";
+        /// Distance of the rod eye C from the pivot A along the boom
+        rod_eye_distance: "m" = 1.75, [0.1, 20.0], "seed 000 paper III Fig. 1 (DESIGN.md)";
+        /// Cylinder length (pin to pin) at zero stroke
+        cylinder_min_length: "m" = 1.536, [0.1, 20.0], "seed 000 paper III Table 1 (l_min)";
+        /// Mass of boom and load together
+        mass: "kg" = 5000.0, [1.0, 1.0e6], "seed 000 paper III §2";
+        /// Distance of the common centre of gravity from the pivot, along the boom
+        cog_distance: "m" = 4.0, [0.0, 50.0], "seed 000 paper III §2";
+        /// Moment of inertia of boom and load about their centre of gravity
+        inertia_cog: "kg*m^2" = 0.0, [0.0, 1.0e7], "assumption: paper III gives mass and COG only, so boom and load are a point mass";
+    }
+}
+
+parameters! {
+    /// Hose volumes between valve and cylinder (DESIGN.md assumption: paper III neglects line losses, keeps capacitance, eq. 7).
+    pub struct Hoses {
+        /// Volume of the line from DCV port B to the CBV (pressure p1)
+        piston_line_volume: "m^3" = 1.0e-3, [1.0e-6, 0.1], "DESIGN.md assumption (1 l)";
+        /// Volume of the line from DCV port A to the rod chamber (added to the rod chamber, pressure p3)
+        rod_line_volume: "m^3" = 1.0e-3, [1.0e-6, 0.1], "DESIGN.md assumption (1 l)";
+    }
+}
+
+parameters! {
+    /// Duty cycle: lift then lower with trapezoidal velocity (DESIGN.md default; paper III Fig. 10 lost in extraction).
+    pub struct DutyCycle {
+        /// Stroke at rest before lifting
+        stroke_low: "m" = 0.1, [0.0, 20.0], "DESIGN.md duty cycle";
+        /// Stroke after lifting
+        stroke_high: "m" = 0.9, [0.0, 20.0], "DESIGN.md duty cycle";
+        /// Time at rest before the lift
+        start_time: "s" = 1.0, [0.0, 100.0], "DESIGN.md duty cycle";
+        /// Duration of each move including ramps
+        move_time: "s" = 8.0, [0.1, 1000.0], "DESIGN.md duty cycle";
+        /// Ramp time at each end of a move
+        ramp_time: "s" = 1.0, [0.0, 100.0], "DESIGN.md duty cycle";
+        /// Hold between lifting and lowering
+        hold_time: "s" = 3.0, [0.0, 1000.0], "DESIGN.md duty cycle";
+        /// Rest after lowering
+        rest_time: "s" = 2.0, [0.0, 1000.0], "DESIGN.md duty cycle";
+    }
+}
+
+parameters! {
+    /// Position feedback (paper III §3.3: PI, disabled in the paper's analysis).
+    pub struct Feedback {
+        /// Proportional gain (0: feedforward only, as paper III §4.4)
+        kp: "1/m" = 0.0, [0.0, 1.0e4], "seed 000 paper III §4.4 (feedback disabled)";
+        /// Integral gain
+        ki: "1/(m*s)" = 0.0, [0.0, 1.0e4], "seed 000 paper III §4.4 (feedback disabled)";
+    }
+}
+
+parameters! {
+    /// Initial state.
+    pub struct Initial {
+        /// Initial piston pressure as a multiple of its static-equilibrium value (1: start in equilibrium)
+        piston_pressure_scale: "-" = 1.0, [0.0, 2.0], "assumption: the crane starts at rest holding the load";
+    }
+}
+
+parameters! {
+    /// Time stepping (engine::sim scheme).
+    pub struct Numerics {
+        /// Mechanical (rapier) step
+        dt: "s" = 5.0e-3, [1.0e-5, 2.0e-2], "convergence test: halving changes headline metrics < 1 % (oscillation levels < 5 %)";
+        /// Hydraulic substeps per mechanical step (linearly implicit Euler)
+        substeps: "-" = 5.0, [1.0, 1000.0], "convergence test: hydraulic substep 1 ms resolves the 30 rad/s spool and the CBV; implicit, so the stiff check-valve modes stay stable";
+        /// Sanity bound on any pressure; beyond it the cycle is recorded as diverged
+        max_pressure: "Pa" = 1.0e9, [1.0e6, 1.0e12], "assumption: 10x above any rating, only catches blow-ups";
+        /// Sanity bound on the cylinder velocity
+        max_velocity: "m/s" = 10.0, [0.01, 1.0e4], "assumption: far above the 0.11 m/s of the duty cycle, only catches blow-ups";
+    }
+}
+
+parameters! {
+    /// Settings of the metrics.
+    pub struct MetricSettings {
+        /// Cut-off of the zero-phase low-pass giving the steady pressure level (paper III eq. 30)
+        lowpass_cutoff: "Hz" = 0.5, [0.01, 100.0], "assumption: paper III gives no filter; 0.5 Hz lies below the ~1-5 Hz oscillation (Fig. 9) and above the 1 s ramps";
+    }
+}
+
+parameters! {
+    /// The single-boom crane of seed 000 paper III.
+    pub struct BoomParams {
+        groups {
+            /// Geometry and mass
+            geometry: BoomGeometry;
+            /// Hydraulic cylinder (paper III Table 1)
+            cylinder: Cylinder;
+            /// Pressure-compensated DCV (paper III Table 2, paper II)
+            dcv: DirectionalValve;
+            /// Counterbalance valve (paper III Table 2)
+            cbv: CounterbalanceValve;
+            /// Constant-pressure supply (paper III §2)
+            supply: ConstantPressureSupply;
+            /// Hydraulic fluid
+            fluid: Fluid;
+            /// Hose volumes
+            hoses: Hoses;
+            /// Duty cycle
+            cycle: DutyCycle;
+            /// Position feedback
+            feedback: Feedback;
+            /// Initial state
+            initial: Initial;
+            /// Time stepping
+            numerics: Numerics;
+            /// Metric settings
+            metrics: MetricSettings;
+        }
+    }
+}

@@ -1,0 +1,72 @@
+//! `cranesim simulate MODEL [--set path=value]... [--out ts.parquet] [--json]`.
+
+use engine::params::ParamError;
+use engine::sim::RunOptions;
+use std::path::Path;
+
+/// Parses `path=value` overrides, naming the bad one on error.
+pub fn parse_overrides(set: &[String]) -> Result<Vec<(String, f64)>, String> {
+    set.iter()
+        .map(|s| {
+            let (path, text) =
+                s.split_once('=').ok_or_else(|| ParamError::Malformed { text: s.clone() }.to_string())?;
+            let value: f64 = text.trim().parse().map_err(|_| {
+                ParamError::NotANumber { path: path.trim().to_string(), text: text.trim().to_string() }.to_string()
+            })?;
+            Ok((path.trim().to_string(), value))
+        })
+        .collect()
+}
+
+/// Runs one cycle and reports it.
+pub fn run(model: &str, set: &[String], out: Option<&Path>, record_interval: f64, json: bool) -> Result<(), String> {
+    let model = crate::models::find(model)?;
+    let overrides = parse_overrides(set)?;
+    if let Some(path) = out {
+        check_writable(path)?;
+    }
+    if !(record_interval.is_finite() && record_interval > 0.0) {
+        return Err(format!("--record-interval must be a positive number of seconds, got {record_interval}"));
+    }
+    let opts = RunOptions { record_interval: out.map(|_| record_interval) };
+    let start = std::time::Instant::now();
+    let result = model.simulate(&overrides, &opts).map_err(|e| e.to_string())?;
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(path) = out {
+        let mut meta = vec![
+            ("cranesim.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+            ("cranesim.model".to_string(), model.name().to_string()),
+            ("cranesim.command".to_string(), std::env::args().collect::<Vec<_>>().join(" ")),
+        ];
+        meta.extend(overrides.iter().map(|(p, v)| (format!("cranesim.set.{p}"), v.to_string())));
+        engine::output::write_recording(path, &result.recording, &meta)?;
+    }
+    if json {
+        let mut obj = serde_json::Map::new();
+        for m in &result.metrics {
+            obj.insert(m.name.to_string(), serde_json::json!(m.value));
+        }
+        println!("{}", serde_json::Value::Object(obj));
+    } else {
+        println!("model {} — {:.2} s wall", model.name(), wall);
+        for m in &result.metrics {
+            println!("  {:<28} {:>14.6e} {}", m.name, m.value, m.unit);
+        }
+        if let Some(path) = out {
+            println!("channels written to {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// Fails early (before simulating) if `path` cannot be created.
+pub fn check_writable(path: &Path) -> Result<(), String> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(format!("--out: directory {} does not exist", dir.display()));
+    }
+    let probe = engine::output::temporary_path(path);
+    std::fs::File::create(&probe).map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
+    std::fs::remove_file(&probe).ok();
+    Ok(())
+}
