@@ -57,10 +57,16 @@ fn main() -> ExitCode {
             models::print_list();
             Ok(())
         }
-        Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
-        Command::Simulate { model, set, out, record_interval, json } => {
-            simulate::run(&model, &set, out.as_deref(), record_interval, json)
+        Command::Params { model, json } => {
+            models::find(&model).map(|m| models::print_params(m, json))
         }
+        Command::Simulate {
+            model,
+            set,
+            out,
+            record_interval,
+            json,
+        } => simulate::run(&model, &set, out.as_deref(), record_interval, json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -37,16 +37,27 @@ pub fn print_params(model: &dyn Model, json: bool) {
                 })
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&list).expect("serialisable"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&list).expect("serialisable")
+        );
         return;
     }
     let w = entries.iter().map(|e| e.path.len()).max().unwrap_or(4);
-    println!("{:<w$}  {:<14} {:>12}  {:<25} source / description", "path", "unit", "default", "bounds");
+    println!(
+        "{:<w$}  {:<14} {:>12}  {:<25} source / description",
+        "path", "unit", "default", "bounds"
+    );
     for e in &entries {
         let bounds = format!("[{}, {}]", e.info.min, e.info.max);
         println!(
             "{:<w$}  {:<14} {:>12}  {:<25} {} — {}",
-            e.path, e.info.unit, format!("{}", e.value), bounds, e.info.source, e.info.doc
+            e.path,
+            e.info.unit,
+            format!("{}", e.value),
+            bounds,
+            e.info.source,
+            e.info.doc
         );
     }
 }

@@ -8,10 +8,15 @@ use std::path::Path;
 pub fn parse_overrides(set: &[String]) -> Result<Vec<(String, f64)>, String> {
     set.iter()
         .map(|s| {
-            let (path, text) =
-                s.split_once('=').ok_or_else(|| ParamError::Malformed { text: s.clone() }.to_string())?;
+            let (path, text) = s
+                .split_once('=')
+                .ok_or_else(|| ParamError::Malformed { text: s.clone() }.to_string())?;
             let value: f64 = text.trim().parse().map_err(|_| {
-                ParamError::NotANumber { path: path.trim().to_string(), text: text.trim().to_string() }.to_string()
+                ParamError::NotANumber {
+                    path: path.trim().to_string(),
+                    text: text.trim().to_string(),
+                }
+                .to_string()
             })?;
             Ok((path.trim().to_string(), value))
         })
@@ -19,26 +24,48 @@ pub fn parse_overrides(set: &[String]) -> Result<Vec<(String, f64)>, String> {
 }
 
 /// Runs one cycle and reports it.
-pub fn run(model: &str, set: &[String], out: Option<&Path>, record_interval: f64, json: bool) -> Result<(), String> {
+pub fn run(
+    model: &str,
+    set: &[String],
+    out: Option<&Path>,
+    record_interval: f64,
+    json: bool,
+) -> Result<(), String> {
     let model = crate::models::find(model)?;
     let overrides = parse_overrides(set)?;
     if let Some(path) = out {
         check_writable(path)?;
     }
     if !(record_interval.is_finite() && record_interval > 0.0) {
-        return Err(format!("--record-interval must be a positive number of seconds, got {record_interval}"));
+        return Err(format!(
+            "--record-interval must be a positive number of seconds, got {record_interval}"
+        ));
     }
-    let opts = RunOptions { record_interval: out.map(|_| record_interval) };
+    let opts = RunOptions {
+        record_interval: out.map(|_| record_interval),
+    };
     let start = std::time::Instant::now();
-    let result = model.simulate(&overrides, &opts).map_err(|e| e.to_string())?;
+    let result = model
+        .simulate(&overrides, &opts)
+        .map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = out {
         let mut meta = vec![
-            ("cranesim.version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+            (
+                "cranesim.version".to_string(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            ),
             ("cranesim.model".to_string(), model.name().to_string()),
-            ("cranesim.command".to_string(), std::env::args().collect::<Vec<_>>().join(" ")),
+            (
+                "cranesim.command".to_string(),
+                std::env::args().collect::<Vec<_>>().join(" "),
+            ),
         ];
-        meta.extend(overrides.iter().map(|(p, v)| (format!("cranesim.set.{p}"), v.to_string())));
+        meta.extend(
+            overrides
+                .iter()
+                .map(|(p, v)| (format!("cranesim.set.{p}"), v.to_string())),
+        );
         engine::output::write_recording(path, &result.recording, &meta)?;
     }
     if json {
@@ -61,12 +88,16 @@ pub fn run(model: &str, set: &[String], out: Option<&Path>, record_interval: f64
 
 /// Fails early (before simulating) if `path` cannot be created.
 pub fn check_writable(path: &Path) -> Result<(), String> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     if !dir.is_dir() {
         return Err(format!("--out: directory {} does not exist", dir.display()));
     }
     let probe = engine::output::temporary_path(path);
-    std::fs::File::create(&probe).map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
+    std::fs::File::create(&probe)
+        .map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
     std::fs::remove_file(&probe).ok();
     Ok(())
 }

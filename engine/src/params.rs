@@ -40,9 +40,18 @@ pub struct ParamEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamError {
     /// No parameter has this path; `nearest` is the closest known path.
-    UnknownPath { path: String, nearest: Option<String> },
+    UnknownPath {
+        path: String,
+        nearest: Option<String>,
+    },
     /// The value lies outside the declared range (or is not finite).
-    OutOfRange { path: String, value: f64, min: f64, max: f64, unit: &'static str },
+    OutOfRange {
+        path: String,
+        value: f64,
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
     /// The text after `=` is not a number.
     NotANumber { path: String, text: String },
     /// `--set` text without `=`.
@@ -59,7 +68,13 @@ impl fmt::Display for ParamError {
                 }
                 write!(f, "; `cranesim params <model>` lists them all")
             }
-            ParamError::OutOfRange { path, value, min, max, unit } => write!(
+            ParamError::OutOfRange {
+                path,
+                value,
+                min,
+                max,
+                unit,
+            } => write!(
                 f,
                 "parameter `{path}` = {value} is outside its allowed range [{min}, {max}] {unit}"
             ),
@@ -89,7 +104,11 @@ pub trait Parameters {
         let mut copy = self.clone();
         let mut out = Vec::new();
         copy.visit("", &mut |path, value, info| {
-            out.push(ParamEntry { path: path.to_string(), value: *value, info: *info })
+            out.push(ParamEntry {
+                path: path.to_string(),
+                value: *value,
+                info: *info,
+            })
         });
         out
     }
@@ -99,7 +118,10 @@ pub trait Parameters {
     where
         Self: Clone,
     {
-        self.entries().into_iter().find(|e| e.path == path).map(|e| e.value)
+        self.entries()
+            .into_iter()
+            .find(|e| e.path == path)
+            .map(|e| e.value)
     }
 
     /// Sets `path` to `value` after checking the path exists and the value is
@@ -109,24 +131,29 @@ pub trait Parameters {
         let mut known = Vec::new();
         self.visit("", &mut |p, v, info| {
             if p == path {
-                result = Some(if value.is_finite() && value >= info.min && value <= info.max {
-                    *v = value;
-                    Ok(())
-                } else {
-                    Err(ParamError::OutOfRange {
-                        path: p.to_string(),
-                        value,
-                        min: info.min,
-                        max: info.max,
-                        unit: info.unit,
-                    })
-                });
+                result = Some(
+                    if value.is_finite() && value >= info.min && value <= info.max {
+                        *v = value;
+                        Ok(())
+                    } else {
+                        Err(ParamError::OutOfRange {
+                            path: p.to_string(),
+                            value,
+                            min: info.min,
+                            max: info.max,
+                            unit: info.unit,
+                        })
+                    },
+                );
             } else {
                 known.push(p.to_string());
             }
         });
         result.unwrap_or_else(|| {
-            Err(ParamError::UnknownPath { path: path.to_string(), nearest: nearest(path, &known) })
+            Err(ParamError::UnknownPath {
+                path: path.to_string(),
+                nearest: nearest(path, &known),
+            })
         })
     }
 
@@ -134,7 +161,9 @@ pub trait Parameters {
     fn set_from_text(&mut self, assignment: &str) -> Result<(), ParamError> {
         let (path, text) = assignment
             .split_once('=')
-            .ok_or_else(|| ParamError::Malformed { text: assignment.to_string() })?;
+            .ok_or_else(|| ParamError::Malformed {
+                text: assignment.to_string(),
+            })?;
         let (path, text) = (path.trim(), text.trim());
         let value: f64 = text.parse().map_err(|_| ParamError::NotANumber {
             path: path.to_string(),
@@ -300,15 +329,27 @@ mod tests {
         assert_eq!(e[0].info.doc, "A ratio");
         o.set_from_text("inner.p=3e5").unwrap();
         assert_eq!(o.inner.p, 3.0e5);
-        assert!(matches!(o.set("psi", 0.5), Err(ParamError::OutOfRange { .. })));
-        assert!(matches!(o.set("psi", f64::NAN), Err(ParamError::OutOfRange { .. })));
+        assert!(matches!(
+            o.set("psi", 0.5),
+            Err(ParamError::OutOfRange { .. })
+        ));
+        assert!(matches!(
+            o.set("psi", f64::NAN),
+            Err(ParamError::OutOfRange { .. })
+        ));
         match o.set("inner.q", 1.0) {
             Err(ParamError::UnknownPath { nearest, .. }) => {
                 assert_eq!(nearest.as_deref(), Some("inner.p"))
             }
             other => panic!("{other:?}"),
         }
-        assert!(matches!(o.set_from_text("psi"), Err(ParamError::Malformed { .. })));
-        assert!(matches!(o.set_from_text("psi=x"), Err(ParamError::NotANumber { .. })));
+        assert!(matches!(
+            o.set_from_text("psi"),
+            Err(ParamError::Malformed { .. })
+        ));
+        assert!(matches!(
+            o.set_from_text("psi=x"),
+            Err(ParamError::NotANumber { .. })
+        ));
     }
 }

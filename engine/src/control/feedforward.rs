@@ -16,7 +16,10 @@ impl Feedforward {
     /// and the compensator pressure drop p0 [Pa] (paper III eq. 29).
     pub fn from_valve(piston_area: f64, annulus_area: f64, cv: f64, p0: f64) -> Self {
         let q_max = cv * p0.sqrt();
-        Self { extend: piston_area / q_max, retract: annulus_area / q_max }
+        Self {
+            extend: piston_area / q_max,
+            retract: annulus_area / q_max,
+        }
     }
 
     /// Control signal for a velocity reference [m/s] (paper III eq. 28).

@@ -86,7 +86,12 @@ mod tests {
 
     #[test]
     fn displacement_integrates_velocity() {
-        let m = Move { start: 1.0, distance: 0.8, duration: 8.0, ramp: 1.0 };
+        let m = Move {
+            start: 1.0,
+            distance: 0.8,
+            duration: 8.0,
+            ramp: 1.0,
+        };
         assert!((m.peak_velocity() - 0.8 / 7.0).abs() < 1e-15);
         let dt = 1e-4;
         let mut s = 0.0;

@@ -68,8 +68,16 @@ impl FlexibleMember {
 
     /// Adds the segments to `builder`, the root hinged to `parent` at
     /// `anchor_parent` (parent frame).
-    pub fn add_to(&self, builder: &mut MechanismBuilder, parent: BodyId, anchor_parent: Vec3) -> SegmentedMember {
-        assert!(self.segments >= 1, "a flexible member needs at least one segment");
+    pub fn add_to(
+        &self,
+        builder: &mut MechanismBuilder,
+        parent: BodyId,
+        anchor_parent: Vec3,
+    ) -> SegmentedMember {
+        assert!(
+            self.segments >= 1,
+            "a flexible member needs at least one segment"
+        );
         let n = self.segments;
         let l = self.length / n as f64;
         let m = self.mass / n as f64;
@@ -108,7 +116,12 @@ impl FlexibleMember {
             prev = body;
             anchor = d * l;
         }
-        SegmentedMember { segments, joints, segment_length: l, direction: d }
+        SegmentedMember {
+            segments,
+            joints,
+            segment_length: l,
+            direction: d,
+        }
     }
 }
 
@@ -123,7 +136,10 @@ impl SegmentedMember {
 
     /// The tip: end of the last segment.
     pub fn tip(&self) -> (BodyId, Vec3) {
-        (*self.segments.last().expect("at least one segment"), self.direction * self.segment_length)
+        (
+            *self.segments.last().expect("at least one segment"),
+            self.direction * self.segment_length,
+        )
     }
 }
 
@@ -174,14 +190,20 @@ mod tests {
             let predicted = exact * (1.0 + 0.5 / (n * n) as f64);
             // Small-angle statics of the segment chain: within 0.3 % of its
             // closed form (tip rotation 4e-3 rad gives geometric terms ~1e-5).
-            assert!((d / predicted - 1.0).abs() < 3e-3, "n={n}: {d} vs chain {predicted}");
+            assert!(
+                (d / predicted - 1.0).abs() < 3e-3,
+                "n={n}: {d} vs chain {predicted}"
+            );
             errors.push((d / exact - 1.0).abs());
         }
         // Error ratio per halving ~4 (order 2).
         eprintln!("static tip deflection errors N=2,4,8: {errors:?}");
         for w in errors.windows(2) {
             let rate = (w[0] / w[1]).log2();
-            assert!(rate > 1.7 && rate < 2.3, "observed order {rate} from {errors:?}");
+            assert!(
+                rate > 1.7 && rate < 2.3,
+                "observed order {rate} from {errors:?}"
+            );
         }
     }
 
@@ -220,13 +242,22 @@ mod tests {
     #[test]
     fn first_eigenfrequency_converges() {
         let exact = 1.875104f64.powi(2) * (EI / (100.0 * 4.0f64.powi(4))).sqrt();
-        let errs: Vec<f64> = [2, 4, 8].iter().map(|&n| (first_frequency(n) / exact - 1.0).abs()).collect();
+        let errs: Vec<f64> = [2, 4, 8]
+            .iter()
+            .map(|&n| (first_frequency(n) / exact - 1.0).abs())
+            .collect();
         eprintln!("frequency errors N=2,4,8: {errs:?}");
-        assert!(errs[2] < 0.02, "N=8 within 2 % of Euler-Bernoulli: {errs:?}");
+        assert!(
+            errs[2] < 0.02,
+            "N=8 within 2 % of Euler-Bernoulli: {errs:?}"
+        );
         // Observed here: 10.2 %, 2.8 %, 0.74 % -> order ~1.9 per halving.
         for w in errs.windows(2) {
             let rate = (w[0] / w[1]).log2();
-            assert!(rate > 1.6 && rate < 2.4, "observed order {rate} from {errs:?}");
+            assert!(
+                rate > 1.6 && rate < 2.4,
+                "observed order {rate} from {errs:?}"
+            );
         }
     }
 }

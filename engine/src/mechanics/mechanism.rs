@@ -65,8 +65,23 @@ pub struct RevoluteSpec {
 
 impl RevoluteSpec {
     /// A free hinge about `axis` (no spring, no damping).
-    pub fn hinge(parent: BodyId, child: BodyId, anchor_parent: Vec3, anchor_child: Vec3, axis: Vec3) -> Self {
-        Self { parent, child, anchor_parent, anchor_child, axis, stiffness: 0.0, rest_angle: 0.0, damping: 0.0 }
+    pub fn hinge(
+        parent: BodyId,
+        child: BodyId,
+        anchor_parent: Vec3,
+        anchor_child: Vec3,
+        axis: Vec3,
+    ) -> Self {
+        Self {
+            parent,
+            child,
+            anchor_parent,
+            anchor_child,
+            axis,
+            stiffness: 0.0,
+            rest_angle: 0.0,
+            damping: 0.0,
+        }
     }
 }
 
@@ -82,8 +97,18 @@ pub struct MechanismBuilder {
 impl MechanismBuilder {
     /// Starts with the ground only. `gravity` [m/s^2], `dt` the mechanical step [s].
     pub fn new(gravity: Vec3, dt: f64) -> Self {
-        let ground = BodySpec { name: "ground".into(), mass: 0.0, com: Vec3::ZERO, inertia: Vec3::ZERO };
-        Self { bodies: vec![ground], joints: Vec::new(), gravity, dt }
+        let ground = BodySpec {
+            name: "ground".into(),
+            mass: 0.0,
+            com: Vec3::ZERO,
+            inertia: Vec3::ZERO,
+        };
+        Self {
+            bodies: vec![ground],
+            joints: Vec::new(),
+            gravity,
+            dt,
+        }
     }
 
     /// Adds a body, returns its id.
@@ -115,9 +140,19 @@ impl MechanismBuilder {
         let mut origin = vec![Vec3::ZERO; self.bodies.len()];
         let mut parent_joint = vec![None; self.bodies.len()];
         for (j, spec) in self.joints.iter().enumerate() {
-            assert!(spec.child.0 > 0 && spec.child.0 < self.bodies.len(), "joint {j}: bad child");
-            assert!(parent_joint[spec.child.0].is_none(), "body {} has two parent joints", spec.child.0);
-            assert!(spec.parent.0 < spec.child.0, "joint {j}: parents must be declared before children");
+            assert!(
+                spec.child.0 > 0 && spec.child.0 < self.bodies.len(),
+                "joint {j}: bad child"
+            );
+            assert!(
+                parent_joint[spec.child.0].is_none(),
+                "body {} has two parent joints",
+                spec.child.0
+            );
+            assert!(
+                spec.parent.0 < spec.child.0,
+                "joint {j}: parents must be declared before children"
+            );
             parent_joint[spec.child.0] = Some(j);
             origin[spec.child.0] = origin[spec.parent.0] + spec.anchor_parent - spec.anchor_child;
         }
@@ -126,7 +161,11 @@ impl MechanismBuilder {
             let rb = if i == 0 {
                 RigidBodyBuilder::fixed().build()
             } else {
-                assert!(parent_joint[i].is_some(), "body `{}` has no parent joint", b.name);
+                assert!(
+                    parent_joint[i].is_some(),
+                    "body `{}` has no parent joint",
+                    b.name
+                );
                 RigidBodyBuilder::dynamic()
                     .translation(origin[i])
                     .additional_mass_properties(MassProperties::new(b.com, b.mass, b.inertia))
@@ -147,7 +186,13 @@ impl MechanismBuilder {
                 .expect("the joint tree must be a tree");
             joint_handles.push(h);
         }
-        let mut mech = Mechanism { world, bodies: self.bodies, joints: self.joints, handles, joint_handles };
+        let mut mech = Mechanism {
+            world,
+            bodies: self.bodies,
+            joints: self.joints,
+            handles,
+            joint_handles,
+        };
         mech.apply_joint_properties();
         // Bring poses and world mass properties up to date (rapier computes
         // them lazily at the first step otherwise).
@@ -175,9 +220,14 @@ impl Mechanism {
     /// which would otherwise be an unaccounted energy sink.
     fn apply_joint_properties(&mut self) {
         for (j, spec) in self.joints.iter().enumerate() {
-            let (mb, link_id) = self.world.multibody_joints.get_mut(self.joint_handles[j]).expect("joint exists");
+            let (mb, link_id) = self
+                .world
+                .multibody_joints
+                .get_mut(self.joint_handles[j])
+                .expect("joint exists");
             let link = mb.link_mut(link_id).expect("link exists");
-            link.joint.set_spring(REVOLUTE_DOF, spec.stiffness, spec.rest_angle);
+            link.joint
+                .set_spring(REVOLUTE_DOF, spec.stiffness, spec.rest_angle);
             let dof = link.assembly_id();
             mb.damping_mut()[dof] = spec.damping;
         }
@@ -207,7 +257,11 @@ impl Mechanism {
     /// then updates the body poses by forward kinematics.
     pub fn set_joint_angles(&mut self, angles: &[(JointId, f64)]) {
         for &(j, angle) in angles {
-            let (mb, link_id) = self.world.multibody_joints.get_mut(self.joint_handles[j.0]).expect("joint exists");
+            let (mb, link_id) = self
+                .world
+                .multibody_joints
+                .get_mut(self.joint_handles[j.0])
+                .expect("joint exists");
             let link = mb.link(link_id).expect("link exists");
             let current = link.joint.coords()[REVOLUTE_DOF];
             let dof = link.assembly_id();
@@ -216,7 +270,11 @@ impl Mechanism {
             mb.apply_displacements(&disp);
         }
         for &h in &self.joint_handles {
-            let (mb, _) = self.world.multibody_joints.get_mut(h).expect("joint exists");
+            let (mb, _) = self
+                .world
+                .multibody_joints
+                .get_mut(h)
+                .expect("joint exists");
             mb.generalized_velocity_mut().fill(0.0);
             mb.forward_kinematics(&self.world.bodies, false);
             mb.update_rigid_bodies(&mut self.world.bodies, true);
@@ -230,20 +288,30 @@ impl Mechanism {
 
     /// Angle of joint `j` [rad].
     pub fn joint_angle(&self, j: JointId) -> f64 {
-        let (mb, link_id) = self.world.multibody_joints.get(self.joint_handles[j.0]).expect("joint exists");
+        let (mb, link_id) = self
+            .world
+            .multibody_joints
+            .get(self.joint_handles[j.0])
+            .expect("joint exists");
         mb.link(link_id).expect("link exists").joint.coords()[REVOLUTE_DOF]
     }
 
     /// Angular rate of joint `j` [rad/s].
     pub fn joint_rate(&self, j: JointId) -> f64 {
-        let (mb, link_id) = self.world.multibody_joints.get(self.joint_handles[j.0]).expect("joint exists");
+        let (mb, link_id) = self
+            .world
+            .multibody_joints
+            .get(self.joint_handles[j.0])
+            .expect("joint exists");
         let dof = mb.link(link_id).expect("link exists").assembly_id();
         mb.generalized_velocity()[dof]
     }
 
     /// World position of a point given in the frame of `body` [m].
     pub fn point(&self, body: BodyId, local: Vec3) -> Vec3 {
-        self.world.bodies[self.handles[body.0]].position().transform_point(local)
+        self.world.bodies[self.handles[body.0]]
+            .position()
+            .transform_point(local)
     }
 
     /// World velocity of a point given in the frame of `body` [m/s].
@@ -280,7 +348,10 @@ impl Mechanism {
 
     /// Kinetic energy of all bodies [J].
     pub fn kinetic_energy(&self) -> f64 {
-        self.handles[1..].iter().map(|&h| self.world.bodies[h].kinetic_energy()).sum()
+        self.handles[1..]
+            .iter()
+            .map(|&h| self.world.bodies[h].kinetic_energy())
+            .sum()
     }
 
     /// Gravitational potential energy of all bodies relative to the world origin [J].
@@ -326,8 +397,19 @@ mod tests {
         let (l, g) = (2.0, 9.81);
         let dt = 1e-3;
         let mut b = MechanismBuilder::new(Vec3::new(0.0, -g, 0.0), dt);
-        let bob = b.body(BodySpec { name: "bob".into(), mass: 3.0, com: Vec3::ZERO, inertia: Vec3::splat(1e-6) });
-        let j = b.revolute(RevoluteSpec::hinge(BodyId::GROUND, bob, Vec3::ZERO, Vec3::new(0.0, l, 0.0), Vec3::Z));
+        let bob = b.body(BodySpec {
+            name: "bob".into(),
+            mass: 3.0,
+            com: Vec3::ZERO,
+            inertia: Vec3::splat(1e-6),
+        });
+        let j = b.revolute(RevoluteSpec::hinge(
+            BodyId::GROUND,
+            bob,
+            Vec3::ZERO,
+            Vec3::new(0.0, l, 0.0),
+            Vec3::Z,
+        ));
         let mut m = b.build();
         m.set_joint_angles(&[(j, 0.05)]);
         // Positive angle about +Z moves the bob towards +x.
@@ -349,10 +431,16 @@ mod tests {
         let analytic = 2.0 * std::f64::consts::PI * (l / g).sqrt() * (1.0 + 0.05f64.powi(2) / 16.0);
         // 0.2 %: the symplectic step's period error at omega*dt = 2.2e-3 is ~1e-6;
         // the allowance covers crossing interpolation.
-        assert!((period / analytic - 1.0).abs() < 2e-3, "period {period} vs {analytic}");
+        assert!(
+            (period / analytic - 1.0).abs() < 2e-3,
+            "period {period} vs {analytic}"
+        );
         // Energy drift below 0.5 % of the swing energy (symplectic Euler oscillates, does not drift).
         let swing = 3.0 * g * l * (1.0 - 0.05f64.cos());
         eprintln!("pendulum: period {period} analytic {analytic}, energy deviation {emax_dev} of swing {swing}");
-        assert!(emax_dev < 5e-3 * swing, "energy deviation {emax_dev} of swing {swing}");
+        assert!(
+            emax_dev < 5e-3 * swing,
+            "energy deviation {emax_dev} of swing {swing}"
+        );
     }
 }

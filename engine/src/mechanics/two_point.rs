@@ -36,8 +36,14 @@ impl TwoPointElement {
         let d = pb - pa;
         let length = d.length();
         let direction = d / length;
-        let rate = (m.point_velocity(self.body_b, self.local_b) - m.point_velocity(self.body_a, self.local_a)).dot(direction);
-        TwoPointKinematics { length, rate, direction }
+        let rate = (m.point_velocity(self.body_b, self.local_b)
+            - m.point_velocity(self.body_a, self.local_a))
+        .dot(direction);
+        TwoPointKinematics {
+            length,
+            rate,
+            direction,
+        }
     }
 
     /// Applies `force` [N] along the element, positive pushing the points apart.

@@ -17,25 +17,41 @@ use std::sync::Arc;
 
 /// A Float64 field carrying its unit and description in the field metadata.
 pub fn field_with_unit(name: &str, unit: &str, doc: &str, nullable: bool) -> Field {
-    let meta = HashMap::from([("unit".to_string(), unit.to_string()), ("description".to_string(), doc.to_string())]);
+    let meta = HashMap::from([
+        ("unit".to_string(), unit.to_string()),
+        ("description".to_string(), doc.to_string()),
+    ]);
     Field::new(name, DataType::Float64, nullable).with_metadata(meta)
 }
 
 /// Writer properties with snappy compression and the given key-value metadata.
 pub fn writer_properties(metadata: &[(String, String)]) -> WriterProperties {
-    let kv = metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect();
-    WriterProperties::builder().set_compression(Compression::SNAPPY).set_key_value_metadata(Some(kv)).build()
+    let kv = metadata
+        .iter()
+        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+        .collect();
+    WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_key_value_metadata(Some(kv))
+        .build()
 }
 
 /// The temporary name a file is written under before the final rename.
 pub fn temporary_path(path: &Path) -> std::path::PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".partial");
     path.with_file_name(name)
 }
 
 /// Writes `recording` to `path` as Parquet (via a temporary file and rename).
-pub fn write_recording(path: &Path, recording: &Recording, metadata: &[(String, String)]) -> Result<(), String> {
+pub fn write_recording(
+    path: &Path,
+    recording: &Recording,
+    metadata: &[(String, String)],
+) -> Result<(), String> {
     let mut fields = vec![field_with_unit("t", "s", "simulated time", false)];
     let mut arrays: Vec<ArrayRef> = vec![Arc::new(Float64Array::from(recording.time.clone()))];
     for (info, col) in recording.channels.iter().zip(&recording.columns) {
@@ -45,9 +61,10 @@ pub fn write_recording(path: &Path, recording: &Recording, metadata: &[(String, 
     let schema = Arc::new(Schema::new(fields));
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())?;
     let tmp = temporary_path(path);
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
-    let mut writer =
-        ArrowWriter::try_new(file, schema, Some(writer_properties(metadata))).map_err(|e| e.to_string())?;
+    let file =
+        std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut writer = ArrowWriter::try_new(file, schema, Some(writer_properties(metadata)))
+        .map_err(|e| e.to_string())?;
     writer.write(&batch).map_err(|e| e.to_string())?;
     writer.close().map_err(|e| e.to_string())?;
     std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
@@ -62,7 +79,11 @@ mod tests {
     #[test]
     fn round_trip_with_units() {
         let rec = Recording {
-            channels: vec![ChannelInfo { name: "p2", unit: "Pa", doc: "piston pressure" }],
+            channels: vec![ChannelInfo {
+                name: "p2",
+                unit: "Pa",
+                doc: "piston pressure",
+            }],
             time: vec![0.0, 0.5],
             columns: vec![vec![1.0e5, 2.0e5]],
         };
@@ -76,7 +97,8 @@ mod tests {
         let kv = meta.file_metadata().key_value_metadata().unwrap();
         assert!(kv.iter().any(|k| k.key == "cranesim.version"));
         let bytes = std::fs::File::open(&path).unwrap();
-        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(bytes).unwrap();
+        let builder =
+            parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(bytes).unwrap();
         let f = builder.schema().field_with_name("p2").unwrap().clone();
         assert_eq!(f.metadata().get("unit").map(String::as_str), Some("Pa"));
         assert!(!temporary_path(&path).exists());

@@ -47,6 +47,7 @@ impl<const N: usize> LinearlyImplicitEuler<N> {
 /// Solves `a x = b` in place (x returned in `b`) by Gaussian elimination with
 /// partial pivoting. Returns `false` when `a` is singular.
 #[inline]
+#[allow(clippy::needless_range_loop)] // index form mirrors the elimination formulas
 pub fn solve<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
     for k in 0..N {
         let mut p = k;

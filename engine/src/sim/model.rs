@@ -30,7 +30,10 @@ pub struct CycleOutput {
 impl CycleOutput {
     /// The value of metric `name`.
     pub fn metric(&self, name: &str) -> Option<f64> {
-        self.metrics.iter().find(|m| m.name == name).map(|m| m.value)
+        self.metrics
+            .iter()
+            .find(|m| m.name == name)
+            .map(|m| m.value)
     }
 }
 
@@ -43,7 +46,9 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        Self { record_interval: Some(0.01) }
+        Self {
+            record_interval: Some(0.01),
+        }
     }
 }
 
@@ -63,7 +68,9 @@ impl fmt::Display for ModelError {
         match self {
             ModelError::Param(e) => write!(f, "{e}"),
             ModelError::Invalid(msg) => write!(f, "{msg}"),
-            ModelError::Diverged { time, reason } => write!(f, "diverged at t = {time:.4} s: {reason}"),
+            ModelError::Diverged { time, reason } => {
+                write!(f, "diverged at t = {time:.4} s: {reason}")
+            }
         }
     }
 }
@@ -87,5 +94,9 @@ pub trait Model: Sync {
     /// The recorded channels.
     fn channels(&self) -> Vec<super::recorder::ChannelInfo>;
     /// Runs one cycle with the given `path = value` overrides on the defaults.
-    fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError>;
+    fn simulate(
+        &self,
+        overrides: &[(String, f64)],
+        options: &RunOptions,
+    ) -> Result<CycleOutput, ModelError>;
 }

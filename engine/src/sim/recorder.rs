@@ -25,13 +25,19 @@ pub struct Recording {
 impl Recording {
     /// The samples of channel `name`, if recorded.
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
-        self.channels.iter().position(|c| c.name == name).map(|i| self.columns[i].as_slice())
+        self.channels
+            .iter()
+            .position(|c| c.name == name)
+            .map(|i| self.columns[i].as_slice())
     }
 
     /// Value of channel `name` at the sample nearest to time `t`.
     pub fn at(&self, name: &str, t: f64) -> Option<f64> {
         let col = self.channel(name)?;
-        let k = self.time.partition_point(|&s| s < t).min(self.time.len().checked_sub(1)?);
+        let k = self
+            .time
+            .partition_point(|&s| s < t)
+            .min(self.time.len().checked_sub(1)?);
         Some(col[k])
     }
 }
@@ -49,7 +55,16 @@ impl Recorder {
     /// A recorder of `channels` sampling every `interval` [s]; `enabled = false` records nothing.
     pub fn new(channels: Vec<ChannelInfo>, interval: f64, enabled: bool) -> Self {
         let columns = vec![Vec::new(); channels.len()];
-        Self { recording: Recording { channels, time: Vec::new(), columns }, interval, next: 0.0, enabled }
+        Self {
+            recording: Recording {
+                channels,
+                time: Vec::new(),
+                columns,
+            },
+            interval,
+            next: 0.0,
+            enabled,
+        }
     }
 
     /// Whether a sample is due at time `t` [s] (avoid computing channel values otherwise).

@@ -11,7 +11,9 @@
 //! paper III eq. 18).
 
 use super::params::BoomParams;
-use engine::hydraulics::{cbv_flow, dcv_flows, dcv_flows_with_gallery, full_compensator_rate, CbvFlow, DcvFlows};
+use engine::hydraulics::{
+    cbv_flow, dcv_flows, dcv_flows_with_gallery, full_compensator_rate, CbvFlow, DcvFlows,
+};
 
 /// Number of hydraulic states.
 pub const STATES: usize = 4;
@@ -40,7 +42,13 @@ pub struct CircuitFlows {
 /// Pressure rates and flows at state `p` with spool position `u_spool`,
 /// stroke `x` [m] and stroke rate `v` [m/s].
 #[inline]
-pub fn circuit_flows(prm: &BoomParams, p: &[f64; STATES], u_spool: f64, x: f64, v: f64) -> CircuitFlows {
+pub fn circuit_flows(
+    prm: &BoomParams,
+    p: &[f64; STATES],
+    u_spool: f64,
+    x: f64,
+    v: f64,
+) -> CircuitFlows {
     let (ps, pt) = (prm.supply.pressure, prm.supply.tank_pressure);
     let full = prm.dcv.compensator_model >= 0.5;
     let dcv = if full {
@@ -63,6 +71,15 @@ pub fn circuit_flows(prm: &BoomParams, p: &[f64; STATES], u_spool: f64, x: f64, 
     // Paper III eq. (11): rod side, inflow from port A, dV/dt = -v phi A_p.
     let dp3 = beta / v3 * (dcv.q_a + v * aa);
     // Paper II eq. (13): gallery of the full compensator.
-    let dpc = if full { full_compensator_rate(ps, p[PC], dcv.p_ls, dcv.q_meter, beta, &prm.dcv) } else { 0.0 };
-    CircuitFlows { dcv, cbv, volumes: [v1, v2, v3], rates: [dp1, dp2, dp3, dpc] }
+    let dpc = if full {
+        full_compensator_rate(ps, p[PC], dcv.p_ls, dcv.q_meter, beta, &prm.dcv)
+    } else {
+        0.0
+    };
+    CircuitFlows {
+        dcv,
+        cbv,
+        volumes: [v1, v2, v3],
+        rates: [dp1, dp2, dp3, dpc],
+    }
 }

@@ -85,10 +85,12 @@ impl Accumulators {
         // Compression work ∫ p (V/beta) dp, trapezoidal in p (paper III eq. 7
         // times p: p Q = p dV/dt + p (V/beta) dp/dt).
         for i in [P1, P2, P3] {
-            self.compression += 0.5 * (before[i] + after[i]) * f.volumes[i] / beta * (after[i] - before[i]);
+            self.compression +=
+                0.5 * (before[i] + after[i]) * f.volumes[i] / beta * (after[i] - before[i]);
         }
         if full_compensator {
-            self.compression += 0.5 * (before[PC] + after[PC]) * prm.dcv.v_c / beta * (after[PC] - before[PC]);
+            self.compression +=
+                0.5 * (before[PC] + after[PC]) * prm.dcv.v_c / beta * (after[PC] - before[PC]);
         }
         self.hydraulic_work += piston_power * h;
         self.p_max = self.p_max.max(after[P2]).max(after[P3]).max(after[P1]);
@@ -166,8 +168,14 @@ pub fn ledger(acc: &Accumulators, mech: &Mechanism) -> EnergyLedger {
             ("end_stop_loss", acc.end_stop),
         ],
         stored: vec![
-            ("potential_energy_change", mech.potential_energy() - acc.potential0),
-            ("kinetic_energy_change", mech.kinetic_energy() - acc.kinetic0),
+            (
+                "potential_energy_change",
+                mech.potential_energy() - acc.potential0,
+            ),
+            (
+                "kinetic_energy_change",
+                mech.kinetic_energy() - acc.kinetic0,
+            ),
             ("compression_energy_change", acc.compression),
         ],
     }
@@ -184,33 +192,128 @@ pub fn collect_metrics(
     ff: &Feedforward,
 ) -> Vec<Metric> {
     let led = ledger(acc, mech);
-    let m = |name, value, unit, doc| Metric { name, value, unit, doc };
+    let m = |name, value, unit, doc| Metric {
+        name,
+        value,
+        unit,
+        doc,
+    };
     let fc = prm.metrics.lowpass_cutoff;
     let mut out = vec![
-        m("supply_energy", led.supply, "J", "energy delivered by the constant-pressure supply"),
-        m("mean_supply_power", led.supply / duration, "W", "supply energy over the cycle duration"),
+        m(
+            "supply_energy",
+            led.supply,
+            "J",
+            "energy delivered by the constant-pressure supply",
+        ),
+        m(
+            "mean_supply_power",
+            led.supply / duration,
+            "W",
+            "supply energy over the cycle duration",
+        ),
     ];
     for (name, e) in led.dissipated.iter().chain(&led.stored) {
         out.push(m(name, *e, "J", "energy ledger term"));
     }
     out.extend([
-        m("energy_residual", led.residual(), "J", "supply - losses - stored-energy changes"),
-        m("energy_residual_relative", led.relative_residual(), "-", "|energy_residual| / supply_energy"),
-        m("mechanical_coupling_error", acc.hydraulic_work - acc.mechanical_work, "J", "hydraulic piston work minus work of the same force on the rapier bodies"),
-        m("oscillation_p2", oscillation_level(&acc.lowering_p2, acc.sample_dt, fc), "Pa^2*s", "paper III eq. 30-31 over the lowering, piston pressure"),
-        m("oscillation_p3", oscillation_level(&acc.lowering_p3, acc.sample_dt, fc), "Pa^2*s", "paper III eq. 30-31 over the lowering, rod pressure"),
-        m("p2_hold", mean(acc.hold_p2), "Pa", "mean piston pressure over the last second of the hold"),
-        m("p2_lowering", mean(acc.steady_lowering[0]), "Pa", "mean piston pressure at constant lowering velocity"),
-        m("p3_lowering", mean(acc.steady_lowering[1]), "Pa", "mean rod pressure at constant lowering velocity"),
+        m(
+            "energy_residual",
+            led.residual(),
+            "J",
+            "supply - losses - stored-energy changes",
+        ),
+        m(
+            "energy_residual_relative",
+            led.relative_residual(),
+            "-",
+            "|energy_residual| / supply_energy",
+        ),
+        m(
+            "mechanical_coupling_error",
+            acc.hydraulic_work - acc.mechanical_work,
+            "J",
+            "hydraulic piston work minus work of the same force on the rapier bodies",
+        ),
+        m(
+            "oscillation_p2",
+            oscillation_level(&acc.lowering_p2, acc.sample_dt, fc),
+            "Pa^2*s",
+            "paper III eq. 30-31 over the lowering, piston pressure",
+        ),
+        m(
+            "oscillation_p3",
+            oscillation_level(&acc.lowering_p3, acc.sample_dt, fc),
+            "Pa^2*s",
+            "paper III eq. 30-31 over the lowering, rod pressure",
+        ),
+        m(
+            "p2_hold",
+            mean(acc.hold_p2),
+            "Pa",
+            "mean piston pressure over the last second of the hold",
+        ),
+        m(
+            "p2_lowering",
+            mean(acc.steady_lowering[0]),
+            "Pa",
+            "mean piston pressure at constant lowering velocity",
+        ),
+        m(
+            "p3_lowering",
+            mean(acc.steady_lowering[1]),
+            "Pa",
+            "mean rod pressure at constant lowering velocity",
+        ),
         m("p_max", acc.p_max, "Pa", "highest of p1, p2, p3"),
-        m("tracking_rms", acc.tracking.rms(), "m", "rms stroke error over the cycle"),
-        m("tracking_max", acc.tracking.max_abs, "m", "largest |stroke error|"),
-        m("tracking_final", acc.tracking.last, "m", "stroke error at the end of the cycle"),
-        m("final_stroke", final_stroke, "m", "stroke at the end of the cycle"),
-        m("cavitation_time", cav.iter().map(|c| c.time).sum(), "s", "time any of p1, p2, p3 sat at the vapour pressure (summed)"),
-        m("cavitation_time_p3", cav[2].time, "s", "time the rod chamber sat at the vapour pressure"),
-        m("feedforward_gain_extend", ff.extend, "s/m", "paper III eq. 29 K_v1"),
-        m("feedforward_gain_retract", ff.retract, "s/m", "paper III eq. 29 K_v2"),
+        m(
+            "tracking_rms",
+            acc.tracking.rms(),
+            "m",
+            "rms stroke error over the cycle",
+        ),
+        m(
+            "tracking_max",
+            acc.tracking.max_abs,
+            "m",
+            "largest |stroke error|",
+        ),
+        m(
+            "tracking_final",
+            acc.tracking.last,
+            "m",
+            "stroke error at the end of the cycle",
+        ),
+        m(
+            "final_stroke",
+            final_stroke,
+            "m",
+            "stroke at the end of the cycle",
+        ),
+        m(
+            "cavitation_time",
+            cav.iter().map(|c| c.time).sum(),
+            "s",
+            "time any of p1, p2, p3 sat at the vapour pressure (summed)",
+        ),
+        m(
+            "cavitation_time_p3",
+            cav[2].time,
+            "s",
+            "time the rod chamber sat at the vapour pressure",
+        ),
+        m(
+            "feedforward_gain_extend",
+            ff.extend,
+            "s/m",
+            "paper III eq. 29 K_v1",
+        ),
+        m(
+            "feedforward_gain_retract",
+            ff.retract,
+            "s/m",
+            "paper III eq. 29 K_v2",
+        ),
     ]);
     out
 }

@@ -8,7 +8,9 @@ use super::metrics::{collect_metrics, Accumulators, Windows};
 use super::params::BoomParams;
 use engine::control::{Feedforward, Move, PiController, TrapezoidalProfile};
 use engine::hydraulics::{Cavitation, SpoolState, SpoolStepCoefficients};
-use engine::mechanics::{BodyId, BodySpec, JointId, Mechanism, MechanismBuilder, RevoluteSpec, TwoPointElement, Vec3};
+use engine::mechanics::{
+    BodyId, BodySpec, JointId, Mechanism, MechanismBuilder, RevoluteSpec, TwoPointElement, Vec3,
+};
 use engine::sim::{CycleOutput, LinearlyImplicitEuler, ModelError, Recorder, RunOptions};
 
 /// Standard gravity [m/s^2] (ISO 80000-3).
@@ -36,7 +38,13 @@ pub fn build_mechanism(prm: &BoomParams, x0: f64) -> BoomMechanism {
         // Rapier needs a positive inertia; only the z axis matters for the hinge.
         inertia: Vec3::splat(g.inertia_cog.max(1e-6)),
     });
-    let joint = b.revolute(RevoluteSpec::hinge(BodyId::GROUND, boom, Vec3::ZERO, Vec3::ZERO, Vec3::Z));
+    let joint = b.revolute(RevoluteSpec::hinge(
+        BodyId::GROUND,
+        boom,
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::Z,
+    ));
     let mut mech = b.build();
     mech.set_joint_angles(&[(joint, g.angle_at_stroke(x0))]);
     let cylinder = TwoPointElement {
@@ -45,15 +53,31 @@ pub fn build_mechanism(prm: &BoomParams, x0: f64) -> BoomMechanism {
         body_b: boom,
         local_b: Vec3::new(g.rod_eye_distance, 0.0, 0.0),
     };
-    BoomMechanism { mech, joint, cylinder }
+    BoomMechanism {
+        mech,
+        joint,
+        cylinder,
+    }
 }
 
 /// The duty cycle's position reference (DESIGN.md default cycle).
 pub fn reference_profile(prm: &BoomParams) -> TrapezoidalProfile {
     let c = &prm.cycle;
-    let lift = Move { start: c.start_time, distance: c.stroke_high - c.stroke_low, duration: c.move_time, ramp: c.ramp_time };
-    let lower = Move { start: lift.end() + c.hold_time, distance: -lift.distance, ..lift };
-    TrapezoidalProfile { initial: c.stroke_low, moves: vec![lift, lower] }
+    let lift = Move {
+        start: c.start_time,
+        distance: c.stroke_high - c.stroke_low,
+        duration: c.move_time,
+        ramp: c.ramp_time,
+    };
+    let lower = Move {
+        start: lift.end() + c.hold_time,
+        distance: -lift.distance,
+        ..lift
+    };
+    TrapezoidalProfile {
+        initial: c.stroke_low,
+        moves: vec![lift, lower],
+    }
 }
 
 /// Total simulated time of the cycle [s].
@@ -68,17 +92,25 @@ pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
     let h = prm.cylinder.stroke;
     let bad = |m: String| Err(ModelError::Invalid(m));
     if c.stroke_low > h || c.stroke_high > h {
-        return bad(format!("cycle.stroke_low and cycle.stroke_high must lie within [0, cylinder.stroke = {h}] m"));
+        return bad(format!(
+            "cycle.stroke_low and cycle.stroke_high must lie within [0, cylinder.stroke = {h}] m"
+        ));
     }
     if 2.0 * c.ramp_time > c.move_time {
-        return bad(format!("cycle.ramp_time = {} s must be at most half of cycle.move_time = {} s", c.ramp_time, c.move_time));
+        return bad(format!(
+            "cycle.ramp_time = {} s must be at most half of cycle.move_time = {} s",
+            c.ramp_time, c.move_time
+        ));
     }
     if prm.cylinder.rod_diameter >= prm.cylinder.piston_diameter {
         return bad("cylinder.rod_diameter must be smaller than cylinder.piston_diameter".into());
     }
     let (r, b) = (prm.geometry.rod_eye_distance, prm.geometry.base_below_pivot);
     let (lo, hi) = ((r - b).abs(), r + b);
-    let (l0, l1) = (prm.geometry.cylinder_min_length, prm.geometry.cylinder_min_length + h);
+    let (l0, l1) = (
+        prm.geometry.cylinder_min_length,
+        prm.geometry.cylinder_min_length + h,
+    );
     if l0 <= lo || l1 >= hi {
         return bad(format!(
             "geometry: cylinder lengths [{l0}, {l1}] m must lie strictly within the reachable range ({lo}, {hi}) m of base and rod eye"
@@ -100,23 +132,34 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
     let duration = cycle_duration(prm);
     let steps = (duration / dt).round() as usize;
     let ff = Feedforward::from_valve(ap, aa, prm.dcv.cv_pb.min(prm.dcv.cv_pa), prm.dcv.p0);
-    let mut pi = PiController { kp: prm.feedback.kp, ki: prm.feedback.ki, integral: 0.0 };
+    let mut pi = PiController {
+        kp: prm.feedback.kp,
+        ki: prm.feedback.ki,
+        integral: 0.0,
+    };
 
     let x0 = prm.cycle.stroke_low;
     let mut boom = build_mechanism(prm, x0);
     let beta = prm.fluid.bulk_modulus;
     let pv = prm.fluid.vapour_pressure;
     let mut p = [0.0; STATES];
-    p[P2] = prm.initial.piston_pressure_scale * prm.geometry.static_cylinder_force(x0, GRAVITY) / ap;
+    p[P2] =
+        prm.initial.piston_pressure_scale * prm.geometry.static_cylinder_force(x0, GRAVITY) / ap;
     // Full compensator at rest: closed, p_c = p_LS + p0 + K_c (paper II eq. 9 with u_c = 0).
     p[PC] = prm.dcv.p0 + prm.dcv.k_c;
     let mut spool = SpoolState::default();
     let spool_k = SpoolStepCoefficients::new(h, &prm.dcv.spool);
-    let integrator = LinearlyImplicitEuler { scale: [1e5; STATES] };
+    let integrator = LinearlyImplicitEuler {
+        scale: [1e5; STATES],
+    };
     let mut cav = [Cavitation::default(); 3];
     let mut acc = Accumulators::new(&boom.mech);
     let windows = Windows::new(prm);
-    let mut rec = Recorder::new(channel_infos(), opts.record_interval.unwrap_or(1.0), opts.record_interval.is_some());
+    let mut rec = Recorder::new(
+        channel_infos(),
+        opts.record_interval.unwrap_or(1.0),
+        opts.record_interval.is_some(),
+    );
     let full_comp = prm.dcv.compensator_model >= 0.5;
 
     let mut kin = boom.cylinder.kinematics(&boom.mech);
@@ -158,7 +201,8 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
         let f_fric = cyl.friction_force(v, fh);
         let f_end = cyl.end_stop_force(x, v);
         boom.mech.clear_forces();
-        boom.cylinder.apply(&mut boom.mech, &kin, fh + f_fric + f_end);
+        boom.cylinder
+            .apply(&mut boom.mech, &kin, fh + f_fric + f_end);
         boom.mech.step();
         kin = boom.cylinder.kinematics(&boom.mech);
         if !kin.rate.is_finite() || kin.rate.abs() > prm.numerics.max_velocity {
@@ -183,25 +227,43 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
             let u = spool.position;
             let before = p;
             if !integrator.step(&mut p, h, |s| circuit_flows(prm, s, u, x_end, v_half).rates) {
-                return Err(ModelError::Diverged { time: t, reason: "singular hydraulic Jacobian".into() });
+                return Err(ModelError::Diverged {
+                    time: t,
+                    reason: "singular hydraulic Jacobian".into(),
+                });
             }
             for (i, c) in cav.iter_mut().enumerate() {
                 p[i] = c.clamp(p[i], pv, h);
             }
             let f = circuit_flows(prm, &p, u, x_end, v_half);
-            acc.add_hydraulics(&f, &before, &p, h, prm, full_comp, beta, v_half * (p[P2] * ap - p[P3] * aa));
+            acc.add_hydraulics(
+                &f,
+                &before,
+                &p,
+                h,
+                prm,
+                full_comp,
+                beta,
+                v_half * (p[P2] * ap - p[P3] * aa),
+            );
         }
         for (i, &pi_) in p.iter().enumerate() {
             if !pi_.is_finite() || pi_.abs() > prm.numerics.max_pressure {
                 let name = ["p1", "p2", "p3", "pc"][i];
                 return Err(ModelError::Diverged {
                     time: t + dt,
-                    reason: format!("{name} = {pi_:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa", prm.numerics.max_pressure),
+                    reason: format!(
+                        "{name} = {pi_:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
+                        prm.numerics.max_pressure
+                    ),
                 });
             }
         }
     }
     let final_stroke = kin.length - l_min;
     let metrics = collect_metrics(prm, &acc, &boom.mech, &cav, duration, final_stroke, &ff);
-    Ok(CycleOutput { metrics, recording: rec.finish() })
+    Ok(CycleOutput {
+        metrics,
+        recording: rec.finish(),
+    })
 }
