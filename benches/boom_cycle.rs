@@ -24,9 +24,7 @@ fn median_time(reps: usize, mut f: impl FnMut()) -> f64 {
 }
 
 fn main() {
-    let cores = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     println!("machine: {cores} cores; all numbers single-threaded");
     for (label, sets) in [
         ("default (dt 5 ms, 5 substeps)", vec![]),
@@ -42,9 +40,7 @@ fn main() {
         }
         let sim_time = cycle_duration(&prm);
         let steps = (sim_time / prm.numerics.dt).round() as usize;
-        let opts = RunOptions {
-            record_interval: None,
-        };
+        let opts = RunOptions::recording(None);
         let wall = median_time(15, || {
             std::hint::black_box(simulate(&prm, &opts).unwrap());
         });

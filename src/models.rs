@@ -1,26 +1,23 @@
-//! The model registry and `cranesim list` / `cranesim params`.
+//! `cranesim list` and `cranesim params`.
 
 use engine::sim::Model;
-use offshore::boom::BoomModel;
-
-/// Every model the binary knows.
-pub fn all() -> Vec<&'static dyn Model> {
-    vec![&BoomModel]
-}
-
-/// The model called `name`, or an error listing the known ones.
-pub fn find(name: &str) -> Result<&'static dyn Model, String> {
-    all().into_iter().find(|m| m.name() == name).ok_or_else(|| {
-        let known: Vec<_> = all().iter().map(|m| m.name()).collect();
-        format!("unknown model `{name}`; known models: {}", known.join(", "))
-    })
-}
+use scenarios::builtin::BUILTIN;
+pub use scenarios::models::find;
 
 /// `cranesim list`.
 pub fn print_list() {
     println!("models:");
-    for m in all() {
-        println!("  {:<10} {}", m.name(), m.description());
+    for m in scenarios::models::all() {
+        println!("  {:<18} {}", m.name(), m.description());
+    }
+    println!(
+        "built-in scenarios (`cranesim show NAME` prints one; the first is the default of `cranesim run`):"
+    );
+    for (name, text) in BUILTIN {
+        let desc = scenarios::scenario::parse(text, name)
+            .map(|s| s.description)
+            .unwrap_or_default();
+        println!("  {name:<18} {desc}");
     }
 }
 
@@ -37,10 +34,7 @@ pub fn print_params(model: &dyn Model, json: bool) {
                 })
             })
             .collect();
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&list).expect("serialisable")
-        );
+        println!("{}", serde_json::to_string_pretty(&list).expect("serialisable"));
         return;
     }
     let w = entries.iter().map(|e| e.path.len()).max().unwrap_or(4);

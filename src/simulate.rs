@@ -41,13 +41,9 @@ pub fn run(
             "--record-interval must be a positive number of seconds, got {record_interval}"
         ));
     }
-    let opts = RunOptions {
-        record_interval: out.map(|_| record_interval),
-    };
+    let opts = RunOptions::recording(out.map(|_| record_interval));
     let start = std::time::Instant::now();
-    let result = model
-        .simulate(&overrides, &opts)
-        .map_err(|e| e.to_string())?;
+    let result = model.simulate(&overrides, &opts).map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = out {
         let mut meta = vec![
@@ -96,8 +92,7 @@ pub fn check_writable(path: &Path) -> Result<(), String> {
         return Err(format!("--out: directory {} does not exist", dir.display()));
     }
     let probe = engine::output::temporary_path(path);
-    std::fs::File::create(&probe)
-        .map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
+    std::fs::File::create(&probe).map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
     std::fs::remove_file(&probe).ok();
     Ok(())
 }

@@ -100,16 +100,9 @@ fn simulate_writes_parquet_channels_with_units() {
     let dir = std::env::temp_dir().join(format!("cranesim-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("ts.parquet");
-    let o = cranesim(&[
-        "simulate",
-        "boom",
-        "--out",
-        path.to_str().unwrap(),
-        "--json",
-    ]);
+    let o = cranesim(&["simulate", "boom", "--out", path.to_str().unwrap(), "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let builder =
-        ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&path).unwrap()).unwrap();
+    let builder = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&path).unwrap()).unwrap();
     let schema = builder.schema().clone();
     for (name, unit) in [
         ("t", "s"),
@@ -122,17 +115,9 @@ fn simulate_writes_parquet_channels_with_units() {
         let f = schema
             .field_with_name(name)
             .unwrap_or_else(|_| panic!("column {name}"));
-        assert_eq!(
-            f.metadata().get("unit").map(String::as_str),
-            Some(unit),
-            "{name}"
-        );
+        assert_eq!(f.metadata().get("unit").map(String::as_str), Some(unit), "{name}");
     }
-    let rows: usize = builder
-        .build()
-        .unwrap()
-        .map(|b| b.unwrap().num_rows())
-        .sum();
+    let rows: usize = builder.build().unwrap().map(|b| b.unwrap().num_rows()).sum();
     assert_eq!(rows, 2200, "22 s at 0.01 s");
     std::fs::remove_dir_all(&dir).ok();
 }

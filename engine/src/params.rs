@@ -40,10 +40,7 @@ pub struct ParamEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamError {
     /// No parameter has this path; `nearest` is the closest known path.
-    UnknownPath {
-        path: String,
-        nearest: Option<String>,
-    },
+    UnknownPath { path: String, nearest: Option<String> },
     /// The value lies outside the declared range (or is not finite).
     OutOfRange {
         path: String,
@@ -131,20 +128,18 @@ pub trait Parameters {
         let mut known = Vec::new();
         self.visit("", &mut |p, v, info| {
             if p == path {
-                result = Some(
-                    if value.is_finite() && value >= info.min && value <= info.max {
-                        *v = value;
-                        Ok(())
-                    } else {
-                        Err(ParamError::OutOfRange {
-                            path: p.to_string(),
-                            value,
-                            min: info.min,
-                            max: info.max,
-                            unit: info.unit,
-                        })
-                    },
-                );
+                result = Some(if value.is_finite() && value >= info.min && value <= info.max {
+                    *v = value;
+                    Ok(())
+                } else {
+                    Err(ParamError::OutOfRange {
+                        path: p.to_string(),
+                        value,
+                        min: info.min,
+                        max: info.max,
+                        unit: info.unit,
+                    })
+                });
             } else {
                 known.push(p.to_string());
             }
@@ -159,11 +154,9 @@ pub trait Parameters {
 
     /// Applies a `path=value` assignment as given on the command line.
     fn set_from_text(&mut self, assignment: &str) -> Result<(), ParamError> {
-        let (path, text) = assignment
-            .split_once('=')
-            .ok_or_else(|| ParamError::Malformed {
-                text: assignment.to_string(),
-            })?;
+        let (path, text) = assignment.split_once('=').ok_or_else(|| ParamError::Malformed {
+            text: assignment.to_string(),
+        })?;
         let (path, text) = (path.trim(), text.trim());
         let value: f64 = text.parse().map_err(|_| ParamError::NotANumber {
             path: path.to_string(),
@@ -329,10 +322,7 @@ mod tests {
         assert_eq!(e[0].info.doc, "A ratio");
         o.set_from_text("inner.p=3e5").unwrap();
         assert_eq!(o.inner.p, 3.0e5);
-        assert!(matches!(
-            o.set("psi", 0.5),
-            Err(ParamError::OutOfRange { .. })
-        ));
+        assert!(matches!(o.set("psi", 0.5), Err(ParamError::OutOfRange { .. })));
         assert!(matches!(
             o.set("psi", f64::NAN),
             Err(ParamError::OutOfRange { .. })

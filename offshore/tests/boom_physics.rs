@@ -7,13 +7,7 @@ use offshore::boom::simulate::GRAVITY;
 use offshore::boom::{simulate, BoomParams};
 
 fn run(prm: &BoomParams, record: Option<f64>) -> CycleOutput {
-    simulate(
-        prm,
-        &RunOptions {
-            record_interval: record,
-        },
-    )
-    .expect("cycle completes")
+    simulate(prm, &RunOptions::recording(record)).expect("cycle completes")
 }
 
 fn with(sets: &[(&str, f64)]) -> BoomParams {
@@ -29,10 +23,7 @@ fn with(sets: &[(&str, f64)]) -> BoomParams {
 /// the pressure must come out of the dynamics.
 #[test]
 fn holding_pressure_matches_moment_balance() {
-    let prm = with(&[
-        ("initial.piston_pressure_scale", 0.8),
-        ("cycle.start_time", 3.0),
-    ]);
+    let prm = with(&[("initial.piston_pressure_scale", 0.8), ("cycle.start_time", 3.0)]);
     let out = run(&prm, Some(0.01));
     let rec = &out.recording;
     let t = 2.9;
@@ -44,10 +35,7 @@ fn holding_pressure_matches_moment_balance() {
     );
     // Independent statics: torques about the pivot A with vectors.
     let g = &prm.geometry;
-    let c = [
-        g.rod_eye_distance * theta.cos(),
-        g.rod_eye_distance * theta.sin(),
-    ];
+    let c = [g.rod_eye_distance * theta.cos(), g.rod_eye_distance * theta.sin()];
     let bc = [c[0], c[1] + g.base_below_pivot];
     let len = (bc[0] * bc[0] + bc[1] * bc[1]).sqrt();
     assert!(
@@ -133,10 +121,7 @@ fn lowering_oscillation_falls_with_pilot_ratio() {
     let t_lower = 8.0;
     let rms = (a / t_lower).sqrt();
     let p2 = o3.metric("p2_lowering").unwrap();
-    assert!(
-        rms > 0.05 * p2,
-        "rms oscillation {rms:.3e} Pa vs p2 {p2:.3e} Pa"
-    );
+    assert!(rms > 0.05 * p2, "rms oscillation {rms:.3e} Pa vs p2 {p2:.3e} Pa");
     // The oscillation of psi = 3 is violent enough to cavitate the rod side (paper III §5).
     assert!(o3.metric("cavitation_time_p3").unwrap() > 0.1);
     // Feedforward only: the position does not return to the reference.
@@ -206,12 +191,7 @@ fn end_stops_hold_without_explosion() {
     ]);
     let out = run(&push, Some(0.001));
     let rec = &out.recording;
-    let hi = rec
-        .channel("x")
-        .unwrap()
-        .iter()
-        .cloned()
-        .fold(f64::MIN, f64::max);
+    let hi = rec.channel("x").unwrap().iter().cloned().fold(f64::MIN, f64::max);
     let v_max = rec
         .channel("v")
         .unwrap()
@@ -221,8 +201,7 @@ fn end_stops_hold_without_explosion() {
     // Effective mass of the boom at the cylinder at full stroke: I_A / lever^2.
     let g = &push.geometry;
     let theta = g.angle_at_stroke(cyl.stroke);
-    let lever = g.rod_eye_distance * g.base_below_pivot * theta.cos()
-        / (g.cylinder_min_length + cyl.stroke);
+    let lever = g.rod_eye_distance * g.base_below_pivot * theta.cos() / (g.cylinder_min_length + cyl.stroke);
     let m_eff = g.mass * g.cog_distance.powi(2) / lever.powi(2);
     let allowed = v_max * (m_eff / cyl.end_stop_stiffness).sqrt()
         + push.supply.pressure * cyl.piston_area() / cyl.end_stop_stiffness;

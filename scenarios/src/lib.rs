@@ -1,1 +1,12 @@
+//! Scenario files, sampling, the Monte-Carlo runner and its Parquet output
+//! (issue 3), and the model registry.
 
+pub mod builtin;
+pub mod distribution;
+pub mod models;
+pub mod parts;
+pub mod progress;
+pub mod rng;
+pub mod runner;
+pub mod scenario;
+pub mod table;

@@ -76,12 +76,7 @@ pub fn check_opening(p_in: f64, p_out: f64, c: &CounterbalanceValve) -> f64 {
 /// pilot-opened CBV passes flow between p2 and p1 with the orifice law in the
 /// direction of the pressure drop (normally p2 -> p1 while lowering).
 #[inline]
-pub fn cbv_flow(
-    p_valve_side: f64,
-    p_cylinder_side: f64,
-    p_pilot: f64,
-    c: &CounterbalanceValve,
-) -> CbvFlow {
+pub fn cbv_flow(p_valve_side: f64, p_cylinder_side: f64, p_pilot: f64, c: &CounterbalanceValve) -> CbvFlow {
     let (p1, p2) = (p_valve_side, p_cylinder_side);
     let xc = check_opening(p1, p2, c);
     let xr = cbv_opening(p2, p_pilot, c);

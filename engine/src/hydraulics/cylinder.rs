@@ -80,8 +80,7 @@ impl Cylinder {
     /// Annulus (rod side) area phi*A_p = pi/4*(D_p^2 - D_r^2), m^2.
     #[inline]
     pub fn rod_side_area(&self) -> f64 {
-        0.25 * PI
-            * (self.piston_diameter * self.piston_diameter - self.rod_diameter * self.rod_diameter)
+        0.25 * PI * (self.piston_diameter * self.piston_diameter - self.rod_diameter * self.rod_diameter)
     }
 
     /// Area ratio phi = A_rod_side/A_p, - (paper III Table 1: 0.59).
@@ -285,8 +284,7 @@ mod tests {
         assert!(-f.friction_force(0.5 * f.v_stribeck, 0.0) < near);
         // At high speed the viscous term dominates the growth.
         let v = 1.0;
-        let expect =
-            f.f_coulomb + (f.f_breakaway - f.f_coulomb) * (-v / f.v_stribeck).exp() + f.viscous * v;
+        let expect = f.f_coulomb + (f.f_breakaway - f.f_coulomb) * (-v / f.v_stribeck).exp() + f.viscous * v;
         assert!((-f.friction_force(v, 0.0) - expect).abs() < 1e-9);
         // Hydraulic force has no influence in model 1.
         assert_eq!(f.friction_force(0.01, 0.0), f.friction_force(0.01, 2.0e5));

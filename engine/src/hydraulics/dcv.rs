@@ -132,11 +132,7 @@ pub fn edge_openings(u_spool: f64, v: &DirectionalValve) -> EdgeOpenings {
     let u = u_spool;
     let (olb, ula, ola, ulb) = (v.ol_pb, v.ul_at, v.ol_pa, v.ul_bt);
     // (2)
-    let pb = if u < olb {
-        0.0
-    } else {
-        (u - olb) / (1.0 - olb)
-    };
+    let pb = if u < olb { 0.0 } else { (u - olb) / (1.0 - olb) };
     // (3)
     let at = if u < ula {
         0.0
@@ -146,11 +142,7 @@ pub fn edge_openings(u_spool: f64, v: &DirectionalValve) -> EdgeOpenings {
         (u - olb) / (1.0 - olb)
     };
     // (4)
-    let pa = if u > ola {
-        0.0
-    } else {
-        -(u - ola) / (1.0 + ola)
-    };
+    let pa = if u > ola { 0.0 } else { -(u - ola) / (1.0 + ola) };
     // (5)
     let bt = if u > ulb {
         0.0
@@ -338,10 +330,7 @@ mod tests {
         let o = edge_openings(0.0, &v);
         assert_eq!((o.pa, o.pb), (0.0, 0.0));
         // Return edges open at centre: 0.05*0.1/(0.9*0.25) = 1/45.
-        assert!(
-            close(o.at, 1.0 / 45.0, t) && close(o.bt, 1.0 / 45.0, t),
-            "{o:?}"
-        );
+        assert!(close(o.at, 1.0 / 45.0, t) && close(o.bt, 1.0 / 45.0, t), "{o:?}");
         // Overlap region of P-B up to 0.1, of P-A down to -0.1.
         assert_eq!(edge_openings(0.1, &v).pb, 0.0);
         assert_eq!(edge_openings(0.09, &v).pb, 0.0);
@@ -380,12 +369,7 @@ mod tests {
         for i in 1..=n {
             let u = -1.2 + 2.4 * i as f64 / n as f64;
             let o = edge_openings(u, &v);
-            for (a, b) in [
-                (o.pa, prev.pa),
-                (o.pb, prev.pb),
-                (o.at, prev.at),
-                (o.bt, prev.bt),
-            ] {
+            for (a, b) in [(o.pa, prev.pa), (o.pb, prev.pb), (o.at, prev.at), (o.bt, prev.bt)] {
                 assert!((0.0..=1.0).contains(&a));
                 // Max slope 1/0.9 per unit spool; step 1.2e-4 -> jump < 2e-4.
                 assert!((a - b).abs() < 2.0e-4, "discontinuity at u = {u}");
@@ -479,10 +463,7 @@ mod tests {
             assert!((f.q_p - f.q_t - f.q_a - f.q_b).abs() < 1e-15);
             let p_in = PS * f.q_p - pt * f.q_t;
             let p_out = pa * f.q_a + pb * f.q_b + f.loss_compensator + f.loss_meter + f.loss_return;
-            assert!(
-                (p_in - p_out).abs() <= 1e-9 * (PS * f.q_p.abs() + 1.0),
-                "{f:?}"
-            );
+            assert!((p_in - p_out).abs() <= 1e-9 * (PS * f.q_p.abs() + 1.0), "{f:?}");
             assert!(f.loss_compensator >= 0.0 && f.loss_meter >= 0.0 && f.loss_return >= 0.0);
         }
         // Lowering: the piston side drains through B-T with the sqrt law.
@@ -516,10 +497,7 @@ mod tests {
         let pc = 0.5 * (lo + hi);
         let uc = compensator_opening(pb, pc, &v);
         // Eq. (9)/(11): p_c = p_LS + p0 + (1 - u_c) K_c, within [p_LS+p0, p_LS+p0+K_c].
-        assert!(
-            (pc - (pb + v.p0 + (1.0 - uc) * v.k_c)).abs() < 1.0,
-            "{pc} {uc}"
-        );
+        assert!((pc - (pb + v.p0 + (1.0 - uc) * v.k_c)).abs() < 1.0, "{pc} {uc}");
         assert!(pc >= pb + v.p0 && pc <= pb + v.p0 + v.k_c);
         // Flow within sqrt((p0+K_c)/p0) - 1 = 6.9 % of the ideal compensator's.
         let ideal = dcv_flows(u, PS, 0.0, pa, pb, &v).q_b;

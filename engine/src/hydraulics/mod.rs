@@ -31,13 +31,10 @@ pub use counterbalance::{cbv_flow, cbv_opening, check_opening, CbvFlow, Counterb
 pub use cylinder::{Cylinder, CylinderFriction};
 pub use dcv::{
     compensated_pressure, compensator_flow, compensator_opening, dcv_flows, dcv_flows_with_gallery,
-    edge_openings, full_compensator_rate, load_sensing_pressure, DcvFlows, DirectionalValve,
-    EdgeOpenings,
+    edge_openings, full_compensator_rate, load_sensing_pressure, DcvFlows, DirectionalValve, EdgeOpenings,
 };
 pub use fluid::Fluid;
-pub use orifice::{
-    flow_coefficient_from_nominal, orifice_flow, orifice_flow_derivative, orifice_power_loss,
-};
+pub use orifice::{flow_coefficient_from_nominal, orifice_flow, orifice_flow_derivative, orifice_power_loss};
 pub use relief::{relief_flow, relief_opening, ReliefValve};
 pub use spool::{SpoolDynamics, SpoolState, SpoolStepCoefficients};
 pub use supply::ConstantPressureSupply;

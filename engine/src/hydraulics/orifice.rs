@@ -124,8 +124,7 @@ mod tests {
         // below 1e-6 relative for these pressure levels.
         for &dp in &[-3.0e6, -5.0e3, 0.0, 2.0e3, 9.0e3, 1.2e4, 7.0e5] {
             let h = 1.0;
-            let fd = (orifice_flow(1.0, CV, dp + h, DPL) - orifice_flow(1.0, CV, dp - h, DPL))
-                / (2.0 * h);
+            let fd = (orifice_flow(1.0, CV, dp + h, DPL) - orifice_flow(1.0, CV, dp - h, DPL)) / (2.0 * h);
             let an = orifice_flow_derivative(1.0, CV, dp, DPL);
             assert!((fd - an).abs() < 1e-6 * an.abs(), "dp {dp}: {fd} vs {an}");
             assert!(an > 0.0);

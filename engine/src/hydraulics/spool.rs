@@ -145,12 +145,7 @@ mod tests {
         for _ in 0..50 {
             s.step(0.3, 1.0e-3, &p);
         }
-        assert!(
-            (s.position - 0.3 * y).abs() < 1e-12,
-            "{} {}",
-            s.position,
-            0.3 * y
-        );
+        assert!((s.position - 0.3 * y).abs() < 1e-12, "{} {}", s.position, 0.3 * y);
     }
 
     #[test]

@@ -74,10 +74,7 @@ impl FlexibleMember {
         parent: BodyId,
         anchor_parent: Vec3,
     ) -> SegmentedMember {
-        assert!(
-            self.segments >= 1,
-            "a flexible member needs at least one segment"
-        );
+        assert!(self.segments >= 1, "a flexible member needs at least one segment");
         let n = self.segments;
         let l = self.length / n as f64;
         let m = self.mass / n as f64;
@@ -200,10 +197,7 @@ mod tests {
         eprintln!("static tip deflection errors N=2,4,8: {errors:?}");
         for w in errors.windows(2) {
             let rate = (w[0] / w[1]).log2();
-            assert!(
-                rate > 1.7 && rate < 2.3,
-                "observed order {rate} from {errors:?}"
-            );
+            assert!(rate > 1.7 && rate < 2.3, "observed order {rate} from {errors:?}");
         }
     }
 
@@ -247,17 +241,11 @@ mod tests {
             .map(|&n| (first_frequency(n) / exact - 1.0).abs())
             .collect();
         eprintln!("frequency errors N=2,4,8: {errs:?}");
-        assert!(
-            errs[2] < 0.02,
-            "N=8 within 2 % of Euler-Bernoulli: {errs:?}"
-        );
+        assert!(errs[2] < 0.02, "N=8 within 2 % of Euler-Bernoulli: {errs:?}");
         // Observed here: 10.2 %, 2.8 %, 0.74 % -> order ~1.9 per halving.
         for w in errs.windows(2) {
             let rate = (w[0] / w[1]).log2();
-            assert!(
-                rate > 1.6 && rate < 2.4,
-                "observed order {rate} from {errs:?}"
-            );
+            assert!(rate > 1.6 && rate < 2.4, "observed order {rate} from {errs:?}");
         }
     }
 }

@@ -65,13 +65,7 @@ pub struct RevoluteSpec {
 
 impl RevoluteSpec {
     /// A free hinge about `axis` (no spring, no damping).
-    pub fn hinge(
-        parent: BodyId,
-        child: BodyId,
-        anchor_parent: Vec3,
-        anchor_child: Vec3,
-        axis: Vec3,
-    ) -> Self {
+    pub fn hinge(parent: BodyId, child: BodyId, anchor_parent: Vec3, anchor_child: Vec3, axis: Vec3) -> Self {
         Self {
             parent,
             child,
@@ -161,11 +155,7 @@ impl MechanismBuilder {
             let rb = if i == 0 {
                 RigidBodyBuilder::fixed().build()
             } else {
-                assert!(
-                    parent_joint[i].is_some(),
-                    "body `{}` has no parent joint",
-                    b.name
-                );
+                assert!(parent_joint[i].is_some(), "body `{}` has no parent joint", b.name);
                 RigidBodyBuilder::dynamic()
                     .translation(origin[i])
                     .additional_mass_properties(MassProperties::new(b.com, b.mass, b.inertia))
@@ -270,11 +260,7 @@ impl Mechanism {
             mb.apply_displacements(&disp);
         }
         for &h in &self.joint_handles {
-            let (mb, _) = self
-                .world
-                .multibody_joints
-                .get_mut(h)
-                .expect("joint exists");
+            let (mb, _) = self.world.multibody_joints.get_mut(h).expect("joint exists");
             mb.generalized_velocity_mut().fill(0.0);
             mb.forward_kinematics(&self.world.bodies, false);
             mb.update_rigid_bodies(&mut self.world.bodies, true);
@@ -437,7 +423,9 @@ mod tests {
         );
         // Energy drift below 0.5 % of the swing energy (symplectic Euler oscillates, does not drift).
         let swing = 3.0 * g * l * (1.0 - 0.05f64.cos());
-        eprintln!("pendulum: period {period} analytic {analytic}, energy deviation {emax_dev} of swing {swing}");
+        eprintln!(
+            "pendulum: period {period} analytic {analytic}, energy deviation {emax_dev} of swing {swing}"
+        );
         assert!(
             emax_dev < 5e-3 * swing,
             "energy deviation {emax_dev} of swing {swing}"

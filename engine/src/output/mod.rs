@@ -38,10 +38,7 @@ pub fn writer_properties(metadata: &[(String, String)]) -> WriterProperties {
 
 /// The temporary name a file is written under before the final rename.
 pub fn temporary_path(path: &Path) -> std::path::PathBuf {
-    let mut name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
     name.push(".partial");
     path.with_file_name(name)
 }
@@ -61,10 +58,9 @@ pub fn write_recording(
     let schema = Arc::new(Schema::new(fields));
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())?;
     let tmp = temporary_path(path);
-    let file =
-        std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
-    let mut writer = ArrowWriter::try_new(file, schema, Some(writer_properties(metadata)))
-        .map_err(|e| e.to_string())?;
+    let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut writer =
+        ArrowWriter::try_new(file, schema, Some(writer_properties(metadata))).map_err(|e| e.to_string())?;
     writer.write(&batch).map_err(|e| e.to_string())?;
     writer.close().map_err(|e| e.to_string())?;
     std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
@@ -97,8 +93,7 @@ mod tests {
         let kv = meta.file_metadata().key_value_metadata().unwrap();
         assert!(kv.iter().any(|k| k.key == "cranesim.version"));
         let bytes = std::fs::File::open(&path).unwrap();
-        let builder =
-            parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(bytes).unwrap();
+        let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(bytes).unwrap();
         let f = builder.schema().field_with_name("p2").unwrap().clone();
         assert_eq!(f.metadata().get("unit").map(String::as_str), Some("Pa"));
         assert!(!temporary_path(&path).exists());

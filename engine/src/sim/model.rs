@@ -30,10 +30,7 @@ pub struct CycleOutput {
 impl CycleOutput {
     /// The value of metric `name`.
     pub fn metric(&self, name: &str) -> Option<f64> {
-        self.metrics
-            .iter()
-            .find(|m| m.name == name)
-            .map(|m| m.value)
+        self.metrics.iter().find(|m| m.name == name).map(|m| m.value)
     }
 }
 
@@ -42,13 +39,31 @@ impl CycleOutput {
 pub struct RunOptions {
     /// Record channels at this interval [s]; `None`: record nothing.
     pub record_interval: Option<f64>,
+    /// Give up (with [`ModelError::TimedOut`]) after this wall-clock instant.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
             record_interval: Some(0.01),
+            deadline: None,
         }
+    }
+}
+
+impl RunOptions {
+    /// Options that record at `interval` (or not at all) with no deadline.
+    pub fn recording(interval: Option<f64>) -> Self {
+        Self {
+            record_interval: interval,
+            deadline: None,
+        }
+    }
+
+    /// Whether the deadline has passed (cheap enough to call every few hundred steps).
+    pub fn expired(&self) -> bool {
+        self.deadline.is_some_and(|d| std::time::Instant::now() >= d)
     }
 }
 
@@ -61,6 +76,8 @@ pub enum ModelError {
     Invalid(String),
     /// The simulation left its sanity bounds (NaN, pressure, velocity) at `time`.
     Diverged { time: f64, reason: String },
+    /// The wall-time budget ran out at simulated `time`.
+    TimedOut { time: f64 },
 }
 
 impl fmt::Display for ModelError {
@@ -70,6 +87,9 @@ impl fmt::Display for ModelError {
             ModelError::Invalid(msg) => write!(f, "{msg}"),
             ModelError::Diverged { time, reason } => {
                 write!(f, "diverged at t = {time:.4} s: {reason}")
+            }
+            ModelError::TimedOut { time } => {
+                write!(f, "wall-time budget exhausted at simulated t = {time:.4} s")
             }
         }
     }
@@ -93,10 +113,8 @@ pub trait Model: Sync {
     fn parameters(&self) -> Vec<ParamEntry>;
     /// The recorded channels.
     fn channels(&self) -> Vec<super::recorder::ChannelInfo>;
+    /// The metrics a cycle reports, in order (values are NaN here).
+    fn metrics(&self) -> Vec<Metric>;
     /// Runs one cycle with the given `path = value` overrides on the defaults.
-    fn simulate(
-        &self,
-        overrides: &[(String, f64)],
-        options: &RunOptions,
-    ) -> Result<CycleOutput, ModelError>;
+    fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError>;
 }

@@ -42,13 +42,7 @@ pub struct CircuitFlows {
 /// Pressure rates and flows at state `p` with spool position `u_spool`,
 /// stroke `x` [m] and stroke rate `v` [m/s].
 #[inline]
-pub fn circuit_flows(
-    prm: &BoomParams,
-    p: &[f64; STATES],
-    u_spool: f64,
-    x: f64,
-    v: f64,
-) -> CircuitFlows {
+pub fn circuit_flows(prm: &BoomParams, p: &[f64; STATES], u_spool: f64, x: f64, v: f64) -> CircuitFlows {
     let (ps, pt) = (prm.supply.pressure, prm.supply.tank_pressure);
     let full = prm.dcv.compensator_model >= 0.5;
     let dcv = if full {

@@ -17,9 +17,7 @@ impl BoomGeometry {
     pub fn angle_at_stroke(&self, x: f64) -> f64 {
         let (r, b) = (self.rod_eye_distance, self.base_below_pivot);
         let l = self.cylinder_min_length + x;
-        ((l * l - r * r - b * b) / (2.0 * r * b))
-            .clamp(-1.0, 1.0)
-            .asin()
+        ((l * l - r * r - b * b) / (2.0 * r * b)).clamp(-1.0, 1.0).asin()
     }
 
     /// Cylinder force [N] that holds the boom still at stroke `x` under

@@ -85,8 +85,7 @@ impl Accumulators {
         // Compression work ∫ p (V/beta) dp, trapezoidal in p (paper III eq. 7
         // times p: p Q = p dV/dt + p (V/beta) dp/dt).
         for i in [P1, P2, P3] {
-            self.compression +=
-                0.5 * (before[i] + after[i]) * f.volumes[i] / beta * (after[i] - before[i]);
+            self.compression += 0.5 * (before[i] + after[i]) * f.volumes[i] / beta * (after[i] - before[i]);
         }
         if full_compensator {
             self.compression +=
@@ -172,10 +171,7 @@ pub fn ledger(acc: &Accumulators, mech: &Mechanism) -> EnergyLedger {
                 "potential_energy_change",
                 mech.potential_energy() - acc.potential0,
             ),
-            (
-                "kinetic_energy_change",
-                mech.kinetic_energy() - acc.kinetic0,
-            ),
+            ("kinetic_energy_change", mech.kinetic_energy() - acc.kinetic0),
             ("compression_energy_change", acc.compression),
         ],
     }
@@ -316,4 +312,22 @@ pub fn collect_metrics(
         ),
     ]);
     out
+}
+
+/// The metric names, units and descriptions in output order (values NaN):
+/// the same function that reports a cycle, applied to an empty ledger, so
+/// the list cannot drift from what a cycle reports.
+pub fn metric_declarations() -> Vec<Metric> {
+    let prm = BoomParams::default();
+    let boom = super::simulate::build_mechanism(&prm, prm.cycle.stroke_low);
+    let acc = Accumulators::new(&boom.mech);
+    let ff = Feedforward {
+        extend: 0.0,
+        retract: 0.0,
+    };
+    let mut m = collect_metrics(&prm, &acc, &boom.mech, &[Cavitation::default(); 3], 1.0, 0.0, &ff);
+    for x in &mut m {
+        x.value = f64::NAN;
+    }
+    m
 }

@@ -37,11 +37,11 @@ impl Model for BoomModel {
         channels::channel_infos()
     }
 
-    fn simulate(
-        &self,
-        overrides: &[(String, f64)],
-        options: &RunOptions,
-    ) -> Result<CycleOutput, ModelError> {
+    fn metrics(&self) -> Vec<engine::sim::Metric> {
+        metrics::metric_declarations()
+    }
+
+    fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError> {
         let mut prm = BoomParams::default();
         for (path, value) in overrides {
             prm.set(path, *value)?;

@@ -2,9 +2,7 @@
 //! once with unit, default, range and source. Dotted paths: `cbv.psi`,
 //! `cylinder.friction.fs`, `cycle.move_time`, ...
 
-use engine::hydraulics::{
-    ConstantPressureSupply, CounterbalanceValve, Cylinder, DirectionalValve, Fluid,
-};
+use engine::hydraulics::{ConstantPressureSupply, CounterbalanceValve, Cylinder, DirectionalValve, Fluid};
 use engine::parameters;
 
 parameters! {

@@ -143,15 +143,12 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
     let beta = prm.fluid.bulk_modulus;
     let pv = prm.fluid.vapour_pressure;
     let mut p = [0.0; STATES];
-    p[P2] =
-        prm.initial.piston_pressure_scale * prm.geometry.static_cylinder_force(x0, GRAVITY) / ap;
+    p[P2] = prm.initial.piston_pressure_scale * prm.geometry.static_cylinder_force(x0, GRAVITY) / ap;
     // Full compensator at rest: closed, p_c = p_LS + p0 + K_c (paper II eq. 9 with u_c = 0).
     p[PC] = prm.dcv.p0 + prm.dcv.k_c;
     let mut spool = SpoolState::default();
     let spool_k = SpoolStepCoefficients::new(h, &prm.dcv.spool);
-    let integrator = LinearlyImplicitEuler {
-        scale: [1e5; STATES],
-    };
+    let integrator = LinearlyImplicitEuler { scale: [1e5; STATES] };
     let mut cav = [Cavitation::default(); 3];
     let mut acc = Accumulators::new(&boom.mech);
     let windows = Windows::new(prm);
@@ -165,6 +162,9 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
     let mut kin = boom.cylinder.kinematics(&boom.mech);
     for n in 0..steps {
         let t = n as f64 * dt;
+        if n % 256 == 0 && opts.expired() {
+            return Err(ModelError::TimedOut { time: t });
+        }
         let (x, v) = (kin.length - l_min, kin.rate);
         let x_ref = profile.position(t);
         let v_ref = profile.velocity(t);
@@ -201,8 +201,7 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
         let f_fric = cyl.friction_force(v, fh);
         let f_end = cyl.end_stop_force(x, v);
         boom.mech.clear_forces();
-        boom.cylinder
-            .apply(&mut boom.mech, &kin, fh + f_fric + f_end);
+        boom.cylinder.apply(&mut boom.mech, &kin, fh + f_fric + f_end);
         boom.mech.step();
         kin = boom.cylinder.kinematics(&boom.mech);
         if !kin.rate.is_finite() || kin.rate.abs() > prm.numerics.max_velocity {

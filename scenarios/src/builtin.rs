@@ -1,0 +1,17 @@
+//! Scenarios embedded in the binary, so `cranesim run` works with no file.
+
+/// (name, TOML text) of every built-in scenario; the first is the default.
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("boom-robustness", include_str!("../builtin/boom-robustness.toml")),
+    ("boom-load-range", include_str!("../builtin/boom-load-range.toml")),
+];
+
+/// The text of built-in scenario `name`.
+pub fn builtin(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The default scenario's name.
+pub fn default_name() -> &'static str {
+    BUILTIN[0].0
+}

@@ -1,0 +1,17 @@
+//! The model registry: every crane model the tools know, by name.
+
+use engine::sim::Model;
+use offshore::boom::BoomModel;
+
+/// Every model.
+pub fn all() -> Vec<&'static dyn Model> {
+    vec![&BoomModel]
+}
+
+/// The model called `name`, or an error listing the known ones.
+pub fn find(name: &str) -> Result<&'static dyn Model, String> {
+    all().into_iter().find(|m| m.name() == name).ok_or_else(|| {
+        let known: Vec<_> = all().iter().map(|m| m.name()).collect();
+        format!("unknown model `{name}`; known models: {}", known.join(", "))
+    })
+}

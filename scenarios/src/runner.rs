@@ -1,0 +1,271 @@
+//! The Monte-Carlo runner: rayon over cycle indices, chunks of cycles written
+//! as they finish (in cycle order), failures recorded with their reason.
+
+use crate::parts::PartSet;
+use crate::progress::Progress;
+use crate::scenario::Plan;
+use crate::table;
+use engine::sim::{Model, ModelError, Recording, RunOptions};
+use rayon::prelude::*;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Cycles per part file and row group. Fixed (not tied to the thread count)
+/// so every run of a scenario lays out its table the same way, and so
+/// memory is bounded by one chunk.
+pub const CHUNK: u64 = 256;
+
+/// Outcome of a cycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Finished with finite metrics.
+    Ok,
+    /// Left a sanity bound or produced NaN/inf.
+    Diverged,
+    /// Failed otherwise (parameters, panic).
+    Error,
+    /// Hit the wall-time budget.
+    Timeout,
+    /// Parameters drawn only (`--sample-only`).
+    Sampled,
+}
+
+impl Status {
+    /// The text in the `status` column.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Diverged => "diverged",
+            Status::Error => "error",
+            Status::Timeout => "timeout",
+            Status::Sampled => "sampled",
+        }
+    }
+}
+
+/// One row of the results table (and its time series).
+#[derive(Clone, Debug)]
+pub struct CycleRecord {
+    /// Cycle index.
+    pub cycle: u64,
+    /// Outcome.
+    pub status: Status,
+    /// Why it failed.
+    pub message: Option<String>,
+    /// Varied parameter values, in plan order.
+    pub params: Vec<f64>,
+    /// Kept metric values, in plan order (empty unless ok).
+    pub metrics: Vec<f64>,
+    /// Recorded channels, if this cycle's time series is kept.
+    pub series: Option<Recording>,
+}
+
+/// How to run a batch.
+#[derive(Clone, Debug)]
+pub struct RunConfig {
+    /// Worker threads.
+    pub jobs: usize,
+    /// Results file.
+    pub out: PathBuf,
+    /// Time-series file.
+    pub timeseries: Option<PathBuf>,
+    /// Cycle range [start, end) of this shard.
+    pub range: (u64, u64),
+    /// Continue an interrupted run.
+    pub resume: bool,
+    /// Draw parameters only, do not simulate.
+    pub sample_only: bool,
+    /// No progress output.
+    pub quiet: bool,
+    /// Key-value metadata for the files.
+    pub metadata: Vec<(String, String)>,
+    /// Identity of the run for `--resume`.
+    pub manifest: String,
+}
+
+/// What a finished batch reports.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    /// Cycles by status, this invocation and resumed parts together (from the files' own counts is not needed: the runner counts).
+    pub counts: Vec<(&'static str, u64)>,
+    /// Cycles simulated by this invocation.
+    pub simulated: u64,
+    /// Wall time [s].
+    pub wall: f64,
+    /// Peak resident memory [bytes], if the OS tells.
+    pub peak_rss: Option<u64>,
+}
+
+/// Runs one cycle: never panics, never returns an error.
+pub fn run_cycle(
+    plan: &Plan,
+    model: &dyn Model,
+    cycle: u64,
+    sample_only: bool,
+    keep_series: bool,
+) -> CycleRecord {
+    let params = plan.sample(cycle);
+    let mut rec = CycleRecord {
+        cycle,
+        status: Status::Ok,
+        message: None,
+        params,
+        metrics: Vec::new(),
+        series: None,
+    };
+    if sample_only {
+        rec.status = Status::Sampled;
+        return rec;
+    }
+    let overrides = plan.overrides(&rec.params);
+    let interval = plan
+        .scenario
+        .timeseries
+        .as_ref()
+        .map(|t| t.interval)
+        .unwrap_or(0.05);
+    let opts = RunOptions {
+        record_interval: keep_series.then_some(interval),
+        deadline: plan
+            .scenario
+            .wall_time_budget
+            .map(|s| Instant::now() + Duration::from_secs_f64(s)),
+    };
+    match catch_unwind(AssertUnwindSafe(|| model.simulate(&overrides, &opts))) {
+        Ok(Ok(out)) => {
+            let mut values = Vec::with_capacity(plan.metrics.len());
+            for (name, _, _) in &plan.metrics {
+                let v = out.metric(name).unwrap_or(f64::NAN);
+                if !v.is_finite() {
+                    rec.status = Status::Diverged;
+                    rec.message = Some(format!("metric `{name}` is {v}"));
+                }
+                values.push(v);
+            }
+            rec.metrics = values;
+            if keep_series {
+                rec.series = Some(out.recording);
+            }
+        }
+        Ok(Err(e)) => {
+            rec.status = match e {
+                ModelError::Diverged { .. } => Status::Diverged,
+                ModelError::TimedOut { .. } => Status::Timeout,
+                ModelError::Param(_) | ModelError::Invalid(_) => Status::Error,
+            };
+            rec.message = Some(e.to_string());
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            rec.status = Status::Error;
+            rec.message = Some(format!("panic: {what}"));
+        }
+    }
+    rec
+}
+
+/// Runs the cycles of `cfg.range`, writing parts as chunks finish, then
+/// assembles the output files.
+pub fn run_batch(plan: &Plan, model: &dyn Model, cfg: &RunConfig) -> Result<Summary, String> {
+    let start = Instant::now();
+    let schema = table::results_schema(plan, cfg.sample_only);
+    let results = PartSet::open(
+        &cfg.out,
+        schema.clone(),
+        cfg.metadata.clone(),
+        &cfg.manifest,
+        cfg.resume,
+    )?;
+    let ts_schema = table::timeseries_schema(plan);
+    let series = match &cfg.timeseries {
+        Some(p) => Some(PartSet::open(
+            p,
+            ts_schema.clone(),
+            cfg.metadata.clone(),
+            &cfg.manifest,
+            cfg.resume,
+        )?),
+        None => None,
+    };
+    let keep_upto = plan
+        .scenario
+        .timeseries
+        .as_ref()
+        .and_then(|t| t.cycles)
+        .unwrap_or(u64::MAX);
+    let (lo, hi) = cfg.range;
+    let chunks: Vec<(u64, u64)> = {
+        let mut v = Vec::new();
+        let mut c = lo;
+        while c < hi {
+            let end = ((c / CHUNK + 1) * CHUNK).min(hi);
+            v.push((c, end));
+            c = end;
+        }
+        v
+    };
+    let already: u64 = chunks
+        .iter()
+        .filter(|(a, _)| results.done(*a))
+        .map(|(a, b)| b - a)
+        .sum();
+    let progress = Progress::new(hi - lo, already, cfg.quiet);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cfg.jobs)
+        .build()
+        .map_err(|e| format!("cannot start {} worker threads: {e}", cfg.jobs))?;
+    let mut counts = std::collections::BTreeMap::<&'static str, u64>::new();
+    let mut simulated = 0;
+    for &(a, b) in &chunks {
+        if results.done(a) {
+            continue;
+        }
+        let records: Vec<CycleRecord> = pool.install(|| {
+            (a..b)
+                .into_par_iter()
+                .map(|c| {
+                    let keep = series.is_some() && c < keep_upto;
+                    let r = run_cycle(plan, model, c, cfg.sample_only, keep);
+                    progress.inc();
+                    r
+                })
+                .collect()
+        });
+        simulated += b - a;
+        for r in &records {
+            *counts.entry(r.status.as_str()).or_default() += 1;
+        }
+        // The time-series part first: a chunk counts as done once its results part exists.
+        if let Some(s) = &series {
+            s.write(a, table::timeseries_batch(plan, &ts_schema, &records).as_ref())?;
+        }
+        results.write(
+            a,
+            Some(&table::results_batch(plan, &schema, &records, cfg.sample_only)),
+        )?;
+    }
+    progress.finish();
+    results.finish(&cfg.out)?;
+    if let (Some(s), Some(p)) = (series, &cfg.timeseries) {
+        s.finish(p)?;
+    }
+    Ok(Summary {
+        counts: counts.into_iter().collect(),
+        simulated,
+        wall: start.elapsed().as_secs_f64(),
+        peak_rss: peak_rss(),
+    })
+}
+
+/// Peak resident set size of this process [bytes] (Linux `VmHWM`).
+pub fn peak_rss() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}

@@ -1,0 +1,137 @@
+//! Arrow schemas and record batches of the two output tables.
+//!
+//! Results: one row per cycle — `scenario`, `cycle`, `seed`, `status`,
+//! `message`, one Float64 column per varied parameter (named by its dotted
+//! path), one nullable Float64 column per metric. Time series: `cycle`, `t`,
+//! one Float64 column per kept channel. Every field carries `unit` (SI; `-`
+//! dimensionless; products `*`, quotients `/`, powers `^n`) and
+//! `description` in its metadata; the file carries the scenario text,
+//! version, command line, seed and the column lists (`cranesim.parameters`,
+//! `cranesim.metrics`, JSON arrays) in its key-value metadata.
+
+use crate::runner::{CycleRecord, Status};
+use crate::scenario::Plan;
+use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use engine::output::field_with_unit;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+fn text_field(name: &str, doc: &str, nullable: bool) -> Field {
+    let meta = HashMap::from([
+        ("unit".to_string(), "-".to_string()),
+        ("description".to_string(), doc.to_string()),
+    ]);
+    Field::new(name, DataType::Utf8, nullable).with_metadata(meta)
+}
+
+fn index_field(name: &str, doc: &str) -> Field {
+    let meta = HashMap::from([
+        ("unit".to_string(), "-".to_string()),
+        ("description".to_string(), doc.to_string()),
+    ]);
+    Field::new(name, DataType::UInt64, false).with_metadata(meta)
+}
+
+/// Schema of the results table.
+pub fn results_schema(plan: &Plan, sample_only: bool) -> SchemaRef {
+    let mut fields = vec![
+        text_field("scenario", "scenario name", false),
+        index_field("cycle", "cycle index; with the seed it determines the cycle"),
+        index_field("seed", "scenario seed of the per-cycle random streams"),
+        text_field("status", "ok | diverged | error | timeout | sampled", false),
+        text_field("message", "why the cycle did not finish (null when ok)", true),
+    ];
+    for (path, _, e) in &plan.varied {
+        fields.push(field_with_unit(path, e.info.unit, e.info.doc, false));
+    }
+    if !sample_only {
+        for (name, unit, doc) in &plan.metrics {
+            fields.push(field_with_unit(name, unit, doc, true));
+        }
+    }
+    Arc::new(Schema::new(fields))
+}
+
+/// Schema of the time-series table.
+pub fn timeseries_schema(plan: &Plan) -> SchemaRef {
+    let mut fields = vec![
+        index_field("cycle", "cycle index"),
+        field_with_unit("t", "s", "simulated time", false),
+    ];
+    for c in &plan.channels {
+        fields.push(field_with_unit(c.name, c.unit, c.doc, false));
+    }
+    Arc::new(Schema::new(fields))
+}
+
+/// The rows of `records` as one batch of the results table.
+pub fn results_batch(
+    plan: &Plan,
+    schema: &SchemaRef,
+    records: &[CycleRecord],
+    sample_only: bool,
+) -> RecordBatch {
+    let n = records.len();
+    let mut cols: Vec<ArrayRef> = vec![
+        Arc::new(StringArray::from(vec![plan.scenario.name.as_str(); n])),
+        Arc::new(UInt64Array::from(
+            records.iter().map(|r| r.cycle).collect::<Vec<_>>(),
+        )),
+        Arc::new(UInt64Array::from(vec![plan.scenario.seed; n])),
+        Arc::new(StringArray::from(
+            records.iter().map(|r| r.status.as_str()).collect::<Vec<_>>(),
+        )),
+        Arc::new(StringArray::from(
+            records.iter().map(|r| r.message.as_deref()).collect::<Vec<_>>(),
+        )),
+    ];
+    for i in 0..plan.varied.len() {
+        cols.push(Arc::new(Float64Array::from(
+            records.iter().map(|r| r.params[i]).collect::<Vec<_>>(),
+        )));
+    }
+    if !sample_only {
+        for i in 0..plan.metrics.len() {
+            let v: Vec<Option<f64>> = records
+                .iter()
+                .map(|r| {
+                    if r.status == Status::Ok {
+                        r.metrics.get(i).copied()
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            cols.push(Arc::new(Float64Array::from(v)));
+        }
+    }
+    RecordBatch::try_new(schema.clone(), cols).expect("columns match the schema")
+}
+
+/// The kept channels of the recorded cycles in `records` as one batch (None if nothing was recorded).
+pub fn timeseries_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -> Option<RecordBatch> {
+    let mut cycle = Vec::new();
+    let mut t = Vec::new();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); plan.channels.len()];
+    for r in records {
+        let Some(rec) = &r.series else { continue };
+        cycle.extend(std::iter::repeat_n(r.cycle, rec.time.len()));
+        t.extend_from_slice(&rec.time);
+        for (k, c) in plan.channels.iter().enumerate() {
+            cols[k].extend_from_slice(rec.channel(c.name).expect("channel validated against the model"));
+        }
+    }
+    if cycle.is_empty() {
+        return None;
+    }
+    let mut arrays: Vec<ArrayRef> = vec![
+        Arc::new(UInt64Array::from(cycle)),
+        Arc::new(Float64Array::from(t)),
+    ];
+    arrays.extend(
+        cols.into_iter()
+            .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef),
+    );
+    Some(RecordBatch::try_new(schema.clone(), arrays).expect("columns match the schema"))
+}

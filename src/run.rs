@@ -1,0 +1,208 @@
+//! `cranesim run [NAME|FILE] [--cycles N] [--seed S] [--jobs J] [--out FILE]
+//! [--timeseries FILE] [--shard K/N] [--resume] [--set path=value]...` and
+//! `cranesim show NAME`.
+
+use crate::simulate::{check_writable, parse_overrides};
+use scenarios::builtin::{builtin, default_name, BUILTIN};
+use scenarios::runner::{run_batch, RunConfig};
+use scenarios::scenario::{parse, Plan};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `cranesim run`.
+pub struct RunArgs {
+    pub scenario: Option<String>,
+    pub cycles: Option<u64>,
+    pub seed: Option<u64>,
+    pub jobs: Option<usize>,
+    pub out: Option<PathBuf>,
+    pub timeseries: Option<PathBuf>,
+    pub shard: Option<String>,
+    pub resume: bool,
+    pub set: Vec<String>,
+    pub sample_only: bool,
+    pub quiet: bool,
+}
+
+/// The scenario text and where it came from.
+pub fn load_scenario(arg: Option<&str>) -> Result<(String, String), String> {
+    let name = arg.unwrap_or(default_name());
+    if let Some(text) = builtin(name) {
+        return Ok((text.to_string(), format!("built-in:{name}")));
+    }
+    let path = Path::new(name);
+    if path.is_file() {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        return Ok((text, path.display().to_string()));
+    }
+    let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+    Err(format!(
+        "no built-in scenario or file named `{name}`; built-in scenarios: {}",
+        names.join(", ")
+    ))
+}
+
+/// Parses `--shard K/N` into the cycle range [start, end) of the K-th (1-based) of N slices.
+pub fn shard_range(spec: Option<&str>, cycles: u64) -> Result<(u64, u64), String> {
+    let Some(spec) = spec else { return Ok((0, cycles)) };
+    let bad = || format!("--shard `{spec}`: expected K/N with 1 <= K <= N, e.g. --shard 2/4");
+    let (k, n) = spec.split_once('/').ok_or_else(bad)?;
+    let (k, n): (u64, u64) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || k == 0 || k > n {
+        return Err(bad());
+    }
+    if n > cycles {
+        return Err(format!(
+            "--shard {spec}: {n} shards for {cycles} cycles leaves empty shards; use at most {cycles}"
+        ));
+    }
+    Ok(((k - 1) * cycles / n, k * cycles / n))
+}
+
+/// `cranesim show NAME`.
+pub fn show(name: &str) -> Result<(), String> {
+    let text = builtin(name).ok_or_else(|| {
+        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+        format!(
+            "no built-in scenario `{name}`; built-in scenarios: {}",
+            names.join(", ")
+        )
+    })?;
+    print!("{text}");
+    Ok(())
+}
+
+/// `cranesim run`.
+pub fn run(args: RunArgs) -> Result<(), String> {
+    let (text, origin) = load_scenario(args.scenario.as_deref())?;
+    let mut scenario = parse(&text, &origin)?;
+    let model = scenarios::models::find(&scenario.model).map_err(|e| format!("{origin}: `model`: {e}"))?;
+    if let Some(c) = args.cycles {
+        if c == 0 {
+            return Err("--cycles must be at least 1".into());
+        }
+        scenario.cycles = Some(c);
+    }
+    if let Some(s) = args.seed {
+        scenario.seed = s;
+    }
+    let cli_set = parse_overrides(&args.set)?;
+    for (path, value) in &cli_set {
+        scenario.vary.remove(path);
+        scenario.set.insert(path.clone(), *value);
+    }
+    let metrics: Vec<(String, &'static str, &'static str)> = model
+        .metrics()
+        .into_iter()
+        .map(|m| (m.name.to_string(), m.unit, m.doc))
+        .collect();
+    let plan = Plan::new(scenario, text.clone(), model, &metrics).map_err(|e| format!("{origin}: {e}"))?;
+    let range = shard_range(args.shard.as_deref(), plan.cycles)?;
+    let jobs = match args.jobs {
+        Some(0) => return Err("--jobs must be at least 1".into()),
+        Some(j) => j,
+        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+    };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}.parquet", plan.scenario.name)));
+    check_writable(&out).map_err(|e| e.replace("--out", "output"))?;
+    if let Some(ts) = &args.timeseries {
+        check_writable(ts).map_err(|e| e.replace("--out", "--timeseries"))?;
+        if ts == &out {
+            return Err("--timeseries must name a different file than --out".into());
+        }
+    }
+    let json_list = |v: Vec<&str>| serde_json::to_string(&v).expect("serialisable");
+    let set_json = serde_json::to_string(&plan.scenario.set).expect("serialisable");
+    let metadata = vec![
+        (
+            "cranesim.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        (
+            "cranesim.command".to_string(),
+            std::env::args().collect::<Vec<_>>().join(" "),
+        ),
+        ("cranesim.scenario".to_string(), text.clone()),
+        ("cranesim.scenario_origin".to_string(), origin.clone()),
+        ("cranesim.model".to_string(), plan.scenario.model.clone()),
+        ("cranesim.seed".to_string(), plan.scenario.seed.to_string()),
+        ("cranesim.cycles".to_string(), plan.cycles.to_string()),
+        ("cranesim.shard".to_string(), format!("{}..{}", range.0, range.1)),
+        ("cranesim.set".to_string(), set_json.clone()),
+        (
+            "cranesim.parameters".to_string(),
+            json_list(plan.varied.iter().map(|v| v.0.as_str()).collect()),
+        ),
+        (
+            "cranesim.metrics".to_string(),
+            json_list(if args.sample_only {
+                vec![]
+            } else {
+                plan.metrics.iter().map(|m| m.0.as_str()).collect()
+            }),
+        ),
+    ];
+    let manifest = serde_json::json!({
+        "scenario": text, "seed": plan.scenario.seed, "cycles": plan.cycles, "range": [range.0, range.1],
+        "set": set_json, "sample_only": args.sample_only, "timeseries": args.timeseries.is_some(),
+        "version": env!("CARGO_PKG_VERSION"),
+    })
+    .to_string();
+    let cfg = RunConfig {
+        jobs,
+        out: out.clone(),
+        timeseries: args.timeseries.clone(),
+        range,
+        resume: args.resume,
+        sample_only: args.sample_only,
+        quiet: args.quiet,
+        metadata,
+        manifest,
+    };
+    if !args.quiet {
+        eprintln!(
+            "{}: {} cycles {}..{} of model `{}` on {jobs} threads -> {}",
+            plan.scenario.name,
+            range.1 - range.0,
+            range.0,
+            range.1,
+            plan.scenario.model,
+            out.display()
+        );
+    }
+    let summary = run_batch(&plan, model, &cfg)?;
+    let counts: Vec<String> = summary.counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
+    let resumed = (range.1 - range.0) - summary.simulated;
+    println!(
+        "done: {} cycles this run ({}){}; wall {:.2} s ({:.1} cycles/s); peak memory {}; results {}{}",
+        summary.simulated,
+        if counts.is_empty() {
+            "none".to_string()
+        } else {
+            counts.join(", ")
+        },
+        if resumed > 0 {
+            format!(", {resumed} resumed from an earlier run")
+        } else {
+            String::new()
+        },
+        summary.wall,
+        summary.simulated as f64 / summary.wall.max(1e-9),
+        summary
+            .peak_rss
+            .map(|b| format!("{:.1} MB", b as f64 / 1e6))
+            .unwrap_or_else(|| "n/a".into()),
+        out.display(),
+        args.timeseries
+            .as_ref()
+            .map(|p| format!(", time series {}", p.display()))
+            .unwrap_or_default()
+    );
+    Ok(())
+}
