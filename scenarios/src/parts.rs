@@ -11,9 +11,8 @@
 
 use arrow_array::RecordBatch;
 use arrow_schema::SchemaRef;
-use engine::output::{temporary_path, writer_properties};
+use engine::output::ParquetFile;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use parquet::arrow::ArrowWriter;
 use std::path::{Path, PathBuf};
 
 /// The partial-output directory of one output file.
@@ -94,25 +93,18 @@ impl PartSet {
             .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
             .collect();
         parts.sort();
-        let tmp = temporary_path(path);
-        let file =
-            std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
-        let mut writer =
-            ArrowWriter::try_new(file, self.schema.clone(), Some(writer_properties(&self.metadata)))
-                .map_err(|e| e.to_string())?;
+        let mut out = ParquetFile::create(path, &self.schema, &self.metadata)?;
         for part in &parts {
             let f = std::fs::File::open(part).map_err(|e| format!("cannot open {}: {e}", part.display()))?;
             let reader = ParquetRecordBatchReaderBuilder::try_new(f)
                 .and_then(|b| b.with_batch_size(8192).build())
                 .map_err(|e| format!("{}: {e}", part.display()))?;
             for batch in reader {
-                let batch = batch.map_err(|e| format!("{}: {e}", part.display()))?;
-                writer.write(&batch).map_err(|e| e.to_string())?;
+                out.write(&batch.map_err(|e| format!("{}: {e}", part.display()))?)?;
             }
-            writer.flush().map_err(|e| e.to_string())?;
+            out.flush()?;
         }
-        writer.close().map_err(|e| e.to_string())?;
-        std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))?;
+        out.finish()?;
         std::fs::remove_dir_all(&self.dir).map_err(|e| format!("cannot remove {}: {e}", self.dir.display()))
     }
 }
@@ -124,13 +116,9 @@ pub fn write_file<'a>(
     metadata: &[(String, String)],
     batches: impl Iterator<Item = &'a RecordBatch>,
 ) -> Result<(), String> {
-    let tmp = temporary_path(path);
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
-    let mut writer = ArrowWriter::try_new(file, schema.clone(), Some(writer_properties(metadata)))
-        .map_err(|e| e.to_string())?;
+    let mut out = ParquetFile::create(path, schema, metadata)?;
     for b in batches {
-        writer.write(b).map_err(|e| e.to_string())?;
+        out.write(b)?;
     }
-    writer.close().map_err(|e| e.to_string())?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
+    out.finish()
 }

@@ -269,3 +269,101 @@ pub fn peak_rss() -> Option<u64> {
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{parse, Plan};
+    use engine::params::{ParamEntry, ParamInfo};
+    use engine::sim::{ChannelInfo, CycleOutput, Metric};
+
+    /// A model whose behaviour is chosen by its one parameter `mode`:
+    /// 0 ok, 1 panic, 2 NaN metric, 3 diverged.
+    struct Scripted;
+
+    impl Model for Scripted {
+        fn name(&self) -> &'static str {
+            "scripted"
+        }
+        fn description(&self) -> &'static str {
+            "test double"
+        }
+        fn parameters(&self) -> Vec<ParamEntry> {
+            let info = ParamInfo {
+                unit: "-",
+                min: 0.0,
+                max: 3.0,
+                source: "test",
+                doc: "behaviour",
+            };
+            vec![ParamEntry {
+                path: "mode".into(),
+                value: 0.0,
+                info,
+            }]
+        }
+        fn channels(&self) -> Vec<ChannelInfo> {
+            vec![]
+        }
+        fn metrics(&self) -> Vec<Metric> {
+            vec![Metric {
+                name: "m",
+                value: f64::NAN,
+                unit: "-",
+                doc: "",
+            }]
+        }
+        fn simulate(&self, o: &[(String, f64)], _: &RunOptions) -> Result<CycleOutput, ModelError> {
+            let mode = o.iter().find(|(p, _)| p == "mode").map(|x| x.1).unwrap_or(0.0);
+            let value = match mode as i32 {
+                1 => panic!("scripted panic"),
+                2 => f64::NAN,
+                3 => {
+                    return Err(ModelError::Diverged {
+                        time: 1.5,
+                        reason: "scripted".into(),
+                    })
+                }
+                _ => 1.0,
+            };
+            Ok(CycleOutput {
+                metrics: vec![Metric {
+                    name: "m",
+                    value,
+                    unit: "-",
+                    doc: "",
+                }],
+                ..Default::default()
+            })
+        }
+    }
+
+    #[test]
+    fn panics_nan_and_divergence_are_recorded_not_fatal() {
+        let text = "name = \"t\"\nmodel = \"scripted\"\ncycles = 40\n[vary.mode]\ndist = \"grid\"\nvalues = [0, 1, 2, 3]\n";
+        let sc = parse(text, "t").unwrap();
+        let metrics = vec![("m".to_string(), "-", "")];
+        let plan = Plan::new(sc, text.into(), &Scripted, &metrics).unwrap();
+        // Silence the expected panic messages.
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let recs: Vec<CycleRecord> = (0..plan.cycles)
+            .map(|c| run_cycle(&plan, &Scripted, c, false, false))
+            .collect();
+        std::panic::set_hook(hook);
+        for r in &recs {
+            let (status, needle) = match r.params[0] as i32 {
+                0 => (Status::Ok, ""),
+                1 => (Status::Error, "scripted panic"),
+                2 => (Status::Diverged, "NaN"),
+                _ => (Status::Diverged, "t = 1.5000 s: scripted"),
+            };
+            assert_eq!(r.status, status, "cycle {}", r.cycle);
+            assert!(
+                r.message.as_deref().unwrap_or("").contains(needle),
+                "{:?}",
+                r.message
+            );
+        }
+    }
+}

@@ -6,13 +6,13 @@
 
 use crate::sim::recorder::Recording;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// A Float64 field carrying its unit and description in the field metadata.
@@ -43,6 +43,55 @@ pub fn temporary_path(path: &Path) -> std::path::PathBuf {
     path.with_file_name(name)
 }
 
+/// A Parquet file being written under its temporary name; [`Self::finish`]
+/// renames it into place. The key-value metadata goes both into the Parquet
+/// footer and into the Arrow schema's metadata, so every reader finds it
+/// (pyarrow shows the stored Arrow schema's metadata).
+pub struct ParquetFile {
+    writer: ArrowWriter<std::fs::File>,
+    schema: SchemaRef,
+    tmp: PathBuf,
+    path: PathBuf,
+}
+
+impl ParquetFile {
+    /// Starts `path` (written as [`temporary_path`] until finished).
+    pub fn create(path: &Path, schema: &SchemaRef, metadata: &[(String, String)]) -> Result<Self, String> {
+        let meta: HashMap<String, String> = metadata.iter().cloned().collect();
+        let schema = Arc::new(schema.as_ref().clone().with_metadata(meta));
+        let tmp = temporary_path(path);
+        let file =
+            std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+        let writer = ArrowWriter::try_new(file, schema.clone(), Some(writer_properties(metadata)))
+            .map_err(|e| e.to_string())?;
+        Ok(Self {
+            writer,
+            schema,
+            tmp,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Appends the rows of `batch` (same fields as the schema).
+    pub fn write(&mut self, batch: &RecordBatch) -> Result<(), String> {
+        let batch =
+            RecordBatch::try_new(self.schema.clone(), batch.columns().to_vec()).map_err(|e| e.to_string())?;
+        self.writer.write(&batch).map_err(|e| e.to_string())
+    }
+
+    /// Closes the current row group.
+    pub fn flush(&mut self) -> Result<(), String> {
+        self.writer.flush().map_err(|e| e.to_string())
+    }
+
+    /// Writes the footer and renames the file into place.
+    pub fn finish(self) -> Result<(), String> {
+        self.writer.close().map_err(|e| e.to_string())?;
+        std::fs::rename(&self.tmp, &self.path)
+            .map_err(|e| format!("cannot rename to {}: {e}", self.path.display()))
+    }
+}
+
 /// Writes `recording` to `path` as Parquet (via a temporary file and rename).
 pub fn write_recording(
     path: &Path,
@@ -55,15 +104,11 @@ pub fn write_recording(
         fields.push(field_with_unit(info.name, info.unit, info.doc, false));
         arrays.push(Arc::new(Float64Array::from(col.clone())));
     }
-    let schema = Arc::new(Schema::new(fields));
+    let schema: SchemaRef = Arc::new(Schema::new(fields));
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())?;
-    let tmp = temporary_path(path);
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
-    let mut writer =
-        ArrowWriter::try_new(file, schema, Some(writer_properties(metadata))).map_err(|e| e.to_string())?;
-    writer.write(&batch).map_err(|e| e.to_string())?;
-    writer.close().map_err(|e| e.to_string())?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
+    let mut file = ParquetFile::create(path, &schema, metadata)?;
+    file.write(&batch)?;
+    file.finish()
 }
 
 #[cfg(test)]
@@ -92,6 +137,17 @@ mod tests {
         assert_eq!(meta.file_metadata().num_rows(), 2);
         let kv = meta.file_metadata().key_value_metadata().unwrap();
         assert!(kv.iter().any(|k| k.key == "cranesim.version"));
+        let arrow_meta = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
+            std::fs::File::open(&path).unwrap(),
+        )
+        .unwrap()
+        .schema()
+        .metadata()
+        .clone();
+        assert_eq!(
+            arrow_meta.get("cranesim.version").map(String::as_str),
+            Some("test")
+        );
         let bytes = std::fs::File::open(&path).unwrap();
         let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(bytes).unwrap();
         let f = builder.schema().field_with_name("p2").unwrap().clone();

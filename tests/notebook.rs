@@ -1,0 +1,79 @@
+//! The notebook side (issue 3): a fresh small batch opens in the tools
+//! analysts use. Runs `examples/analysis.py` (polars, pyarrow, DuckDB,
+//! matplotlib) and executes `examples/analysis.ipynb` headless against it.
+//! Needs `pip install -r examples/requirements.txt` (`.ci/run` does it).
+
+use std::process::Command;
+
+fn python() -> String {
+    std::env::var("PYTHON").unwrap_or_else(|_| "python3".into())
+}
+
+#[test]
+fn analysis_script_and_notebook_run_on_a_fresh_batch() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let d = std::env::temp_dir().join(format!("cranesim-notebook-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let (res, ts) = (d.join("results.parquet"), d.join("ts.parquet"));
+    let o = Command::new(env!("CARGO_BIN_EXE_cranesim"))
+        .args(["run", "boom-robustness", "--cycles", "32", "--quiet", "--out"])
+        .arg(&res)
+        .arg("--timeseries")
+        .arg(&ts)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let check = Command::new(python())
+        .args(["-c", "import polars, pyarrow, matplotlib, nbclient, ipykernel"])
+        .output();
+    assert!(
+        check.as_ref().is_ok_and(|o| o.status.success()),
+        "the notebook test needs Python with the packages of examples/requirements.txt: pip install -r examples/requirements.txt"
+    );
+    let plots = d.join("plots");
+    let o = Command::new(python())
+        .arg(format!("{root}/examples/analysis.py"))
+        .arg(&res)
+        .arg("--timeseries")
+        .arg(&ts)
+        .arg("--outdir")
+        .arg(&plots)
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "analysis.py: {out}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        out.contains("cbv.psi") && out.contains("Spearman"),
+        "the parameter tables are there"
+    );
+    for png in [
+        "oscillation_p2_vs_parameters.png",
+        "supply_energy_histogram.png",
+        "pressures_vs_time.png",
+    ] {
+        assert!(
+            plots.join(png).metadata().is_ok_and(|m| m.len() > 10_000),
+            "{png} drawn"
+        );
+    }
+    let o = Command::new(python())
+        .arg(format!("{root}/examples/run_notebook.py"))
+        .arg(&res)
+        .arg(&ts)
+        .arg("--outdir")
+        .arg(d.join("nb"))
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "notebook: {}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
