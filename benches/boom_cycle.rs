@@ -6,7 +6,9 @@
 //! clean build stays fast).
 
 use engine::sim::RunOptions;
-use offshore::boom::simulate::{build_mechanism, cycle_duration, GRAVITY};
+use offshore::boom::drive::cycle_duration;
+use offshore::boom::mechanism::build_mechanism;
+use offshore::boom::simulate::GRAVITY;
 use offshore::boom::{simulate, BoomParams};
 use std::time::Instant;
 

@@ -5,7 +5,11 @@
 //! * `cranesim simulate MODEL [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
 //! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`.
 
+mod diagnose;
+mod measure;
 mod models;
+mod plots;
+mod report;
 mod run;
 mod simulate;
 
@@ -59,6 +63,59 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Compare a model with measured data, name the cause of the discrepancy, measure the gain.
+    Diagnose {
+        /// Model name.
+        #[arg(long)]
+        model: String,
+        /// Measured data (Parquet or CSV).
+        #[arg(long)]
+        measured: PathBuf,
+        /// Channel map (TOML); default: columns named like the model's channels, SI units.
+        #[arg(long)]
+        map: Option<PathBuf>,
+        /// Print the result as one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write plots and a Parquet of residuals into this directory.
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Held-out experiment name (repeatable; default: the last experiment).
+        #[arg(long)]
+        holdout: Vec<String>,
+        /// Fit only these causes (repeatable; default: all).
+        #[arg(long = "cause")]
+        causes: Vec<String>,
+        /// Known settings of the test rig applied to every experiment (`--set path=value`).
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+    },
+    /// Synthesise measured data from a model with planted effects, sensor noise and offsets.
+    Measure {
+        /// Model name.
+        model: String,
+        /// A planted effect: a cause name or parameter path, `=` its value (repeatable).
+        #[arg(long = "plant-effect", value_name = "NAME=VALUE")]
+        effects: Vec<String>,
+        /// Sensor noise std per channel, e.g. `p=2.5e4,x=1e-4` (SI; `none` for none; default `x=1e-4,p=2.5e4`).
+        #[arg(long)]
+        noise: Vec<String>,
+        /// Sensor offsets per channel, e.g. `p2=5e4` (SI).
+        #[arg(long)]
+        offset: Vec<String>,
+        /// Seed of the noise.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Sample spacing of the data [s].
+        #[arg(long, default_value_t = 0.01)]
+        sample_dt: f64,
+        /// Mechanical step of the plant [s] (default: the model's own `numerics.dt`).
+        #[arg(long)]
+        plant_dt: Option<f64>,
+        /// Output file (Parquet).
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Print a built-in scenario (a starting point for your own file).
     Show {
@@ -126,6 +183,44 @@ fn main() -> ExitCode {
             quiet,
         }),
         Command::Show { name } => run::show(&name),
+        Command::Diagnose {
+            model,
+            measured,
+            map,
+            json,
+            report,
+            holdout,
+            causes,
+            set,
+        } => diagnose::run(diagnose::DiagnoseArgs {
+            model,
+            measured,
+            map,
+            json,
+            report,
+            holdout,
+            causes,
+            set,
+        }),
+        Command::Measure {
+            model,
+            effects,
+            noise,
+            offset,
+            seed,
+            sample_dt,
+            plant_dt,
+            out,
+        } => measure::run(measure::MeasureArgs {
+            model,
+            effects,
+            noise,
+            offsets: offset,
+            seed,
+            sample_dt,
+            plant_dt,
+            out,
+        }),
         Command::Simulate {
             model,
             set,

@@ -3,6 +3,7 @@
 
 pub mod control;
 pub mod hydraulics;
+pub mod identify;
 pub mod mechanics;
 pub mod metrics;
 pub mod output;

@@ -56,6 +56,22 @@ fn holding_pressure_matches_moment_balance() {
     assert!((p2_0 / p2_static - 0.8).abs() < 0.01);
 }
 
+/// Started in equilibrium the boom does not move before the lift starts
+/// (catches forces acting on not-yet-initialised masses in the first step).
+#[test]
+fn starts_at_rest() {
+    let out = run(&BoomParams::default(), Some(0.005));
+    let rec = &out.recording;
+    let x = rec.channel("x").unwrap();
+    let t = &rec.time;
+    let drift = (0..t.len())
+        .filter(|&k| t[k] < 0.9)
+        .map(|k| (x[k] - x[0]).abs())
+        .fold(0.0, f64::max);
+    // 1 um: the oil column alone would settle a 1 % load error by ~0.01 mm.
+    assert!(drift < 1e-6, "x drifts {drift} m while holding");
+}
+
 /// Lifting at constant command: the metering flow is the spool opening times
 /// C_v sqrt(p0), whatever the load (paper III eq. 18, 26); the piston takes it.
 #[test]

@@ -2,11 +2,14 @@
 //! (issue 3), and the model registry.
 
 pub mod builtin;
+pub mod diagnose;
 pub mod distribution;
+pub mod measured;
 pub mod models;
 pub mod parts;
 pub mod progress;
 pub mod rng;
 pub mod runner;
 pub mod scenario;
+pub mod synth;
 pub mod table;

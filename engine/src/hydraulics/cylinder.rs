@@ -63,6 +63,9 @@ crate::parameters! {
         /// Damping of the end-stop contact (acts only while in contact, never adhesive).
         end_stop_damping: "N*s/m" = 1.0e6, [0.0, 1.0e9],
             "assumption: ~0.3 of critical damping for ~3e4 kg equivalent rod mass (paper III: 5000 kg at 4 m through a ~1.5 m lever)";
+        /// Internal leakage coefficient across the piston seal, Q = k (p_piston - p_rod).
+        leakage: "m^3/(s*Pa)" = 0.0, [0.0, 1.0e-9],
+            "assumption: a sound seal does not leak (seed 000 paper III models none); a cause in the diagnosis library";
         groups {
             /// Friction between piston/rod seals and barrel.
             friction: CylinderFriction;
@@ -101,6 +104,13 @@ impl Cylinder {
             self.dead_volume_piston + self.piston_area() * x,
             self.dead_volume_rod + self.rod_side_area() * (self.stroke - x),
         )
+    }
+
+    /// Internal leakage flow from the piston to the rod chamber, m^3/s
+    /// (laminar, Q = k (p_piston - p_rod)).
+    #[inline]
+    pub fn leakage_flow(&self, p_piston: f64, p_rod: f64) -> f64 {
+        self.leakage * (p_piston - p_rod)
     }
 
     /// Hydraulic force, N, positive extending: `F_h = p2 A_p - p3 phi A_p`

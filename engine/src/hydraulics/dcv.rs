@@ -50,6 +50,9 @@ crate::parameters! {
         /// Half width of the regularised region of every edge orifice.
         dp_laminar: "Pa" = 1.0e4, [1.0, 1.0e6],
             "assumption: 1.4 % of p0, so it only alters edge flows below 0.1 bar drop while keeping the orifice slope finite (max 1.25 C_v/sqrt(dp_laminar))";
+        /// Dead band of the electro-hydraulic actuation on the command (fraction of full command).
+        command_deadband: "-" = 0.0, [0.0, 0.5],
+            "assumption: none beyond the spool overlaps of paper II Table 1; a cause in the diagnosis library";
         /// Compensator model: 0 = ideal algebraic compensator (paper III eq. 18),
         /// 1 = full compensator with its own pressure state (paper II eq. 9-13).
         compensator_model: "-" = 0.0, [0.0, 1.0],
@@ -67,6 +70,17 @@ crate::parameters! {
             spool: SpoolDynamics;
         }
     }
+}
+
+/// Command after the actuation dead band `d` (-): zero for |u| <= d, then
+/// rising linearly to +-1 at |u| = 1, so full command still opens fully.
+#[inline]
+pub fn apply_command_deadband(u: f64, d: f64) -> f64 {
+    if d <= 0.0 {
+        return u;
+    }
+    let m = (u.abs() - d).max(0.0) / (1.0 - d);
+    m.copysign(u)
 }
 
 /// Relative openings (-) of the four spool edges, each in [0, 1].

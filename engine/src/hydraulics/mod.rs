@@ -30,8 +30,9 @@ pub mod volume;
 pub use counterbalance::{cbv_flow, cbv_opening, check_opening, CbvFlow, CounterbalanceValve};
 pub use cylinder::{Cylinder, CylinderFriction};
 pub use dcv::{
-    compensated_pressure, compensator_flow, compensator_opening, dcv_flows, dcv_flows_with_gallery,
-    edge_openings, full_compensator_rate, load_sensing_pressure, DcvFlows, DirectionalValve, EdgeOpenings,
+    apply_command_deadband, compensated_pressure, compensator_flow, compensator_opening, dcv_flows,
+    dcv_flows_with_gallery, edge_openings, full_compensator_rate, load_sensing_pressure, DcvFlows,
+    DirectionalValve, EdgeOpenings,
 };
 pub use fluid::Fluid;
 pub use orifice::{flow_coefficient_from_nominal, orifice_flow, orifice_flow_derivative, orifice_power_loss};

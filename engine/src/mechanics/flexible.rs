@@ -30,8 +30,10 @@ pub struct FlexibleMember {
     pub length: f64,
     /// Bending stiffness E I [N m^2].
     pub bending_stiffness: f64,
-    /// Total mass [kg], spread uniformly.
+    /// Total mass of the member [kg], spread uniformly.
     pub mass: f64,
+    /// Point mass at the tip [kg] (a payload, or a lumped outer body), carried by the last segment.
+    pub tip_mass: f64,
     /// Number of segments N (>= 1).
     pub segments: usize,
     /// Stiffness-proportional damping multiplier beta_k [s] (paper IV eq. 4).
@@ -59,6 +61,21 @@ impl FlexibleMember {
     /// Segment stiffness ks = 2 E I / l [N m/rad] (seed 000 paper I eq. 1).
     pub fn segment_stiffness(&self) -> f64 {
         2.0 * self.bending_stiffness / (self.length / self.segments as f64)
+    }
+
+    /// Joint angles [rad] of the static deflection under a force `f` [N]
+    /// perpendicular to the member at its tip (positive about `axis`):
+    /// joint i carries the moment f (L - s_i) on its stiffness.
+    pub fn static_angles(&self, f: f64) -> Vec<f64> {
+        let n = self.segments;
+        let l = self.length / n as f64;
+        let ks = self.segment_stiffness();
+        (0..n)
+            .map(|i| {
+                let k = if i == 0 { ks } else { Self::series(ks, ks) };
+                f * (self.length - i as f64 * l) / k
+            })
+            .collect()
     }
 
     /// Series connection of two springs, 1/kc = 1/k1 + 1/k2 (paper I eq. 3).
@@ -91,10 +108,21 @@ impl FlexibleMember {
         let mut joints = Vec::with_capacity(n);
         let (mut prev, mut anchor) = (parent, anchor_parent);
         for i in 0..n {
+            // The last segment also carries the tip mass: combined centre of
+            // gravity, parallel-axis inertia about it.
+            let (mass, com, inertia) = if i + 1 == n && self.tip_mass > 0.0 {
+                let mt = m + self.tip_mass;
+                let c = (m * 0.5 * l + self.tip_mass * l) / mt;
+                let extra = m * (0.5 * l - c).powi(2) + self.tip_mass * (l - c).powi(2);
+                let transverse_axes = Vec3::ONE - d * d;
+                (mt, d * c, inertia + transverse_axes * extra)
+            } else {
+                (m, d * (0.5 * l), inertia)
+            };
             let body = builder.body(BodySpec {
                 name: format!("{}[{i}]", self.name),
-                mass: m,
-                com: d * (0.5 * l),
+                mass,
+                com,
                 inertia,
             });
             let k = if i == 0 { ks } else { Self::series(ks, ks) };
@@ -146,19 +174,23 @@ mod tests {
     use crate::mechanics::Mechanism;
 
     /// Steel tube cantilever: E = 2.1e11 Pa, I = 8e-6 m^4, L = 4 m, 400 kg.
-    fn cantilever(n: usize, beta: f64, dt: f64) -> (Mechanism, SegmentedMember) {
-        let mut b = MechanismBuilder::new(Vec3::ZERO, dt);
-        let member = FlexibleMember {
+    fn beam(n: usize, beta: f64) -> FlexibleMember {
+        FlexibleMember {
             name: "beam".into(),
             length: 4.0,
             bending_stiffness: 2.1e11 * 8e-6,
             mass: 400.0,
+            tip_mass: 0.0,
             segments: n,
             damping_multiplier: beta,
             direction: Vec3::X,
             axis: Vec3::Z,
-        };
-        let seg = member.add_to(&mut b, BodyId::GROUND, Vec3::ZERO);
+        }
+    }
+
+    fn cantilever(n: usize, beta: f64, dt: f64) -> (Mechanism, SegmentedMember) {
+        let mut b = MechanismBuilder::new(Vec3::ZERO, dt);
+        let seg = beam(n, beta).add_to(&mut b, BodyId::GROUND, Vec3::ZERO);
         (b.build(), seg)
     }
 
@@ -209,15 +241,12 @@ mod tests {
         let (mut m, seg) = cantilever(n, 0.0, dt);
         // Initial shape: the static deflection under a tip load (mostly mode 1).
         let (tip, local) = seg.tip();
-        let p = 1000.0;
-        let k_series = 0.5 * 2.0 * EI / (4.0 / n as f64);
-        let root_k = 2.0 * EI / (4.0 / n as f64);
-        let mut angles = Vec::new();
-        for (i, &j) in seg.joints.iter().enumerate() {
-            let arm = 4.0 - i as f64 * 4.0 / n as f64;
-            let k = if i == 0 { root_k } else { k_series };
-            angles.push((j, -p * arm / k));
-        }
+        let angles: Vec<_> = seg
+            .joints
+            .iter()
+            .copied()
+            .zip(beam(n, 0.0).static_angles(-1000.0))
+            .collect();
         m.set_joint_angles(&angles);
         let mut prev = m.point(tip, local).y;
         let mut crossings = Vec::new();

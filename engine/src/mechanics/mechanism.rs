@@ -164,6 +164,13 @@ impl MechanismBuilder {
             };
             handles.push(world.bodies.insert(rb));
         }
+        // Mass properties from the additional mass (there are no colliders):
+        // rapier computes them lazily at the end of the first step otherwise,
+        // so gravity would act on zero mass during that step.
+        for &h in &handles {
+            let rb = &mut world.bodies[h];
+            rb.recompute_mass_properties_from_colliders(&world.colliders);
+        }
         let mut joint_handles = Vec::with_capacity(self.joints.len());
         for spec in &self.joints {
             let joint = RevoluteJointBuilder::new(spec.axis)

@@ -103,6 +103,26 @@ impl From<ParamError> for ModelError {
     }
 }
 
+/// Channels a model exchanges with measured data.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReplayChannels {
+    /// Inputs it can be driven by (e.g. `u_ref`).
+    pub inputs: Vec<super::recorder::ChannelInfo>,
+    /// Outputs it can be compared on (e.g. `x`, `p2`).
+    pub outputs: Vec<super::recorder::ChannelInfo>,
+}
+
+/// Measured inputs of one experiment, uniformly sampled from t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplayInput<'a> {
+    /// Sample spacing [s].
+    pub dt: f64,
+    /// Input series by channel name, SI units.
+    pub inputs: &'a [(String, Vec<f64>)],
+    /// Initial values of outputs (e.g. the stroke at t = 0), SI units.
+    pub initial: &'a [(String, f64)],
+}
+
 /// A simulation model addressed by name, its parameters by dotted path.
 pub trait Model: Sync {
     /// Short name used on the command line, e.g. `boom`.
@@ -115,6 +135,27 @@ pub trait Model: Sync {
     fn channels(&self) -> Vec<super::recorder::ChannelInfo>;
     /// The metrics a cycle reports, in order (values are NaN here).
     fn metrics(&self) -> Vec<Metric>;
+    /// Model inputs and outputs that measured data can provide, for replay
+    /// (issue 4); empty if the model cannot replay.
+    fn replay_channels(&self) -> ReplayChannels {
+        ReplayChannels::default()
+    }
+    /// Runs the model driven by measured inputs, recording at `input.dt`.
+    fn replay(
+        &self,
+        _overrides: &[(String, f64)],
+        _input: &ReplayInput,
+        _options: &RunOptions,
+    ) -> Result<CycleOutput, ModelError> {
+        Err(ModelError::Invalid(format!(
+            "model `{}` cannot replay measured data",
+            self.name()
+        )))
+    }
+    /// The candidate causes the diagnosis can fit (issue 4).
+    fn causes(&self) -> Vec<crate::identify::cause::Cause> {
+        Vec::new()
+    }
     /// Runs one cycle with the given `path = value` overrides on the defaults.
     fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError>;
 }

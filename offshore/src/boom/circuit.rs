@@ -33,8 +33,10 @@ pub struct CircuitFlows {
     pub dcv: DcvFlows,
     /// CBV / check valve flows and loss.
     pub cbv: CbvFlow,
-    /// Volumes V1, V2, V3 [m^3].
-    pub volumes: [f64; 3],
+    /// Hydraulic capacitances of the p1, p2, p3 volumes, V/beta (+ hose wall compliance) [m^3/Pa].
+    pub capacitance: [f64; 3],
+    /// Internal leakage from the piston to the rod chamber [m^3/s].
+    pub q_leak: f64,
     /// State derivatives [Pa/s].
     pub rates: [f64; STATES],
 }
@@ -56,14 +58,18 @@ pub fn circuit_flows(prm: &BoomParams, p: &[f64; STATES], u_spool: f64, x: f64, 
     let v1 = prm.hoses.piston_line_volume;
     let v3 = v3c + prm.hoses.rod_line_volume;
     let beta = prm.fluid.bulk_modulus;
+    let hose = prm.hoses.compliance;
+    let c = [v1 / beta + hose, v2 / beta, v3 / beta + hose];
     let ap = cyl.piston_area();
     let aa = cyl.rod_side_area();
-    // Paper III eq. (7): the line p1 between DCV and CBV.
-    let dp1 = beta / v1 * (dcv.q_b - cbv.q);
-    // Paper III eq. (10): piston side, Q1 = CBV flow, dV/dt = v A_p.
-    let dp2 = beta / v2 * (cbv.q - v * ap);
-    // Paper III eq. (11): rod side, inflow from port A, dV/dt = -v phi A_p.
-    let dp3 = beta / v3 * (dcv.q_a + v * aa);
+    let q_leak = cyl.leakage_flow(p[P2], p[P3]);
+    // Paper III eq. (7): the line p1 between DCV and CBV (capacitance V/beta,
+    // plus the hose wall compliance when one is set).
+    let dp1 = (dcv.q_b - cbv.q) / c[0];
+    // Paper III eq. (10): piston side, Q1 = CBV flow, dV/dt = v A_p; minus internal leakage.
+    let dp2 = (cbv.q - v * ap - q_leak) / c[1];
+    // Paper III eq. (11): rod side, inflow from port A, dV/dt = -v phi A_p; plus internal leakage.
+    let dp3 = (dcv.q_a + v * aa + q_leak) / c[2];
     // Paper II eq. (13): gallery of the full compensator.
     let dpc = if full {
         full_compensator_rate(ps, p[PC], dcv.p_ls, dcv.q_meter, beta, &prm.dcv)
@@ -73,7 +79,8 @@ pub fn circuit_flows(prm: &BoomParams, p: &[f64; STATES], u_spool: f64, x: f64, 
     CircuitFlows {
         dcv,
         cbv,
-        volumes: [v1, v2, v3],
+        capacitance: c,
+        q_leak,
         rates: [dp1, dp2, dp3, dpc],
     }
 }

@@ -17,6 +17,7 @@ pub struct Accumulators {
     loss_metering: f64,
     loss_return: f64,
     loss_cbv: f64,
+    loss_leakage: f64,
     compression: f64,
     hydraulic_work: f64,
     mechanical_work: f64,
@@ -43,6 +44,7 @@ impl Accumulators {
             loss_metering: 0.0,
             loss_return: 0.0,
             loss_cbv: 0.0,
+            loss_leakage: 0.0,
             compression: 0.0,
             hydraulic_work: 0.0,
             mechanical_work: 0.0,
@@ -82,10 +84,11 @@ impl Accumulators {
         self.loss_metering += f.dcv.loss_meter * h;
         self.loss_return += f.dcv.loss_return * h;
         self.loss_cbv += f.cbv.loss * h;
+        self.loss_leakage += f.q_leak * (after[P2] - after[P3]) * h;
         // Compression work ∫ p (V/beta) dp, trapezoidal in p (paper III eq. 7
         // times p: p Q = p dV/dt + p (V/beta) dp/dt).
         for i in [P1, P2, P3] {
-            self.compression += 0.5 * (before[i] + after[i]) * f.volumes[i] / beta * (after[i] - before[i]);
+            self.compression += 0.5 * (before[i] + after[i]) * f.capacitance[i] * (after[i] - before[i]);
         }
         if full_compensator {
             self.compression +=
@@ -163,6 +166,7 @@ pub fn ledger(acc: &Accumulators, mech: &Mechanism) -> EnergyLedger {
             ("loss_metering", acc.loss_metering),
             ("loss_return", acc.loss_return),
             ("loss_cbv", acc.loss_cbv),
+            ("loss_leakage", acc.loss_leakage),
             ("friction_loss", acc.friction),
             ("end_stop_loss", acc.end_stop),
         ],
@@ -319,7 +323,7 @@ pub fn collect_metrics(
 /// the list cannot drift from what a cycle reports.
 pub fn metric_declarations() -> Vec<Metric> {
     let prm = BoomParams::default();
-    let boom = super::simulate::build_mechanism(&prm, prm.cycle.stroke_low);
+    let boom = super::mechanism::build_mechanism(&prm, prm.cycle.stroke_low);
     let acc = Accumulators::new(&boom.mech);
     let ff = Feedforward {
         extend: 0.0,

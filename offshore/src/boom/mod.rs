@@ -3,18 +3,22 @@
 //! 5000 kg boom on a hinge, lifted by one cylinder through a
 //! pressure-compensated DCV and a counterbalance valve.
 
+pub mod causes;
 pub mod channels;
 pub mod circuit;
+pub mod drive;
 pub mod geometry;
+pub mod mechanism;
 pub mod metrics;
 pub mod params;
+pub mod sensors;
 pub mod simulate;
 
 pub use params::BoomParams;
 pub use simulate::simulate;
 
 use engine::params::{ParamEntry, Parameters};
-use engine::sim::{ChannelInfo, CycleOutput, Model, ModelError, RunOptions};
+use engine::sim::{ChannelInfo, CycleOutput, Model, ModelError, ReplayChannels, ReplayInput, RunOptions};
 
 /// The boom model as seen by the CLI and the batch runner.
 #[derive(Clone, Copy, Debug, Default)]
@@ -35,6 +39,54 @@ impl Model for BoomModel {
 
     fn channels(&self) -> Vec<ChannelInfo> {
         channels::channel_infos()
+    }
+
+    fn replay_channels(&self) -> ReplayChannels {
+        let all = channels::channel_infos();
+        let pick = |names: &[&str]| all.iter().filter(|c| names.contains(&c.name)).cloned().collect();
+        ReplayChannels {
+            inputs: pick(&["u_ref"]),
+            outputs: pick(&["x", "p1", "p2", "p3"]),
+        }
+    }
+
+    fn replay(
+        &self,
+        overrides: &[(String, f64)],
+        input: &ReplayInput,
+        options: &RunOptions,
+    ) -> Result<CycleOutput, ModelError> {
+        let mut prm = BoomParams::default();
+        for (path, value) in overrides {
+            prm.set(path, *value)?;
+        }
+        let u_ref = input
+            .inputs
+            .iter()
+            .find(|(n, _)| n == "u_ref")
+            .map(|(_, v)| v.as_slice())
+            .ok_or_else(|| ModelError::Invalid("replaying the boom needs the input `u_ref`".into()))?;
+        // The stroke sensor reads x + offset: the true initial stroke is the reading minus the offset.
+        let x_read = input
+            .initial
+            .iter()
+            .find(|(n, _)| n == "x")
+            .map(|(_, v)| *v)
+            .unwrap_or(prm.cycle.stroke_low);
+        let x0 = (x_read - prm.sensors.x_offset).clamp(0.0, prm.cylinder.stroke);
+        simulate::simulate_with(
+            &prm,
+            drive::Drive::Replay {
+                dt: input.dt,
+                u_ref,
+                x0,
+            },
+            options,
+        )
+    }
+
+    fn causes(&self) -> Vec<engine::identify::cause::Cause> {
+        causes::boom_causes()
     }
 
     fn metrics(&self) -> Vec<engine::sim::Metric> {

@@ -20,6 +20,12 @@ parameters! {
         cog_distance: "m" = 4.0, [0.0, 50.0], "seed 000 paper III §2";
         /// Moment of inertia of boom and load about their centre of gravity
         inertia_cog: "kg*m^2" = 0.0, [0.0, 1.0e7], "assumption: paper III gives mass and COG only, so boom and load are a point mass";
+        /// Bending compliance 1/(E I) of the boom between rod eye and load (0: rigid, as paper III §3.1)
+        bending_compliance: "1/(N*m^2)" = 0.0, [0.0, 1.0e-5], "seed 000 paper III §3.1 neglects boom flexibility; > 0 builds the finite-segment boom (paper I, paper IV §3.2)";
+        /// Finite segments of the flexible boom (used when bending_compliance > 0)
+        flexible_segments: "-" = 4.0, [1.0, 20.0], "seed 000 paper IV §3.2 uses 4-5 segments per jib";
+        /// Stiffness-proportional damping multiplier beta_k of the flexible boom
+        structural_damping: "s" = 2.0e-3, [0.0, 0.1], "assumption: ~2 % damping at a 3 Hz bending mode (paper IV eq. 4, c = beta_k k)";
     }
 }
 
@@ -30,6 +36,8 @@ parameters! {
         piston_line_volume: "m^3" = 1.0e-3, [1.0e-6, 0.1], "DESIGN.md assumption (1 l)";
         /// Volume of the line from DCV port A to the rod chamber (added to the rod chamber, pressure p3)
         rod_line_volume: "m^3" = 1.0e-3, [1.0e-6, 0.1], "DESIGN.md assumption (1 l)";
+        /// Wall compliance of each hose line (adds to V/beta of p1 and p3)
+        compliance: "m^3/Pa" = 0.0, [0.0, 1.0e-9], "assumption: rigid lines (paper III eq. 7 has the oil only); a cause in the diagnosis library";
     }
 }
 
@@ -94,6 +102,22 @@ parameters! {
 }
 
 parameters! {
+    /// Measurement model of the sensors (applied to the recorded x, p1, p2, p3).
+    pub struct Sensors {
+        /// Time constant of a first-order lag common to all sensors
+        lag: "s" = 0.0, [0.0, 2.0], "assumption: ideal sensors; a cause in the diagnosis library";
+        /// Offset of the stroke sensor
+        x_offset: "m" = 0.0, [-0.1, 0.1], "assumption: calibrated sensors";
+        /// Offset of the p1 sensor
+        p1_offset: "Pa" = 0.0, [-5.0e6, 5.0e6], "assumption: calibrated sensors";
+        /// Offset of the p2 sensor
+        p2_offset: "Pa" = 0.0, [-5.0e6, 5.0e6], "assumption: calibrated sensors";
+        /// Offset of the p3 sensor
+        p3_offset: "Pa" = 0.0, [-5.0e6, 5.0e6], "assumption: calibrated sensors";
+    }
+}
+
+parameters! {
     /// The single-boom crane of seed 000 paper III.
     pub struct BoomParams {
         groups {
@@ -121,6 +145,8 @@ parameters! {
             numerics: Numerics;
             /// Metric settings
             metrics: MetricSettings;
+            /// Sensors
+            sensors: Sensors;
         }
     }
 }

@@ -1,90 +1,20 @@
-//! One duty cycle of the single-boom crane: rapier boom + hydraulic circuit,
+//! One run of the single-boom crane: rapier boom + hydraulic circuit,
 //! stepped by the scheme of `engine::sim` (hydraulics sub-stepped with the
 //! linearly implicit Euler inside each rapier step).
 
 use super::channels::{channel_infos, Ch};
 use super::circuit::{circuit_flows, P1, P2, P3, PC, STATES};
+use super::drive::{Command, Commander, Drive};
+use super::mechanism::build_mechanism;
 use super::metrics::{collect_metrics, Accumulators, Windows};
 use super::params::BoomParams;
-use engine::control::{Feedforward, Move, PiController, TrapezoidalProfile};
-use engine::hydraulics::{Cavitation, SpoolState, SpoolStepCoefficients};
-use engine::mechanics::{
-    BodyId, BodySpec, JointId, Mechanism, MechanismBuilder, RevoluteSpec, TwoPointElement, Vec3,
-};
+use super::sensors::SensorModel;
+use engine::control::Feedforward;
+use engine::hydraulics::{apply_command_deadband, Cavitation, SpoolState, SpoolStepCoefficients};
 use engine::sim::{CycleOutput, LinearlyImplicitEuler, ModelError, Recorder, RunOptions};
 
 /// Standard gravity [m/s^2] (ISO 80000-3).
 pub const GRAVITY: f64 = 9.80665;
-
-/// The rapier side of the boom: one body on a revolute joint, the cylinder
-/// as a two-point force element from base B (ground) to rod eye C (boom).
-pub struct BoomMechanism {
-    /// The multibody.
-    pub mech: Mechanism,
-    /// The boom joint at A.
-    pub joint: JointId,
-    /// The cylinder's attachment points.
-    pub cylinder: TwoPointElement,
-}
-
-/// Builds the boom at stroke `x0` [m], at rest.
-pub fn build_mechanism(prm: &BoomParams, x0: f64) -> BoomMechanism {
-    let g = &prm.geometry;
-    let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), prm.numerics.dt);
-    let boom = b.body(BodySpec {
-        name: "boom".into(),
-        mass: g.mass,
-        com: Vec3::new(g.cog_distance, 0.0, 0.0),
-        // Rapier needs a positive inertia; only the z axis matters for the hinge.
-        inertia: Vec3::splat(g.inertia_cog.max(1e-6)),
-    });
-    let joint = b.revolute(RevoluteSpec::hinge(
-        BodyId::GROUND,
-        boom,
-        Vec3::ZERO,
-        Vec3::ZERO,
-        Vec3::Z,
-    ));
-    let mut mech = b.build();
-    mech.set_joint_angles(&[(joint, g.angle_at_stroke(x0))]);
-    let cylinder = TwoPointElement {
-        body_a: BodyId::GROUND,
-        local_a: Vec3::new(0.0, -g.base_below_pivot, 0.0),
-        body_b: boom,
-        local_b: Vec3::new(g.rod_eye_distance, 0.0, 0.0),
-    };
-    BoomMechanism {
-        mech,
-        joint,
-        cylinder,
-    }
-}
-
-/// The duty cycle's position reference (DESIGN.md default cycle).
-pub fn reference_profile(prm: &BoomParams) -> TrapezoidalProfile {
-    let c = &prm.cycle;
-    let lift = Move {
-        start: c.start_time,
-        distance: c.stroke_high - c.stroke_low,
-        duration: c.move_time,
-        ramp: c.ramp_time,
-    };
-    let lower = Move {
-        start: lift.end() + c.hold_time,
-        distance: -lift.distance,
-        ..lift
-    };
-    TrapezoidalProfile {
-        initial: c.stroke_low,
-        moves: vec![lift, lower],
-    }
-}
-
-/// Total simulated time of the cycle [s].
-pub fn cycle_duration(prm: &BoomParams) -> f64 {
-    let c = &prm.cycle;
-    c.start_time + 2.0 * c.move_time + c.hold_time + c.rest_time
-}
 
 /// Checks combinations the per-parameter ranges cannot express.
 pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
@@ -101,6 +31,17 @@ pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
             "cycle.ramp_time = {} s must be at most half of cycle.move_time = {} s",
             c.ramp_time, c.move_time
         ));
+    }
+    if c.hold_time < prm.numerics.dt || c.move_time - 2.0 * c.ramp_time < prm.numerics.dt {
+        return bad(format!(
+            "cycle.hold_time and the constant-velocity part of a move (cycle.move_time - 2 cycle.ramp_time) must each last at least one step (numerics.dt = {} s)",
+            prm.numerics.dt
+        ));
+    }
+    if prm.geometry.bending_compliance > 0.0 && prm.geometry.cog_distance <= prm.geometry.rod_eye_distance {
+        return bad(
+            "geometry.cog_distance must exceed geometry.rod_eye_distance for the flexible boom".into(),
+        );
     }
     if prm.cylinder.rod_diameter >= prm.cylinder.piston_diameter {
         return bad("cylinder.rod_diameter must be smaller than cylinder.piston_diameter".into());
@@ -119,8 +60,13 @@ pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// Runs one cycle.
+/// Runs one duty cycle.
 pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
+    simulate_with(prm, Drive::DutyCycle, opts)
+}
+
+/// Runs the boom driven by `drive`.
+pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
     validate(prm)?;
     let cyl = &prm.cylinder;
     let (ap, aa) = (cyl.piston_area(), cyl.rod_side_area());
@@ -128,17 +74,11 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
     let substeps = prm.numerics.substeps.round().max(1.0) as usize;
     let h = dt / substeps as f64;
     let l_min = prm.geometry.cylinder_min_length;
-    let profile = reference_profile(prm);
-    let duration = cycle_duration(prm);
-    let steps = (duration / dt).round() as usize;
     let ff = Feedforward::from_valve(ap, aa, prm.dcv.cv_pb.min(prm.dcv.cv_pa), prm.dcv.p0);
-    let mut pi = PiController {
-        kp: prm.feedback.kp,
-        ki: prm.feedback.ki,
-        integral: 0.0,
-    };
-
-    let x0 = prm.cycle.stroke_low;
+    let mut commander = Commander::new(prm, drive, ff);
+    let duration = commander.duration(prm);
+    let steps = (duration / dt).round() as usize;
+    let x0 = commander.initial_stroke(prm);
     let mut boom = build_mechanism(prm, x0);
     let beta = prm.fluid.bulk_modulus;
     let pv = prm.fluid.vapour_pressure;
@@ -158,6 +98,7 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
         opts.record_interval.is_some(),
     );
     let full_comp = prm.dcv.compensator_model >= 0.5;
+    let mut sensors = SensorModel::new(&prm.sensors, [x0, p[P1], p[P2], p[P3]]);
 
     let mut kin = boom.cylinder.kinematics(&boom.mech);
     for n in 0..steps {
@@ -166,20 +107,21 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
             return Err(ModelError::TimedOut { time: t });
         }
         let (x, v) = (kin.length - l_min, kin.rate);
-        let x_ref = profile.position(t);
-        let v_ref = profile.velocity(t);
-        let u_ref = (ff.command(v_ref) + pi.update(x_ref - x, dt)).clamp(-1.0, 1.0);
+        let Command { x_ref, v_ref, u_ref } = commander.command(t, x, dt);
+        let u_valve = apply_command_deadband(u_ref, prm.dcv.command_deadband);
+        sensors.update([x, p[P1], p[P2], p[P3]], dt);
 
         if rec.due(t) {
             let f = circuit_flows(prm, &p, spool.position, x, v);
             let fh = cyl.hydraulic_force(p[P2], p[P3]);
+            let [xs, p1s, p2s, p3s] = sensors.readings(&prm.sensors);
             let mut row = [0.0; Ch::Count as usize];
-            row[Ch::X as usize] = x;
+            row[Ch::X as usize] = xs;
             row[Ch::V as usize] = v;
             row[Ch::THETA as usize] = boom.mech.joint_angle(boom.joint);
-            row[Ch::P1 as usize] = p[P1];
-            row[Ch::P2 as usize] = p[P2];
-            row[Ch::P3 as usize] = p[P3];
+            row[Ch::P1 as usize] = p1s;
+            row[Ch::P2 as usize] = p2s;
+            row[Ch::P3 as usize] = p3s;
             row[Ch::PC as usize] = f.dcv.p_comp;
             row[Ch::UREF as usize] = u_ref;
             row[Ch::USPOOL as usize] = spool.position;
@@ -193,7 +135,9 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
             rec.push(t, &row);
         }
         windows.sample(&mut acc, t, &p);
-        acc.tracking.add(x_ref - x, dt);
+        if x_ref.is_finite() {
+            acc.tracking.add(x_ref - x, dt);
+        }
 
         // Mechanics over [t, t + dt] with the cylinder force of the pressures
         // at t (a kick with forces at integer times, as Stormer-Verlet).
@@ -222,7 +166,7 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
         let v_half = dx / dt;
         for k in 0..substeps {
             let x_end = x + v_half * ((k + 1) as f64 * h);
-            spool.step_with(u_ref, &spool_k);
+            spool.step_with(u_valve, &spool_k);
             let u = spool.position;
             let before = p;
             if !integrator.step(&mut p, h, |s| circuit_flows(prm, s, u, x_end, v_half).rates) {

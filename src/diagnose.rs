@@ -1,0 +1,182 @@
+//! `cranesim diagnose --model MODEL --measured FILE [--map FILE] [--json] [--report DIR]`.
+
+use scenarios::diagnose::{diagnose, CauseResult, DiagnoseOptions, Diagnosis};
+use scenarios::measured::{load_measured, read_channel_map, ModelChannels};
+use std::path::PathBuf;
+
+/// Arguments of `cranesim diagnose`.
+pub struct DiagnoseArgs {
+    pub model: String,
+    pub measured: PathBuf,
+    pub map: Option<PathBuf>,
+    pub json: bool,
+    pub report: Option<PathBuf>,
+    pub holdout: Vec<String>,
+    pub causes: Vec<String>,
+    pub set: Vec<String>,
+}
+
+fn cause_json(c: &CauseResult) -> serde_json::Value {
+    let params: serde_json::Map<String, serde_json::Value> = c
+        .params
+        .iter()
+        .map(|p| (p.path.clone(), serde_json::json!(p.value)))
+        .collect();
+    let intervals: serde_json::Map<String, serde_json::Value> = c
+        .params
+        .iter()
+        .map(|p| (p.path.clone(), serde_json::json!([p.interval.0, p.interval.1])))
+        .collect();
+    let no_effect: serde_json::Map<String, serde_json::Value> = c
+        .params
+        .iter()
+        .map(|p| (p.path.clone(), serde_json::json!(p.no_effect)))
+        .collect();
+    serde_json::json!({
+        "name": c.name, "description": c.description, "signature": c.signature,
+        "params": params, "intervals": intervals, "no_effect": no_effect,
+        "heldout_gain": c.heldout_gain, "gain_over_noise": c.gain_over_noise,
+        "cost_estimation": c.cost_estimation, "cost_heldout": c.cost_heldout, "score": c.score,
+        "significant": c.significant, "evaluations": c.evaluations,
+    })
+}
+
+/// The diagnosis as one JSON object.
+pub fn to_json(d: &Diagnosis, channels: &serde_json::Value) -> serde_json::Value {
+    serde_json::json!({
+        "verdict": d.verdict,
+        "named": d.named,
+        "ambiguous_with": d.ambiguous_with,
+        "causes": d.causes.iter().map(cause_json).collect::<Vec<_>>(),
+        "combined": d.combined.as_ref().map(cause_json),
+        "estimation": d.estimation, "heldout": d.heldout,
+        "noise": d.noise.iter().map(|(c, s)| (c.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>(),
+        "baseline": {"cost_estimation": d.baseline.0, "cost_heldout": d.baseline.1,
+                     "samples_estimation": d.baseline.2, "samples_heldout": d.baseline.3},
+        "channels": channels,
+        "final_overrides": d.final_overrides.iter().map(|(p, v)| (p.clone(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+    })
+}
+
+/// Runs `cranesim diagnose`.
+pub fn run(a: DiagnoseArgs) -> Result<(), String> {
+    let model = scenarios::models::find(&a.model)?;
+    let rc = model.replay_channels();
+    if rc.inputs.is_empty() {
+        return Err(format!("model `{}` cannot replay measured data", model.name()));
+    }
+    let mc = ModelChannels {
+        inputs: rc
+            .inputs
+            .iter()
+            .map(|c| (c.name.to_string(), c.unit.to_string()))
+            .collect(),
+        outputs: rc
+            .outputs
+            .iter()
+            .map(|c| (c.name.to_string(), c.unit.to_string()))
+            .collect(),
+    };
+    let map = a.map.as_deref().map(read_channel_map).transpose()?;
+    let data = load_measured(&a.measured, map.as_ref(), &mc)?;
+    if let Some(dir) = &a.report {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("--report: cannot create {}: {e}", dir.display()))?;
+    }
+    for w in &data.warnings {
+        eprintln!("warning: {w}");
+    }
+    let fixed = crate::simulate::parse_overrides(&a.set)?;
+    let names: Vec<&str> = data.experiments.iter().map(|e| e.name.as_str()).collect();
+    let holdout = if a.holdout.is_empty() {
+        None
+    } else {
+        Some(
+            a.holdout
+                .iter()
+                .map(|h| {
+                    names.iter().position(|n| n == h).ok_or_else(|| {
+                        format!(
+                            "--holdout `{h}`: no such experiment; the data has {}",
+                            names.join(", ")
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        )
+    };
+    let known: Vec<&str> = model.causes().iter().map(|c| c.name).collect();
+    for c in &a.causes {
+        if !known.contains(&c.as_str()) {
+            return Err(format!(
+                "--cause `{c}`: unknown; the causes of `{}` are {}",
+                model.name(),
+                known.join(", ")
+            ));
+        }
+    }
+    let opts = DiagnoseOptions {
+        holdout,
+        only: (!a.causes.is_empty()).then(|| a.causes.clone()),
+        ..DiagnoseOptions::default()
+    };
+    let settings = vec![fixed.clone(); data.experiments.len()];
+    let start = std::time::Instant::now();
+    let d = diagnose(model, &data.experiments, settings.clone(), &opts)?;
+    let wall = start.elapsed().as_secs_f64();
+    let report = crate::report::channel_report(model, &data.experiments, &settings, &d);
+    if let Some(dir) = &a.report {
+        crate::report::write_report(dir, model, &data.experiments, &settings, &d)?;
+    }
+    if a.json {
+        println!("{}", to_json(&d, &report.json));
+        return Ok(());
+    }
+    println!(
+        "{} experiments ({} estimation, held out: {}); noise: {}",
+        data.experiments.len(),
+        d.estimation.len(),
+        d.heldout.join(", "),
+        d.noise
+            .iter()
+            .map(|(c, s)| format!("{c} {s:.3e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "baseline cost per held-out sample {:.2} (1.0 = noise only)",
+        d.baseline.1 / d.baseline.3 as f64
+    );
+    println!(
+        "{:<3} {:<20} {:>5} {:>12} {:>12}  parameters (95 % interval)",
+        "", "cause", "sig", "heldout_gain", "gain/noise"
+    );
+    for (i, c) in d.causes.iter().enumerate() {
+        let ps: Vec<String> = c
+            .params
+            .iter()
+            .map(|p| {
+                format!(
+                    "{} = {:.4e} [{:.3e}, {:.3e}]",
+                    p.path, p.value, p.interval.0, p.interval.1
+                )
+            })
+            .collect();
+        println!(
+            "{:<3} {:<20} {:>5} {:>12.4} {:>12.3}  {}",
+            i + 1,
+            c.name,
+            if c.significant { "yes" } else { "no" },
+            c.heldout_gain,
+            c.gain_over_noise,
+            ps.join("; ")
+        );
+    }
+    if let Some(c) = &d.combined {
+        println!("best pair {}: held-out gain {:.4}", c.name, c.heldout_gain);
+    }
+    println!("{}", report.text);
+    println!("verdict: {}", d.verdict);
+    println!("({wall:.1} s)");
+    Ok(())
+}
