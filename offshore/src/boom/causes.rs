@@ -1,6 +1,8 @@
 //! The diagnosis cause library of the boom (issue 4): each candidate effect
 //! as the boom parameters it frees, their no-effect values and bounds, and
-//! the residual signature it explains.
+//! the residual signature it explains. Sensor offsets are not a cause here:
+//! the diagnosis estimates them with every fit (nuisance parameters) and
+//! reports them as a finding of their own.
 
 use engine::identify::cause::{Cause, CauseParam};
 
@@ -87,7 +89,7 @@ pub fn boom_causes() -> Vec<Cause> {
             name: "payload_mass",
             description: "the load is heavier or lighter than the assumed 5000 kg (boom and load, paper III §2)",
             signature: "p2 level off at rest and in every motion in proportion, oil-column frequency shifted",
-            params: vec![lin("geometry.mass", 5000.0, 500.0, 2.0e4)],
+            params: vec![log("geometry.mass", 5000.0, 1000.0, 2.0e4, 5000.0)],
         },
         Cause {
             name: "payload_cog",
@@ -106,16 +108,6 @@ pub fn boom_causes() -> Vec<Cause> {
             description: "the sensors filter (common first-order lag)",
             signature: "measured signals lag the simulated ones equally, oscillations attenuated",
             params: vec![log("sensors.lag", 0.0, 1e-3, 1.0, 1e-3)],
-        },
-        Cause {
-            name: "sensor_offset",
-            description: "sensor offsets (calibration) of x, p2 and p3",
-            signature: "constant residual in a channel, the same in every phase and experiment",
-            params: vec![
-                lin("sensors.x_offset", 0.0, -0.05, 0.05),
-                lin("sensors.p2_offset", 0.0, -5.0e6, 5.0e6),
-                lin("sensors.p3_offset", 0.0, -5.0e6, 5.0e6),
-            ],
         },
     ]
 }

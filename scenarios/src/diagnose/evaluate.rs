@@ -41,6 +41,9 @@ pub struct Evaluator<'a> {
     settings: Vec<Vec<(String, f64)>>,
     /// Output channels compared, with their noise standard deviation (SI units).
     pub channels: Vec<(String, f64)>,
+    /// Shift added to the initial value of the first output (the stroke of
+    /// the boom) [SI]: to propagate the initial-state uncertainty.
+    initial_shift: f64,
 }
 
 /// Simulated outputs of one experiment at the measured sample times.
@@ -78,6 +81,18 @@ impl<'a> Evaluator<'a> {
             experiments,
             settings,
             channels,
+            initial_shift: 0.0,
+        }
+    }
+
+    /// The same data with the initial value of the first output shifted by `shift`.
+    pub fn with_initial_shift(&self, shift: f64) -> Evaluator<'a> {
+        Evaluator {
+            model: self.model,
+            experiments: self.experiments,
+            settings: self.settings.clone(),
+            channels: self.channels.clone(),
+            initial_shift: shift,
         }
     }
 
@@ -111,6 +126,10 @@ impl<'a> Evaluator<'a> {
                 (n.clone(), y[..k].iter().sum::<f64>() / k as f64)
             })
             .collect();
+        let mut initial = initial;
+        if let Some(first) = initial.first_mut() {
+            first.1 += self.initial_shift;
+        }
         let input = ReplayInput {
             dt,
             inputs: &e.inputs,
@@ -146,23 +165,56 @@ impl<'a> Evaluator<'a> {
         Some(Replayed { outputs })
     }
 
-    /// Normalised residuals of experiments `which` with `overrides`,
-    /// concatenated channel by channel; None if a replay failed.
-    pub fn residuals(&self, which: &[usize], overrides: &[(String, f64)]) -> Option<Vec<f64>> {
-        let mut r = Vec::new();
+    /// Normalised residuals of experiments `which` with `overrides`, one
+    /// vector per channel (experiments concatenated); None if a replay failed.
+    pub fn raw_residuals(&self, which: &[usize], overrides: &[(String, f64)]) -> Option<Vec<Vec<f64>>> {
+        let mut r = vec![Vec::new(); self.channels.len()];
         for &i in which {
             let sim = self.replay(i, overrides)?;
             let e = &self.experiments[i];
-            for ((name, sigma), y_sim) in self.channels.iter().zip(&sim.outputs) {
+            for (c, ((name, sigma), y_sim)) in self.channels.iter().zip(&sim.outputs).enumerate() {
                 let y = e.output(name)?;
-                for k in 0..y.len() {
-                    if e.mask[k] {
-                        r.push((y[k] - y_sim[k]) / sigma);
-                    }
-                }
+                r[c].extend(
+                    (0..y.len())
+                        .filter(|&k| e.mask[k])
+                        .map(|k| (y[k] - y_sim[k]) / sigma),
+                );
             }
         }
         Some(r)
+    }
+
+    /// Residuals with per-channel sensor offsets removed: the offsets
+    /// (normalised, one per channel) are estimated as the channel means when
+    /// `offsets` is None (closed-form nuisance parameters: every fit carries
+    /// them), else the given ones are subtracted. Returns the flattened
+    /// residuals and the offsets used.
+    pub fn residuals(
+        &self,
+        which: &[usize],
+        overrides: &[(String, f64)],
+        offsets: Option<&[f64]>,
+    ) -> Option<(Vec<f64>, Vec<f64>)> {
+        let raw = self.raw_residuals(which, overrides)?;
+        let o: Vec<f64> = match offsets {
+            Some(o) => o.to_vec(),
+            None => raw
+                .iter()
+                .map(|r| {
+                    if r.is_empty() {
+                        0.0
+                    } else {
+                        r.iter().sum::<f64>() / r.len() as f64
+                    }
+                })
+                .collect(),
+        };
+        let flat = raw
+            .iter()
+            .zip(&o)
+            .flat_map(|(r, oc)| r.iter().map(move |v| v - oc))
+            .collect();
+        Some((flat, o))
     }
 
     /// The measured series of channel `c` of experiment `i`.

@@ -20,12 +20,15 @@
 //!    separable with these experiments.
 
 pub mod evaluate;
+pub mod fitting;
+pub mod offsets;
 
 use crate::measured::Experiment;
 use engine::identify::cause::Cause;
-use engine::identify::fit::{confidence_interval, inflate, levenberg_marquardt, Bound, FitOptions, Scale};
+use engine::identify::fit::{Bound, Scale};
 use engine::sim::Model;
 use evaluate::Evaluator;
+use fitting::{fit, sum_sq};
 use rayon::prelude::*;
 
 /// Settings of a diagnosis.
@@ -41,6 +44,11 @@ pub struct DiagnoseOptions {
     pub ambiguity: f64,
     /// Only these causes (default: all of the model's).
     pub only: Option<Vec<String>>,
+    /// Standard uncertainty of the initial stroke [m]: a stroke sensor's
+    /// calibration offset cannot be told from another initial state, so its
+    /// effect on the fitted parameters is added to their intervals.
+    /// Assumption: 0.1 mm, the absolute accuracy of a cylinder position sensor.
+    pub initial_uncertainty: f64,
 }
 
 impl Default for DiagnoseOptions {
@@ -51,6 +59,7 @@ impl Default for DiagnoseOptions {
             noise_floor: 0.1,
             ambiguity: 0.05,
             only: None,
+            initial_uncertainty: 1e-4,
         }
     }
 }
@@ -133,142 +142,6 @@ fn bounds_of(c: &Cause) -> Vec<Bound> {
         .collect()
 }
 
-/// Integrated autocorrelation factor 1 + 2 sum rho_k of residuals (k up to
-/// the first non-positive rho, at most 200): the variance inflation of a
-/// mean over correlated samples, applied to the fitted parameters' covariance.
-fn correlation_inflation(r: &[f64]) -> f64 {
-    let n = r.len();
-    if n < 10 {
-        return 1.0;
-    }
-    let m = r.iter().sum::<f64>() / n as f64;
-    let var: f64 = r.iter().map(|x| (x - m).powi(2)).sum::<f64>();
-    if var <= 0.0 {
-        return 1.0;
-    }
-    let mut f = 1.0;
-    for k in 1..200.min(n / 2) {
-        let c: f64 = (0..n - k).map(|i| (r[i] - m) * (r[i + k] - m)).sum::<f64>() / var;
-        if c <= 0.0 {
-            break;
-        }
-        f += 2.0 * c;
-    }
-    f
-}
-
-struct Fitted {
-    values: Vec<f64>,
-    intervals: Vec<(f64, f64)>,
-    cost_estimation: f64,
-    evaluations: usize,
-}
-
-/// Fits the parameters `params` (with bounds and start values) on `est`.
-fn fit(
-    ev: &Evaluator,
-    est: &[usize],
-    paths: &[&str],
-    bounds: &[Bound],
-    start: &[f64],
-    opts: &DiagnoseOptions,
-) -> Fitted {
-    let batch = |xs: &[Vec<f64>]| -> Vec<Option<Vec<f64>>> {
-        xs.par_iter()
-            .map(|x| {
-                let o: Vec<(String, f64)> = paths
-                    .iter()
-                    .map(|p| p.to_string())
-                    .zip(x.iter().copied())
-                    .collect();
-                ev.residuals(est, &o)
-            })
-            .collect()
-    };
-    // Long records (~1e4 residuals): a tight relative tolerance, else the
-    // fit stops ~sqrt(tol m) standard errors short (fit.rs note).
-    let fo = FitOptions {
-        max_evaluations: opts.max_evaluations,
-        tolerance: 1e-6,
-        ..FitOptions::default()
-    };
-    // Oscillating records make the cost multimodal in the parameters that
-    // set a frequency (a phase error wraps): scan a coarse grid first and
-    // start the local fit from its best point.
-    let grid = scan_grid(bounds, start);
-    let costs: Vec<f64> = batch(&grid).iter().map(sum_sq).collect();
-    let best = costs
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(k, _)| k)
-        .unwrap_or(0);
-    let mut res = levenberg_marquardt(&grid[best], bounds, &batch, &fo);
-    res.evaluations += grid.len();
-    let inflation = correlation_inflation(&res.residuals);
-    inflate(&mut res, inflation);
-    let intervals = (0..paths.len())
-        .map(|i| confidence_interval(&res, i, 1.96))
-        .collect();
-    Fitted {
-        values: res.params.clone(),
-        intervals,
-        cost_estimation: 2.0 * res.cost,
-        evaluations: res.evaluations,
-    }
-}
-
-/// Points per parameter of the start scan (fewer for more parameters, so a
-/// scan costs at most ~40 replays).
-fn scan_points(n: usize) -> usize {
-    match n {
-        1 => 13,
-        2 => 6,
-        _ => 1,
-    }
-}
-
-/// The start point and a full-factorial grid over the bounds (log-spaced for log scales).
-fn scan_grid(bounds: &[Bound], start: &[f64]) -> Vec<Vec<f64>> {
-    let k = scan_points(bounds.len());
-    let mut grid = vec![start.to_vec()];
-    if k < 2 {
-        return grid;
-    }
-    let axis = |b: &Bound| -> Vec<f64> {
-        (0..k)
-            .map(|i| {
-                let u = i as f64 / (k - 1) as f64;
-                match b.scale {
-                    Scale::Log => b.lo * (b.hi / b.lo).powf(u),
-                    Scale::Linear => b.lo + (b.hi - b.lo) * u,
-                }
-            })
-            .collect()
-    };
-    let axes: Vec<Vec<f64>> = bounds.iter().map(axis).collect();
-    let total = k.pow(bounds.len() as u32);
-    for idx in 0..total {
-        let mut rest = idx;
-        let p: Vec<f64> = axes
-            .iter()
-            .map(|a| {
-                let v = a[rest % k];
-                rest /= k;
-                v
-            })
-            .collect();
-        grid.push(p);
-    }
-    grid
-}
-
-fn sum_sq(r: &Option<Vec<f64>>) -> f64 {
-    r.as_ref()
-        .map(|r| r.iter().map(|x| x * x).sum())
-        .unwrap_or(f64::INFINITY)
-}
-
 /// Runs the diagnosis of `experiments` with the causes of `model`.
 pub fn diagnose(
     model: &dyn Model,
@@ -300,11 +173,13 @@ pub fn diagnose(
         None => vec![0],
     };
     let est: Vec<usize> = (0..n_exp).filter(|i| !held.contains(i) || n_exp == 1).collect();
-    let base_est = ev
-        .residuals(&est, &[])
+    // Baseline: the nominal model, sensor offsets estimated on the estimation
+    // experiments (nuisance parameters of every model) and kept for held-out.
+    let (base_est, offsets0) = ev
+        .residuals(&est, &[], None)
         .ok_or("the nominal model fails to replay the estimation experiments")?;
-    let base_held = ev
-        .residuals(&held, &[])
+    let (base_held, _) = ev
+        .residuals(&held, &[], Some(&offsets0))
         .ok_or("the nominal model fails to replay the held-out experiments")?;
     let (n_est, n_held) = (base_est.len(), base_held.len());
     let (j0_est, j0_held) = (sum_sq(&Some(base_est)), sum_sq(&Some(base_held)));
@@ -320,51 +195,54 @@ pub fn diagnose(
             model.name()
         ));
     }
-    let evaluate =
-        |name: String, desc: &str, sig: &str, cause_params: Vec<(&Cause, usize)>, start: Vec<f64>| {
-            let paths: Vec<&str> = cause_params.iter().map(|(c, i)| c.params[*i].path).collect();
-            let bounds: Vec<Bound> = cause_params.iter().map(|(c, i)| bounds_of(c)[*i]).collect();
-            let f = fit(&ev, &est, &paths, &bounds, &start, opts);
-            let overrides: Vec<(String, f64)> = paths
-                .iter()
-                .map(|p| p.to_string())
-                .zip(f.values.iter().copied())
-                .collect();
-            let j_held = sum_sq(&ev.residuals(&held, &overrides));
-            let params: Vec<FittedParam> = cause_params
-                .iter()
-                .enumerate()
-                .map(|(k, (c, i))| FittedParam {
-                    path: c.params[*i].path.to_string(),
-                    value: f.values[k],
-                    interval: f.intervals[k],
-                    no_effect: c.params[*i].no_effect,
-                    covers_no_effect: c.covers_no_effect(*i, f.intervals[k]),
-                })
-                .collect();
-            let gain_over_noise = (j0_held - j_held) / n_held as f64;
-            let significant =
-                gain_over_noise >= opts.noise_floor && params.iter().any(|p| !p.covers_no_effect);
-            CauseResult {
-                name,
-                description: desc.to_string(),
-                signature: sig.to_string(),
-                params,
-                cost_estimation: f.cost_estimation,
-                cost_heldout: j_held,
-                heldout_gain: 1.0 - j_held / j0_held,
-                gain_over_noise,
-                score: j_held + paths.len() as f64 * (n_held as f64).ln(),
-                significant,
-                evaluations: f.evaluations,
-            }
-        };
+    let evaluate = |name: String,
+                    desc: &str,
+                    sig: &str,
+                    cause_params: Vec<(&Cause, usize)>,
+                    start: Vec<f64>,
+                    scan_from: usize| {
+        let paths: Vec<&str> = cause_params.iter().map(|(c, i)| c.params[*i].path).collect();
+        let bounds: Vec<Bound> = cause_params.iter().map(|(c, i)| bounds_of(c)[*i]).collect();
+        let f = fit(&ev, &est, &paths, &bounds, &start, scan_from, opts);
+        let overrides: Vec<(String, f64)> = paths
+            .iter()
+            .map(|p| p.to_string())
+            .zip(f.values.iter().copied())
+            .collect();
+        let j_held = sum_sq(&ev.residuals(&held, &overrides, Some(&f.offsets)).map(|(r, _)| r));
+        let params: Vec<FittedParam> = cause_params
+            .iter()
+            .enumerate()
+            .map(|(k, (c, i))| FittedParam {
+                path: c.params[*i].path.to_string(),
+                value: f.values[k],
+                interval: f.intervals[k],
+                no_effect: c.params[*i].no_effect,
+                covers_no_effect: c.covers_no_effect(*i, f.intervals[k]),
+            })
+            .collect();
+        let gain_over_noise = (j0_held - j_held) / n_held as f64;
+        let significant = gain_over_noise >= opts.noise_floor && params.iter().any(|p| !p.covers_no_effect);
+        CauseResult {
+            name,
+            description: desc.to_string(),
+            signature: sig.to_string(),
+            params,
+            cost_estimation: f.cost_estimation,
+            cost_heldout: j_held,
+            heldout_gain: 1.0 - j_held / j0_held,
+            gain_over_noise,
+            score: j_held + paths.len() as f64 * (n_held as f64).ln(),
+            significant,
+            evaluations: f.evaluations,
+        }
+    };
     let mut results: Vec<CauseResult> = causes
         .par_iter()
         .map(|c| {
             let pairs: Vec<(&Cause, usize)> = (0..c.params.len()).map(|i| (c, i)).collect();
             let start = c.params.iter().map(|p| p.start).collect();
-            evaluate(c.name.to_string(), c.description, c.signature, pairs, start)
+            evaluate(c.name.to_string(), c.description, c.signature, pairs, start, 0)
         })
         .collect();
     results.sort_by(|a, b| {
@@ -372,7 +250,6 @@ pub fn diagnose(
             .cmp(&a.significant)
             .then(a.score.total_cmp(&b.score))
     });
-
     let significant: Vec<&CauseResult> = results.iter().filter(|r| r.significant).collect();
     let mut named = Vec::new();
     let mut ambiguous_with = None;
@@ -394,7 +271,13 @@ pub fn diagnose(
                 .expect("fitted causes come from the list")
         };
         let c1 = cause_of(&best.name);
-        let pairs: Vec<CauseResult> = significant[1..]
+        // Every other model cause, not only those significant alone: a
+        // second effect can hide behind the first until that is fitted.
+        let others: Vec<&CauseResult> = results
+            .iter()
+            .filter(|r| r.name != best.name && causes.iter().any(|c| c.name == r.name))
+            .collect();
+        let pairs: Vec<CauseResult> = others
             .par_iter()
             .map(|other| {
                 let c2 = cause_of(&other.name);
@@ -404,10 +287,10 @@ pub fn diagnose(
                     .params
                     .iter()
                     .map(|p| p.value)
-                    .chain(other.params.iter().map(|p| p.value))
+                    .chain(c2.params.iter().map(|p| p.start))
                     .collect();
                 let name = format!("{}+{}", c1.name, c2.name);
-                evaluate(name, c2.description, c2.signature, cp, start)
+                evaluate(name, c2.description, c2.signature, cp, start, c1.params.len())
             })
             .collect();
         if let Some(pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
@@ -422,6 +305,18 @@ pub fn diagnose(
             combined = Some(pair);
         }
     }
+    // Sensor offsets of the final model, a finding of their own.
+    if let Some(f) = offsets::offset_finding(&ev, &est, &held, &final_overrides, opts) {
+        if f.significant {
+            named.push(f.name.clone());
+        }
+        results.push(f);
+        results.sort_by(|a, b| {
+            b.significant
+                .cmp(&a.significant)
+                .then(a.score.total_cmp(&b.score))
+        });
+    }
     let verdict = match (named.as_slice(), &ambiguous_with) {
         ([], _) => format!(
             "no significant discrepancy: no cause gains {:.2} noise variances per held-out sample (baseline {:.2} per sample)",
@@ -431,9 +326,11 @@ pub fn diagnose(
         ([one], Some(other)) => format!(
             "{one} or {other}: both explain the discrepancy equally well; these experiments cannot tell them apart"
         ),
-        ([one], None) => format!("{one}: {}", results[0].description),
-        ([a, b], _) => format!("{a} and {b}: two effects, each significant on held-out data"),
-        _ => unreachable!("at most two named causes"),
+        ([one], None) => {
+            let desc = results.iter().find(|r| &r.name == one).map(|r| r.description.clone()).unwrap_or_default();
+            format!("{one}: {desc}")
+        }
+        (many, _) => format!("{}: {} effects, each significant on held-out data", many.join(" and "), many.len()),
     };
     Ok(Diagnosis {
         estimation: est.iter().map(|&i| ev.name(i).to_string()).collect(),

@@ -1,0 +1,264 @@
+//! Fitting one candidate: a coarse start scan, bounded Levenberg–Marquardt,
+//! and parameter intervals that include autocorrelated residuals and the
+//! uncertainty of the initial state.
+
+use super::evaluate::Evaluator;
+use super::DiagnoseOptions;
+use engine::identify::fit::{confidence_interval, inflate, levenberg_marquardt, Bound, FitOptions, Scale};
+use rayon::prelude::*;
+
+/// A fitted candidate.
+pub struct Fitted {
+    /// Fitted values.
+    pub values: Vec<f64>,
+    /// Sensor offsets (normalised) estimated with the fit.
+    pub offsets: Vec<f64>,
+    /// 95 % intervals.
+    pub intervals: Vec<(f64, f64)>,
+    /// Estimation cost sum(r^2).
+    pub cost_estimation: f64,
+    /// Replays spent.
+    pub evaluations: usize,
+}
+
+/// Sum of squares, infinite for a failed replay.
+pub fn sum_sq(r: &Option<Vec<f64>>) -> f64 {
+    r.as_ref()
+        .map(|r| r.iter().map(|x| x * x).sum())
+        .unwrap_or(f64::INFINITY)
+}
+
+fn overrides(paths: &[&str], x: &[f64]) -> Vec<(String, f64)> {
+    paths
+        .iter()
+        .map(|p| p.to_string())
+        .zip(x.iter().copied())
+        .collect()
+}
+
+/// Integrated autocorrelation factor 1 + 2 sum rho_k of residuals (k up to
+/// the first non-positive rho, at most 200): the variance inflation of a
+/// mean over correlated samples, applied to the fitted parameters' covariance.
+pub fn correlation_inflation(r: &[f64]) -> f64 {
+    let n = r.len();
+    if n < 10 {
+        return 1.0;
+    }
+    let m = r.iter().sum::<f64>() / n as f64;
+    let var: f64 = r.iter().map(|x| (x - m).powi(2)).sum::<f64>();
+    if var <= 0.0 {
+        return 1.0;
+    }
+    let mut f = 1.0;
+    for k in 1..200.min(n / 2) {
+        let c: f64 = (0..n - k).map(|i| (r[i] - m) * (r[i + k] - m)).sum::<f64>() / var;
+        if c <= 0.0 {
+            break;
+        }
+        f += 2.0 * c;
+    }
+    f
+}
+
+/// Points per parameter of the start scan (fewer for more parameters, so a
+/// scan costs at most ~40 replays).
+fn scan_points(n: usize) -> usize {
+    match n {
+        1 => 13,
+        2 => 6,
+        _ => 1,
+    }
+}
+
+/// The start point and a full-factorial grid over the bounds of the
+/// parameters `from..` (log-spaced for log scales), the others held at their
+/// start values.
+fn scan_grid(bounds: &[Bound], start: &[f64], from: usize) -> Vec<Vec<f64>> {
+    let scanned = &bounds[from..];
+    let k = scan_points(scanned.len());
+    let mut grid = vec![start.to_vec()];
+    if k < 2 {
+        return grid;
+    }
+    let axes: Vec<Vec<f64>> = scanned
+        .iter()
+        .map(|b| {
+            (0..k)
+                .map(|i| {
+                    let u = i as f64 / (k - 1) as f64;
+                    match b.scale {
+                        Scale::Log => b.lo * (b.hi / b.lo).powf(u),
+                        Scale::Linear => b.lo + (b.hi - b.lo) * u,
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    for idx in 0..k.pow(scanned.len() as u32) {
+        let mut rest = idx;
+        let mut p = start.to_vec();
+        for (j, a) in axes.iter().enumerate() {
+            p[from + j] = a[rest % k];
+            rest /= k;
+        }
+        grid.push(p);
+    }
+    grid
+}
+
+/// Fits `paths` (bounds, start values) on the estimation experiments `est`,
+/// the sensor offsets estimated with every evaluation. The start scan covers
+/// the parameters `scan_from..` (a second cause added to a fitted first one
+/// is scanned with the first held at its fit).
+pub fn fit(
+    ev: &Evaluator,
+    est: &[usize],
+    paths: &[&str],
+    bounds: &[Bound],
+    start: &[f64],
+    scan_from: usize,
+    opts: &DiagnoseOptions,
+) -> Fitted {
+    let batch = |xs: &[Vec<f64>]| -> Vec<Option<Vec<f64>>> {
+        xs.par_iter()
+            .map(|x| ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r))
+            .collect()
+    };
+    // Long records (~1e4 residuals): a tight relative tolerance, else the
+    // fit stops ~sqrt(tol m) standard errors short (fit.rs note).
+    let fo = FitOptions {
+        max_evaluations: opts.max_evaluations,
+        tolerance: 1e-6,
+        ..FitOptions::default()
+    };
+    // Oscillating records make the cost multimodal in the parameters that
+    // set a frequency (a phase error wraps): scan a coarse grid first and
+    // start the local fit from its best point.
+    let grid = scan_grid(bounds, start, scan_from);
+    let costs: Vec<f64> = batch(&grid).iter().map(sum_sq).collect();
+    let best = costs
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, _)| k)
+        .unwrap_or(0);
+    let mut res = levenberg_marquardt(&grid[best], bounds, &batch, &fo);
+    res.evaluations += grid.len();
+    let inflation = correlation_inflation(&res.residuals);
+    inflate(&mut res, inflation);
+    let offsets = ev
+        .residuals(est, &overrides(paths, &res.params), None)
+        .map(|(_, o)| o)
+        .unwrap_or_else(|| vec![0.0; ev.channels.len()]);
+    let sys = initial_state_sensitivity(ev, est, paths, bounds, &res.params, opts.initial_uncertainty);
+    let intervals = (0..paths.len())
+        .map(|i| {
+            let stat = confidence_interval(&res, i, 1.96);
+            let half = 0.5 * (stat.1 - stat.0);
+            let total = (half * half + (1.96 * sys[i]).powi(2)).sqrt();
+            let mid = res.params[i];
+            (
+                (mid - total).max(bounds[i].lo).min(stat.0),
+                (mid + total).min(bounds[i].hi).max(stat.1),
+            )
+        })
+        .collect();
+    Fitted {
+        values: res.params.clone(),
+        offsets,
+        intervals,
+        cost_estimation: 2.0 * res.cost,
+        evaluations: res.evaluations + paths.len() + 2,
+    }
+}
+
+/// Change of the fitted parameters [their units] when the initial state
+/// moves by `shift` (one standard uncertainty): the Gauss–Newton response
+/// (J^T J)^-1 J^T (r(x0 + shift) - r(x0)), J by forward differences at the
+/// solution. n + 2 replays, in parallel.
+fn initial_state_sensitivity(
+    ev: &Evaluator,
+    est: &[usize],
+    paths: &[&str],
+    bounds: &[Bound],
+    theta: &[f64],
+    shift: f64,
+) -> Vec<f64> {
+    let n = theta.len();
+    if shift <= 0.0 {
+        return vec![0.0; n];
+    }
+    let steps: Vec<f64> = (0..n)
+        .map(|i| {
+            let h = 1e-4
+                * (bounds[i].hi - bounds[i].lo)
+                    .abs()
+                    .min(theta[i].abs().max(bounds[i].lo.abs()).max(1e-300));
+            if theta[i] + h > bounds[i].hi {
+                -h
+            } else {
+                h
+            }
+        })
+        .collect();
+    let mut points: Vec<Vec<f64>> = vec![theta.to_vec()];
+    for i in 0..n {
+        let mut x = theta.to_vec();
+        x[i] += steps[i];
+        points.push(x);
+    }
+    let shifted = ev.with_initial_shift(shift);
+    let mut runs: Vec<Option<Vec<f64>>> = points
+        .par_iter()
+        .map(|x| ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r))
+        .collect();
+    let rs = shifted
+        .residuals(est, &overrides(paths, theta), None)
+        .map(|(r, _)| r);
+    let unknown = vec![f64::INFINITY; n];
+    let Some(r0) = runs.remove(0) else { return unknown };
+    let Some(rs) = rs else { return unknown };
+    let Some(cols) = runs
+        .into_iter()
+        .zip(&steps)
+        .map(|(r, h)| r.map(|r| r.iter().zip(&r0).map(|(a, b)| (a - b) / h).collect::<Vec<f64>>()))
+        .collect::<Option<Vec<_>>>()
+    else {
+        return unknown;
+    };
+    let d: Vec<f64> = rs.iter().zip(&r0).map(|(a, b)| a - b).collect();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let mut a: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| dot(&cols[i], &cols[j])).collect())
+        .collect();
+    let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
+    solve_small(&mut a, &mut b)
+        .map(|x| x.iter().map(|v| v.abs()).collect())
+        .unwrap_or(unknown)
+}
+
+/// Gaussian elimination with partial pivoting for a small dense system.
+fn solve_small(a: &mut [Vec<f64>], b: &mut [f64]) -> Option<Vec<f64>> {
+    let n = b.len();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
+        if a[p][k] == 0.0 || !a[p][k].is_finite() {
+            return None;
+        }
+        a.swap(k, p);
+        b.swap(k, p);
+        for i in k + 1..n {
+            let m = a[i][k] / a[k][k];
+            for j in k..n {
+                let akj = a[k][j];
+                a[i][j] -= m * akj;
+            }
+            b[i] -= m * b[k];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
+        x[k] = (b[k] - (k + 1..n).map(|j| a[k][j] * x[j]).sum::<f64>()) / a[k][k];
+    }
+    Some(x)
+}
