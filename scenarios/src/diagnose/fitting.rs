@@ -238,6 +238,7 @@ fn initial_state_sensitivity(
 }
 
 /// Gaussian elimination with partial pivoting for a small dense system.
+#[allow(clippy::needless_range_loop)] // index form mirrors the elimination formulas
 fn solve_small(a: &mut [Vec<f64>], b: &mut [f64]) -> Option<Vec<f64>> {
     let n = b.len();
     for k in 0..n {
