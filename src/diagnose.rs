@@ -5,14 +5,31 @@ use scenarios::measured::{load_measured, read_channel_map, ModelChannels};
 use std::path::PathBuf;
 
 /// Arguments of `cranesim diagnose`.
+#[derive(clap::Args)]
 pub struct DiagnoseArgs {
+    /// Model name.
+    #[arg(long)]
     pub model: String,
+    /// Measured data (Parquet or CSV).
+    #[arg(long)]
     pub measured: PathBuf,
+    /// Channel map (TOML); default: columns named like the model's channels, SI units.
+    #[arg(long)]
     pub map: Option<PathBuf>,
+    /// Print the result as one JSON object.
+    #[arg(long)]
     pub json: bool,
+    /// Write plots and a Parquet of residuals into this directory.
+    #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Held-out experiment name (repeatable; default: the last experiment).
+    #[arg(long)]
     pub holdout: Vec<String>,
+    /// Fit only these causes (repeatable; default: all).
+    #[arg(long = "cause")]
     pub causes: Vec<String>,
+    /// Known settings of the test rig applied to every experiment (`--set path=value`).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
 }
 

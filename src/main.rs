@@ -30,93 +30,11 @@ enum Command {
     /// List the models and built-in scenarios.
     List,
     /// Run a scenario's batch of cycles in parallel, writing one Parquet row per cycle.
-    Run {
-        /// Built-in scenario name or scenario file (default: the first built-in, see `cranesim list`).
-        scenario: Option<String>,
-        /// Number of cycles (overrides the scenario).
-        #[arg(long)]
-        cycles: Option<u64>,
-        /// Seed of the per-cycle random streams (overrides the scenario).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Results file (default: <scenario name>.parquet).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Also write the kept channels of the cycles to this Parquet file.
-        #[arg(long)]
-        timeseries: Option<PathBuf>,
-        /// Run only the K-th of N disjoint slices of the cycles, e.g. 2/4.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// Continue an interrupted run with the same arguments.
-        #[arg(long)]
-        resume: bool,
-        /// Fix a parameter for all cycles: `--set cbv.psi=1` (repeatable; replaces a [vary] entry).
-        #[arg(long = "set", value_name = "PATH=VALUE")]
-        set: Vec<String>,
-        /// Draw the parameters only, without simulating (to inspect a design of experiments).
-        #[arg(long)]
-        sample_only: bool,
-        /// No progress output.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Run(crate::run::RunArgs),
     /// Compare a model with measured data, name the cause of the discrepancy, measure the gain.
-    Diagnose {
-        /// Model name.
-        #[arg(long)]
-        model: String,
-        /// Measured data (Parquet or CSV).
-        #[arg(long)]
-        measured: PathBuf,
-        /// Channel map (TOML); default: columns named like the model's channels, SI units.
-        #[arg(long)]
-        map: Option<PathBuf>,
-        /// Print the result as one JSON object.
-        #[arg(long)]
-        json: bool,
-        /// Write plots and a Parquet of residuals into this directory.
-        #[arg(long)]
-        report: Option<PathBuf>,
-        /// Held-out experiment name (repeatable; default: the last experiment).
-        #[arg(long)]
-        holdout: Vec<String>,
-        /// Fit only these causes (repeatable; default: all).
-        #[arg(long = "cause")]
-        causes: Vec<String>,
-        /// Known settings of the test rig applied to every experiment (`--set path=value`).
-        #[arg(long = "set", value_name = "PATH=VALUE")]
-        set: Vec<String>,
-    },
+    Diagnose(crate::diagnose::DiagnoseArgs),
     /// Synthesise measured data from a model with planted effects, sensor noise and offsets.
-    Measure {
-        /// Model name.
-        model: String,
-        /// A planted effect: a cause name or parameter path, `=` its value (repeatable).
-        #[arg(long = "plant-effect", value_name = "NAME=VALUE")]
-        effects: Vec<String>,
-        /// Sensor noise std per channel, e.g. `p=2.5e4,x=1e-4` (SI; `none` for none; default `x=1e-4,p=2.5e4`).
-        #[arg(long)]
-        noise: Vec<String>,
-        /// Sensor offsets per channel, e.g. `p2=5e4` (SI).
-        #[arg(long)]
-        offset: Vec<String>,
-        /// Seed of the noise.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Sample spacing of the data [s].
-        #[arg(long, default_value_t = 0.01)]
-        sample_dt: f64,
-        /// Mechanical step of the plant [s] (default: the model's own `numerics.dt`).
-        #[arg(long)]
-        plant_dt: Option<f64>,
-        /// Output file (Parquet).
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Measure(crate::measure::MeasureArgs),
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -157,70 +75,10 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
-        Command::Run {
-            scenario,
-            cycles,
-            seed,
-            jobs,
-            out,
-            timeseries,
-            shard,
-            resume,
-            set,
-            sample_only,
-            quiet,
-        } => run::run(run::RunArgs {
-            scenario,
-            cycles,
-            seed,
-            jobs,
-            out,
-            timeseries,
-            shard,
-            resume,
-            set,
-            sample_only,
-            quiet,
-        }),
+        Command::Run(args) => run::run(args),
         Command::Show { name } => run::show(&name),
-        Command::Diagnose {
-            model,
-            measured,
-            map,
-            json,
-            report,
-            holdout,
-            causes,
-            set,
-        } => diagnose::run(diagnose::DiagnoseArgs {
-            model,
-            measured,
-            map,
-            json,
-            report,
-            holdout,
-            causes,
-            set,
-        }),
-        Command::Measure {
-            model,
-            effects,
-            noise,
-            offset,
-            seed,
-            sample_dt,
-            plant_dt,
-            out,
-        } => measure::run(measure::MeasureArgs {
-            model,
-            effects,
-            noise,
-            offsets: offset,
-            seed,
-            sample_dt,
-            plant_dt,
-            out,
-        }),
+        Command::Diagnose(args) => diagnose::run(args),
+        Command::Measure(args) => measure::run(args),
         Command::Simulate {
             model,
             set,

@@ -2,18 +2,34 @@
 //! synthetic measured data with a planted effect (issue 4).
 
 use scenarios::synth::{default_experiments, synthesize, write_measured, PlantSpec};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `cranesim measure`.
+#[derive(clap::Args)]
 pub struct MeasureArgs {
+    /// Model name.
     pub model: String,
+    /// A planted effect: a cause name or parameter path, `=` its value (repeatable).
+    #[arg(long = "plant-effect", value_name = "NAME=VALUE")]
     pub effects: Vec<String>,
+    /// Sensor noise std per channel, e.g. `p=2.5e4,x=1e-4` (SI; `none` for none; default `x=1e-4,p=2.5e4`).
+    #[arg(long)]
     pub noise: Vec<String>,
+    /// Sensor offsets per channel, e.g. `p2=5e4` (SI).
+    #[arg(long = "offset")]
     pub offsets: Vec<String>,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Sample spacing of the data [s].
+    #[arg(long, default_value_t = 0.01)]
     pub sample_dt: f64,
+    /// Mechanical step of the plant [s] (default: the model's own `numerics.dt`).
+    #[arg(long)]
     pub plant_dt: Option<f64>,
-    pub out: std::path::PathBuf,
+    /// Output file (Parquet).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 /// Resolves `NAME=VALUE`: NAME a cause of the model (its first parameter) or a parameter path.

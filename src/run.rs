@@ -9,17 +9,39 @@ use scenarios::scenario::{parse, Plan};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `cranesim run`.
+#[derive(clap::Args)]
 pub struct RunArgs {
+    /// Built-in scenario name or scenario file (default: the first built-in, see `cranesim list`).
     pub scenario: Option<String>,
+    /// Number of cycles (overrides the scenario).
+    #[arg(long)]
     pub cycles: Option<u64>,
+    /// Seed of the per-cycle random streams (overrides the scenario).
+    #[arg(long)]
     pub seed: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
     pub jobs: Option<usize>,
+    /// Results file (default: <scenario name>.parquet).
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write the kept channels of the cycles to this Parquet file.
+    #[arg(long)]
     pub timeseries: Option<PathBuf>,
+    /// Run only the K-th of N disjoint slices of the cycles, e.g. 2/4.
+    #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    /// Continue an interrupted run with the same arguments.
+    #[arg(long)]
     pub resume: bool,
+    /// Fix a parameter for all cycles: `--set cbv.psi=1` (repeatable; replaces a [vary] entry).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// Draw the parameters only, without simulating (to inspect a design of experiments).
+    #[arg(long)]
     pub sample_only: bool,
+    /// No progress output.
+    #[arg(long)]
     pub quiet: bool,
 }
 
