@@ -113,6 +113,7 @@ planted! {
     finds_hose_compliance: "hose_compliance", "hoses.compliance", 5e-13, 3e-12;
     finds_friction_static: "friction_static", "cylinder.friction.fs", 2000.0, 6000.0;
     finds_friction_pressure: "friction_pressure", "cylinder.friction.cp", 0.04, 0.08;
+    finds_friction_stribeck: "friction_stribeck", "cylinder.friction.stribeck_excess", 3000.0, 8000.0;
     finds_cbv_pilot_ratio: "cbv_pilot_ratio", "cbv.psi", 1.5, 2.5;
     finds_cbv_cracking: "cbv_cracking", "cbv.p_crack", 2.05e7, 2.25e7;
     finds_valve_bandwidth: "valve_bandwidth", "dcv.spool.natural_frequency", 10.0, 20.0;
@@ -214,4 +215,35 @@ fn valve_lag_is_not_sensor_lag() {
         "valve_bandwidth",
         "sensor_lag",
     );
+}
+
+/// When the experiments cannot tell a pair apart, the diagnosis says so:
+/// holding still at two strokes, the load shows only through its static
+/// moment m g d, so a lighter load and a nearer centre of gravity are the
+/// same data; with motion (the default experiments) they are told apart
+/// (`finds_payload_mass`, `finds_payload_cog`).
+#[test]
+fn says_so_when_experiments_cannot_separate() {
+    let model = scenarios::models::find("boom").unwrap();
+    let hold = |name: &str, x: f64| ExperimentSpec {
+        name: name.into(),
+        settings: vec![("cycle.stroke_low".into(), x), ("cycle.stroke_high".into(), x)],
+    };
+    let spec = PlantSpec {
+        effects: vec![("geometry.mass".into(), 4000.0)],
+        noise: vec![("x".into(), 1e-4), ("p1".into(), 2.5e4), ("p2".into(), 2.5e4), ("p3".into(), 2.5e4)],
+        offsets: vec![],
+        seed: 15,
+        sample_dt: 0.01,
+        plant_dt: 5e-3,
+        experiments: vec![hold("hold-low", 0.1), hold("hold-mid", 0.4), hold("hold-high", 0.9)],
+    };
+    let data = synthesize(model, &spec).unwrap();
+    let n = data.len();
+    let d = diagnose(model, &data, vec![vec![]; n], &DiagnoseOptions::default()).unwrap();
+    eprintln!("{}", summary(&d));
+    let mut pair = vec![d.named.first().cloned().unwrap_or_default(), d.ambiguous_with.clone().unwrap_or_default()];
+    pair.sort();
+    assert_eq!(pair, ["payload_cog", "payload_mass"], "{}", summary(&d));
+    assert!(d.verdict.contains("cannot tell them apart"), "{}", d.verdict);
 }

@@ -25,6 +25,10 @@ crate::parameters! {
         cp: "-" = 0.02, [0.0, 0.1], "seed 000 paper III §3.2.1 (2...3 % of the hydraulic force)";
         /// Half width of the linear friction region of paper III eq. (8).
         v0: "m/s" = 0.005, [1.0e-6, 0.1], "seed 000 paper III §3.2.1";
+        /// Model 0: Stribeck excess F_st added to F_s, decaying as exp(-|v|/v_stribeck)
+        /// (the breakaway hump of seed 002 eq. 2.8 on top of paper III eq. 9).
+        stribeck_excess: "N" = 0.0, [0.0, 1.0e5],
+            "assumption: none in paper III's model (0); a cause in the diagnosis library";
         /// Stribeck model: breakaway (stiction) force F_brk of seed 002 eq. 2.8.
         f_breakaway: "N" = 870.0, [0.0, 1.0e5],
             "assumption: 1.5 x f_coulomb, a typical breakaway/Coulomb ratio of cylinder seals; seed 002 gives no value";
@@ -151,7 +155,8 @@ impl CylinderFriction {
     /// paper III eq. (8): the cylinder force is `F = F_h + friction_force`),
     /// at piston velocity `v` (m/s) and hydraulic force `f_hydraulic` (N).
     ///
-    /// Model 0 (paper III eq. (8)-(9), seed 000): `F_f = F_s + c_p |F_h|`,
+    /// Model 0 (paper III eq. (8)-(9), seed 000): `F_f = F_s + c_p |F_h|`
+    /// (+ `F_st exp(-max(|v|, v0)/v_S)`, the Stribeck excess, 0 by default),
     /// returns `-sign(v) F_f` for `|v| >= v0` and `-F_f v/v0` inside.
     ///
     /// Model 1 (seed 002 eq. 2.8-2.10):
@@ -163,7 +168,11 @@ impl CylinderFriction {
     #[inline]
     pub fn friction_force(&self, v: f64, f_hydraulic: f64) -> f64 {
         if self.model < 0.5 {
-            let ff = self.fs + self.cp * f_hydraulic.abs();
+            // Paper III eq. (9), plus the Stribeck hump of seed 002 eq. 2.8
+            // (zero by default), evaluated at least at v0 so the linear
+            // region of eq. (8) stays linear.
+            let hump = self.stribeck_excess * (-v.abs().max(self.v0) / self.v_stribeck).exp();
+            let ff = self.fs + self.cp * f_hydraulic.abs() + hump;
             if v.abs() >= self.v0 {
                 -v.signum() * ff
             } else {

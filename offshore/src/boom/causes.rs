@@ -62,6 +62,12 @@ pub fn boom_causes() -> Vec<Cause> {
             params: vec![lin("cylinder.friction.cp", 0.02, 0.0, 0.1)],
         },
         Cause {
+            name: "friction_stribeck",
+            description: "a breakaway (Stribeck) friction hump at low speed (seed 002 eq. 2.8) on top of paper III eq. 9",
+            signature: "p2 offset at the start and end of every move, where the speed is low, not at full speed",
+            params: vec![lin("cylinder.friction.stribeck_excess", 0.0, 0.0, 3.0e4)],
+        },
+        Cause {
             name: "cbv_pilot_ratio",
             description: "counterbalance valve pilot area ratio psi differs (paper III eq. 13)",
             signature: "p3 level while lowering scales with 1/psi, lowering oscillation changes",
