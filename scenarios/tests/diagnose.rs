@@ -231,18 +231,30 @@ fn says_so_when_experiments_cannot_separate() {
     };
     let spec = PlantSpec {
         effects: vec![("geometry.mass".into(), 4000.0)],
-        noise: vec![("x".into(), 1e-4), ("p1".into(), 2.5e4), ("p2".into(), 2.5e4), ("p3".into(), 2.5e4)],
+        noise: vec![
+            ("x".into(), 1e-4),
+            ("p1".into(), 2.5e4),
+            ("p2".into(), 2.5e4),
+            ("p3".into(), 2.5e4),
+        ],
         offsets: vec![],
         seed: 15,
         sample_dt: 0.01,
         plant_dt: 5e-3,
-        experiments: vec![hold("hold-low", 0.1), hold("hold-mid", 0.4), hold("hold-high", 0.9)],
+        experiments: vec![
+            hold("hold-low", 0.1),
+            hold("hold-mid", 0.4),
+            hold("hold-high", 0.9),
+        ],
     };
     let data = synthesize(model, &spec).unwrap();
     let n = data.len();
     let d = diagnose(model, &data, vec![vec![]; n], &DiagnoseOptions::default()).unwrap();
     eprintln!("{}", summary(&d));
-    let mut pair = vec![d.named.first().cloned().unwrap_or_default(), d.ambiguous_with.clone().unwrap_or_default()];
+    let mut pair = vec![
+        d.named.first().cloned().unwrap_or_default(),
+        d.ambiguous_with.clone().unwrap_or_default(),
+    ];
     pair.sort();
     assert_eq!(pair, ["payload_cog", "payload_mass"], "{}", summary(&d));
     assert!(d.verdict.contains("cannot tell them apart"), "{}", d.verdict);
