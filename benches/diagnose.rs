@@ -5,7 +5,7 @@
 //! Run: `cargo bench --bench diagnose`.
 
 use scenarios::diagnose::{diagnose, DiagnoseOptions};
-use scenarios::synth::{default_experiments, synthesize, PlantSpec};
+use scenarios::synth::{default_experiments, realistic_noise, synthesize, PlantSpec};
 use std::time::Instant;
 
 fn main() {
@@ -27,12 +27,7 @@ fn main() {
     ] {
         let spec = PlantSpec {
             effects,
-            noise: vec![
-                ("x".into(), 1e-4),
-                ("p1".into(), 2.5e4),
-                ("p2".into(), 2.5e4),
-                ("p3".into(), 2.5e4),
-            ],
+            noise: realistic_noise(),
             offsets: vec![],
             seed: 1,
             sample_dt: 0.01,

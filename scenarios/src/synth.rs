@@ -37,6 +37,19 @@ pub struct PlantSpec {
     pub experiments: Vec<ExperimentSpec>,
 }
 
+/// Realistic sensor noise (standard deviations, SI) of the boom's outputs:
+/// 0.1 mm on the stroke, 0.25 bar on each pressure (assumption: about 0.1 %
+/// of a 250 bar pressure transducer's range; a magnetostrictive position
+/// sensor's resolution).
+pub fn realistic_noise() -> Vec<(String, f64)> {
+    vec![
+        ("x".into(), 1e-4),
+        ("p1".into(), 2.5e4),
+        ("p2".into(), 2.5e4),
+        ("p3".into(), 2.5e4),
+    ]
+}
+
 /// The default three experiments of the boom (about 52 s): the full stroke
 /// of DESIGN.md's duty cycle, then short moves low and high in the stroke
 /// (so stroke-dependent effects, the oil column's frequency above all, show).

@@ -8,18 +8,13 @@
 use rand::Rng;
 use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 use scenarios::rng::cycle_stream;
-use scenarios::synth::{default_experiments, synthesize, ExperimentSpec, PlantSpec};
+use scenarios::synth::{default_experiments, realistic_noise, synthesize, ExperimentSpec, PlantSpec};
 
 fn plant(effects: &[(&str, f64)], experiments: Vec<ExperimentSpec>, seed: u64) -> Diagnosis {
     let model = scenarios::models::find("boom").unwrap();
     let spec = PlantSpec {
         effects: effects.iter().map(|(p, v)| (p.to_string(), *v)).collect(),
-        noise: vec![
-            ("x".into(), 1e-4),
-            ("p1".into(), 2.5e4),
-            ("p2".into(), 2.5e4),
-            ("p3".into(), 2.5e4),
-        ],
+        noise: realistic_noise(),
         offsets: vec![("x".into(), 2e-5), ("p2".into(), 5e3), ("p3".into(), -5e3)],
         seed,
         sample_dt: 0.01,
@@ -231,12 +226,7 @@ fn says_so_when_experiments_cannot_separate() {
     };
     let spec = PlantSpec {
         effects: vec![("geometry.mass".into(), 4000.0)],
-        noise: vec![
-            ("x".into(), 1e-4),
-            ("p1".into(), 2.5e4),
-            ("p2".into(), 2.5e4),
-            ("p3".into(), 2.5e4),
-        ],
+        noise: realistic_noise(),
         offsets: vec![],
         seed: 15,
         sample_dt: 0.01,
