@@ -146,11 +146,13 @@ pub fn fit(
     res.evaluations += grid.len();
     let inflation = correlation_inflation(&res.residuals);
     inflate(&mut res, inflation);
-    let offsets = ev
-        .residuals(est, &overrides(paths, &res.params), None)
-        .map(|(_, o)| o)
+    let at_solution = ev.residuals(est, &overrides(paths, &res.params), None);
+    let offsets = at_solution
+        .as_ref()
+        .map(|(_, o)| o.clone())
         .unwrap_or_else(|| vec![0.0; ev.channels.len()]);
-    let sys = initial_state_sensitivity(ev, est, paths, bounds, &res.params, opts.initial_uncertainty);
+    let r0 = at_solution.map(|(r, _)| r);
+    let sys = initial_state_sensitivity(ev, est, paths, bounds, &res.params, r0, opts.initial_uncertainty);
     let intervals = (0..paths.len())
         .map(|i| {
             let stat = confidence_interval(&res, i, 1.96);
@@ -175,13 +177,14 @@ pub fn fit(
 /// Change of the fitted parameters [their units] when the initial state
 /// moves by `shift` (one standard uncertainty): the Gauss–Newton response
 /// (J^T J)^-1 J^T (r(x0 + shift) - r(x0)), J by forward differences at the
-/// solution. n + 2 replays, in parallel.
+/// solution, `r0` the residuals there. n + 1 replays, in parallel.
 fn initial_state_sensitivity(
     ev: &Evaluator,
     est: &[usize],
     paths: &[&str],
     bounds: &[Bound],
     theta: &[f64],
+    r0: Option<Vec<f64>>,
     shift: f64,
 ) -> Vec<f64> {
     let n = theta.len();
@@ -201,14 +204,14 @@ fn initial_state_sensitivity(
             }
         })
         .collect();
-    let mut points: Vec<Vec<f64>> = vec![theta.to_vec()];
+    let mut points: Vec<Vec<f64>> = Vec::with_capacity(n);
     for i in 0..n {
         let mut x = theta.to_vec();
         x[i] += steps[i];
         points.push(x);
     }
     let shifted = ev.with_initial_shift(shift);
-    let mut runs: Vec<Option<Vec<f64>>> = points
+    let runs: Vec<Option<Vec<f64>>> = points
         .par_iter()
         .map(|x| ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r))
         .collect();
@@ -216,7 +219,7 @@ fn initial_state_sensitivity(
         .residuals(est, &overrides(paths, theta), None)
         .map(|(r, _)| r);
     let unknown = vec![f64::INFINITY; n];
-    let Some(r0) = runs.remove(0) else { return unknown };
+    let Some(r0) = r0 else { return unknown };
     let Some(rs) = rs else { return unknown };
     let Some(cols) = runs
         .into_iter()

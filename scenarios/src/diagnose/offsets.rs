@@ -3,7 +3,7 @@
 //! cause; they are reported when removing them gains on held-out data.
 
 use super::evaluate::Evaluator;
-use super::fitting::{correlation_inflation, sum_sq};
+use super::fitting::correlation_inflation;
 use super::{CauseResult, DiagnoseOptions, FittedParam};
 
 /// The offsets of the model with `overrides` (the named causes), estimated
@@ -16,12 +16,31 @@ pub fn offset_finding(
     overrides: &[(String, f64)],
     opts: &DiagnoseOptions,
 ) -> Option<CauseResult> {
+    // Two replays: the offsets are the channel means of the estimation
+    // residuals; the held-out cost with and without them comes from one set
+    // of raw held-out residuals.
     let raw = ev.raw_residuals(est, overrides)?;
-    let (_, offsets) = ev.residuals(est, overrides, None)?;
-    let zero = vec![0.0; ev.channels.len()];
-    let with = sum_sq(&ev.residuals(held, overrides, Some(&offsets)).map(|(r, _)| r));
-    let without = sum_sq(&ev.residuals(held, overrides, Some(&zero)).map(|(r, _)| r));
-    let n_held = ev.residuals(held, overrides, Some(&zero))?.0.len().max(1);
+    let offsets: Vec<f64> = raw
+        .iter()
+        .map(|r| {
+            if r.is_empty() {
+                0.0
+            } else {
+                r.iter().sum::<f64>() / r.len() as f64
+            }
+        })
+        .collect();
+    let raw_held = ev.raw_residuals(held, overrides)?;
+    let with: f64 = raw_held
+        .iter()
+        .zip(&offsets)
+        .map(|(r, o)| r.iter().map(|v| (v - o).powi(2)).sum::<f64>())
+        .sum();
+    let without: f64 = raw_held
+        .iter()
+        .map(|r| r.iter().map(|v| v * v).sum::<f64>())
+        .sum();
+    let n_held = raw_held.iter().map(Vec::len).sum::<usize>().max(1);
     let params: Vec<FittedParam> = ev
         .channels
         .iter()
