@@ -40,6 +40,10 @@ pub struct Case {
     pub expect: Expect,
     /// Wall-time limit [s].
     pub timeout: f64,
+    /// Files written into the case's directory first: (name, bytes).
+    pub files: Vec<(String, Vec<u8>)>,
+    /// Run in the case's directory after the files and the group's preparation.
+    pub setup: Option<fn(&Path)>,
 }
 
 impl Case {
@@ -50,7 +54,27 @@ impl Case {
             args: args.iter().map(|s| s.to_string()).collect(),
             expect: Expect::Error(words.to_vec()),
             timeout: 120.0,
+            files: Vec::new(),
+            setup: None,
         }
+    }
+
+    /// The same case with file `name` holding `content` in its directory.
+    pub fn file(mut self, name: &str, content: impl AsRef<[u8]>) -> Case {
+        self.files.push((name.to_string(), content.as_ref().to_vec()));
+        self
+    }
+
+    /// The same case with `setup` run in its directory before the binary.
+    pub fn setup(mut self, setup: fn(&Path)) -> Case {
+        self.setup = Some(setup);
+        self
+    }
+
+    /// The same case with another wall-time limit [s].
+    pub fn timeout(mut self, seconds: f64) -> Case {
+        self.timeout = seconds;
+        self
     }
 
     /// A case expecting success with `check`.
@@ -60,6 +84,8 @@ impl Case {
             args: args.iter().map(|s| s.to_string()).collect(),
             expect: Expect::Ok(check),
             timeout: 300.0,
+            files: Vec::new(),
+            setup: None,
         }
     }
 }
@@ -192,7 +218,13 @@ pub fn run_group(group: &str, root: &Path, cases: &[Case], prepare: &dyn Fn(&Pat
         let dir = root.join(format!("case-{i:03}"));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("scratch dir");
+        for (name, content) in &case.files {
+            std::fs::write(dir.join(name), content).expect("case file");
+        }
         prepare(&dir);
+        if let Some(setup) = case.setup {
+            setup(&dir);
+        }
         let v = classify(case, &dir);
         println!("[{group}] {:<48} {:?}: {}", v.name, v.outcome, v.detail);
         verdicts.push(v);
