@@ -11,6 +11,7 @@ mod models;
 mod plots;
 mod report;
 mod run;
+mod signals;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -59,7 +60,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Recording interval for --out [s].
-        #[arg(long, default_value_t = 0.01)]
+        #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
         record_interval: f64,
         /// Print the metrics as one JSON object.
         #[arg(long)]
@@ -75,7 +76,11 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
-        Command::Run(args) => run::run(args),
+        Command::Run(args) => match run::run(args) {
+            Ok(0) => Ok(()),
+            Ok(code) => return ExitCode::from(code),
+            Err(e) => Err(e),
+        },
         Command::Show { name } => run::show(&name),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Measure(args) => measure::run(args),

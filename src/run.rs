@@ -4,9 +4,14 @@
 
 use crate::simulate::{check_writable, parse_overrides};
 use scenarios::builtin::{builtin, default_name, BUILTIN};
+use scenarios::limits;
+use scenarios::parts::sha256_hex;
 use scenarios::runner::{run_batch, RunConfig};
 use scenarios::scenario::{parse, Plan};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicUsize;
+use std::sync::Arc;
 
 /// Arguments of `cranesim run`.
 #[derive(clap::Args)]
@@ -14,13 +19,13 @@ pub struct RunArgs {
     /// Built-in scenario name or scenario file (default: the first built-in, see `cranesim list`).
     pub scenario: Option<String>,
     /// Number of cycles (overrides the scenario).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub cycles: Option<u64>,
     /// Seed of the per-cycle random streams (overrides the scenario).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub jobs: Option<usize>,
     /// Results file (default: <scenario name>.parquet).
     #[arg(long)]
@@ -29,7 +34,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub timeseries: Option<PathBuf>,
     /// Run only the K-th of N disjoint slices of the cycles, e.g. 2/4.
-    #[arg(long, value_name = "K/N")]
+    #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Continue an interrupted run with the same arguments.
     #[arg(long)]
@@ -81,7 +86,7 @@ pub fn shard_range(spec: Option<&str>, cycles: u64) -> Result<(u64, u64), String
             "--shard {spec}: {n} shards for {cycles} cycles leaves empty shards; use at most {cycles}"
         ));
     }
-    Ok(((k - 1) * cycles / n, k * cycles / n))
+    Ok(limits::shard_bounds(k, n, cycles))
 }
 
 /// `cranesim show NAME`.
@@ -97,16 +102,13 @@ pub fn show(name: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// `cranesim run`.
-pub fn run(args: RunArgs) -> Result<(), String> {
+/// `cranesim run`; returns the exit code (0, or 130/143 when interrupted).
+pub fn run(args: RunArgs) -> Result<u8, String> {
     let (text, origin) = load_scenario(args.scenario.as_deref())?;
     let mut scenario = parse(&text, &origin)?;
     let model = scenarios::models::find(&scenario.model).map_err(|e| format!("{origin}: `model`: {e}"))?;
     if let Some(c) = args.cycles {
-        if c == 0 {
-            return Err("--cycles must be at least 1".into());
-        }
-        scenario.cycles = Some(c);
+        scenario.cycles = Some(limits::check_cycles(c, "--cycles")?);
     }
     if let Some(s) = args.seed {
         scenario.seed = s;
@@ -123,10 +125,10 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         .collect();
     let plan = Plan::new(scenario, text.clone(), model, &metrics).map_err(|e| format!("{origin}: {e}"))?;
     let range = shard_range(args.shard.as_deref(), plan.cycles)?;
+    limits::check_cycles_per_run(range.1 - range.0, plan.cycles)?;
     let jobs = match args.jobs {
-        Some(0) => return Err("--jobs must be at least 1".into()),
-        Some(j) => j,
-        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        Some(j) => limits::check_jobs(j)?,
+        None => limits::cores(),
     };
     let out = args
         .out
@@ -170,12 +172,32 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             }),
         ),
     ];
-    let manifest = serde_json::json!({
-        "scenario": text, "seed": plan.scenario.seed, "cycles": plan.cycles, "range": [range.0, range.1],
-        "set": set_json, "sample_only": args.sample_only, "timeseries": args.timeseries.is_some(),
-        "version": env!("CARGO_PKG_VERSION"),
-    })
-    .to_string();
+    let absolute = |p: &Path| {
+        std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .display()
+            .to_string()
+    };
+    let identity: BTreeMap<String, serde_json::Value> = [
+        ("scenario_sha256", serde_json::json!(sha256_hex(text.as_bytes()))),
+        ("model", serde_json::json!(plan.scenario.model)),
+        ("seed", serde_json::json!(plan.scenario.seed)),
+        ("cycles", serde_json::json!(plan.cycles)),
+        ("range", serde_json::json!([range.0, range.1])),
+        ("set", serde_json::json!(set_json)),
+        ("sample_only", serde_json::json!(args.sample_only)),
+        ("results", serde_json::json!(absolute(&out))),
+        (
+            "timeseries",
+            serde_json::json!(args.timeseries.as_deref().map(absolute)),
+        ),
+        ("version", serde_json::json!(env!("CARGO_PKG_VERSION"))),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
+    let stop = Arc::new(AtomicUsize::new(0));
+    crate::signals::install(&stop)?;
     let cfg = RunConfig {
         jobs,
         out: out.clone(),
@@ -185,7 +207,8 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         sample_only: args.sample_only,
         quiet: args.quiet,
         metadata,
-        manifest,
+        identity,
+        stop: Some(stop),
     };
     if !args.quiet {
         eprintln!(
@@ -199,6 +222,26 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         );
     }
     let summary = run_batch(&plan, model, &cfg)?;
+    if let Some(code) = summary.interrupted {
+        let signal = if code == crate::signals::SIGINT_EXIT {
+            "SIGINT"
+        } else {
+            "SIGTERM"
+        };
+        let mut resume: Vec<String> = std::env::args().collect();
+        if !resume.iter().any(|a| a == "--resume") {
+            resume.push("--resume".into());
+        }
+        eprintln!(
+            "interrupted by {signal}: {} of {} cycles finished and saved ({} this run) in {}; continue with:\n  {}",
+            summary.saved,
+            range.1 - range.0,
+            summary.simulated,
+            scenarios::parts::partial_dir(&out).display(),
+            resume.join(" ")
+        );
+        return Ok(code as u8);
+    }
     let counts: Vec<String> = summary.counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
     let resumed = (range.1 - range.0) - summary.simulated;
     println!(
@@ -226,5 +269,5 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             .map(|p| format!(", time series {}", p.display()))
             .unwrap_or_default()
     );
-    Ok(())
+    Ok(0)
 }

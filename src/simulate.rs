@@ -91,6 +91,13 @@ pub fn check_writable(path: &Path) -> Result<(), String> {
     if !dir.is_dir() {
         return Err(format!("--out: directory {} does not exist", dir.display()));
     }
+    if path.is_dir() {
+        return Err(format!(
+            "--out: {} is a directory; name the file to write, e.g. {}",
+            path.display(),
+            path.join("results.parquet").display()
+        ));
+    }
     let probe = engine::output::temporary_path(path);
     std::fs::File::create(&probe).map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
     std::fs::remove_file(&probe).ok();

@@ -124,12 +124,16 @@ fn identical_across_jobs_and_shards_different_across_seeds() {
     assert!(osc.iter().all(|v| v.is_finite() && *v > 0.0));
 }
 
-#[test]
-fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
-    let d = scratch("kill");
+/// Interrupts a run with `signal` (`-KILL`, `-INT`, `-TERM`) once its first
+/// part exists, checks what it left, and resumes it to the same tables
+/// (results and time series) as an uninterrupted run.
+fn interrupted_run_resumes_to_the_same_table(signal: &str, code: Option<i32>) {
+    let d = scratch(&format!("kill{signal}"));
     let sc = short();
     let out = d.join("r.parquet");
+    let ts = d.join("t.parquet");
     let full = d.join("full.parquet");
+    let full_ts = d.join("full-t.parquet");
     let n = "1200";
     run_ok(&[
         "run",
@@ -138,9 +142,11 @@ fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
         n,
         "--out",
         full.to_str().unwrap(),
+        "--timeseries",
+        full_ts.to_str().unwrap(),
         "--quiet",
     ]);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cranesim"))
+    let child = Command::new(env!("CARGO_BIN_EXE_cranesim"))
         .args([
             "run",
             &sc,
@@ -151,7 +157,10 @@ fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
             "--quiet",
             "--out",
             out.to_str().unwrap(),
+            "--timeseries",
+            ts.to_str().unwrap(),
         ])
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     let parts = d.join("r.parquet.parts");
@@ -161,22 +170,41 @@ fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
         assert!(t0.elapsed().as_secs() < 120, "no part written");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    // SIGKILL: no chance to clean up.
-    child.kill().unwrap();
-    child.wait().unwrap();
-    assert!(!out.exists(), "killed before completion");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), code, "{signal}: exit code");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    if code.is_some() {
+        assert!(
+            stderr.contains("interrupted by") && stderr.contains("--resume"),
+            "{stderr}"
+        );
+    }
+    assert!(!out.exists(), "interrupted before completion");
     let written: Vec<PathBuf> = std::fs::read_dir(&parts)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "parquet"))
         .collect();
     assert!(
-        !written.is_empty() && written.len() < 5,
-        "{} parts of 5",
-        written.len()
+        written
+            .iter()
+            .all(|p| p.extension().is_some_and(|e| e == "parquet")),
+        "only Parquet parts in the directory: {written:?}"
     );
     let rows: usize = written.iter().map(|p| table(p).num_rows()).sum();
-    assert_eq!(rows % 256, 0, "whole chunks of 256 cycles");
+    assert!(rows > 0 && rows < 1200, "{rows} rows saved");
+    if code.is_none() {
+        assert_eq!(rows % 256, 0, "SIGKILL: whole chunks of 256 cycles");
+    } else {
+        assert!(
+            written.iter().any(|p| p.to_string_lossy().contains("partial-")),
+            "{signal}: the finished cycles of the chunk in flight are saved"
+        );
+    }
     // Without --resume the interrupted run is protected.
     let o = cranesim(&[
         "run",
@@ -186,6 +214,8 @@ fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
         "--quiet",
         "--out",
         out.to_str().unwrap(),
+        "--timeseries",
+        ts.to_str().unwrap(),
     ]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--resume"));
     // A different run may not resume it.
@@ -200,6 +230,8 @@ fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
         "--quiet",
         "--out",
         out.to_str().unwrap(),
+        "--timeseries",
+        ts.to_str().unwrap(),
     ]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("different run"));
     let o = run_ok(&[
@@ -210,10 +242,33 @@ fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
         "--resume",
         "--out",
         out.to_str().unwrap(),
+        "--timeseries",
+        ts.to_str().unwrap(),
     ]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("resumed"));
     assert!(!parts.exists());
-    assert_eq!(table(&out), table(&full), "resumed = uninterrupted");
+    assert!(!d.join("r.parquet.parts.manifest.json").exists());
+    assert_eq!(table(&out), table(&full), "{signal}: resumed = uninterrupted");
+    assert_eq!(
+        table(&ts),
+        table(&full_ts),
+        "{signal}: resumed time series = uninterrupted"
+    );
+}
+
+#[test]
+fn killed_run_leaves_readable_parts_and_resume_gives_the_same_table() {
+    interrupted_run_resumes_to_the_same_table("-KILL", None);
+}
+
+#[test]
+fn sigint_saves_the_cycles_in_flight_and_resume_gives_the_same_table() {
+    interrupted_run_resumes_to_the_same_table("-INT", Some(130));
+}
+
+#[test]
+fn sigterm_saves_the_cycles_in_flight_and_resume_gives_the_same_table() {
+    interrupted_run_resumes_to_the_same_table("-TERM", Some(143));
 }
 
 #[test]

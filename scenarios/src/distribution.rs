@@ -5,6 +5,7 @@
 //! to the parameter's declared range (by rejection, so the density inside is
 //! the untruncated one renormalised).
 
+use crate::limits::MAX_GRID_STEPS;
 use rand::Rng;
 use rand_distr::{Distribution as _, LogNormal, Normal, Triangular};
 use serde::{Deserialize, Serialize};
@@ -135,7 +136,7 @@ impl Distribution {
                             values.len()
                         ));
                     }
-                    if w.iter().any(|x| !x.is_finite() || *x < 0.0) || w.iter().sum::<f64>() <= 0.0 {
+                    if w.iter().any(|x| !x.is_finite() || *x < 0.0) || !w.iter().any(|x| *x > 0.0) {
                         return Err(
                             "`weights` must be non-negative finite numbers with a positive sum".into(),
                         );
@@ -144,7 +145,7 @@ impl Distribution {
                 Ok(())
             }
             Distribution::Grid { .. } => {
-                let pts = self.grid_points().map_err(|e| e.to_string())?;
+                let pts = self.grid_points()?;
                 for v in pts {
                     inside("values", v)?;
                 }
@@ -203,7 +204,7 @@ impl Distribution {
     }
 
     /// The points of a grid axis.
-    pub fn grid_points(&self) -> Result<Vec<f64>, &'static str> {
+    pub fn grid_points(&self) -> Result<Vec<f64>, Invalid> {
         match self {
             Distribution::Grid {
                 values: Some(v),
@@ -212,7 +213,7 @@ impl Distribution {
                 steps: None,
             } => {
                 if v.is_empty() {
-                    Err("`values` must not be empty")
+                    Err("`values` must not be empty".into())
                 } else {
                     Ok(v.clone())
                 }
@@ -224,20 +225,35 @@ impl Distribution {
                 steps: Some(n),
             } => {
                 if *n < 1 {
-                    return Err("`steps` must be at least 1");
+                    return Err("`steps` must be at least 1".into());
+                }
+                if *n as u64 > MAX_GRID_STEPS {
+                    return Err(format!(
+                        "`steps` = {n} exceeds the maximum of {MAX_GRID_STEPS} points per grid axis"
+                    ));
+                }
+                if !(a.is_finite() && b.is_finite()) {
+                    return Err(format!("`min` and `max` must be finite numbers, got {a} and {b}"));
                 }
                 if a > b {
-                    return Err("`min` is greater than `max`");
+                    return Err("`min` is greater than `max`".into());
                 }
                 if *n == 1 {
                     return Ok(vec![*a]);
                 }
+                // a (1 - f) + b f: exact at both ends and finite for any finite a, b
+                // (a + (b - a) f overflows when b - a exceeds f64::MAX).
                 Ok((0..*n)
-                    .map(|i| a + (b - a) * i as f64 / (*n - 1) as f64)
+                    .map(|i| {
+                        let f = i as f64 / (*n - 1) as f64;
+                        a * (1.0 - f) + b * f
+                    })
                     .collect())
             }
-            Distribution::Grid { .. } => Err("a grid needs either `values` or all of `min`, `max`, `steps`"),
-            _ => Err("not a grid"),
+            Distribution::Grid { .. } => {
+                Err("a grid needs either `values` or all of `min`, `max`, `steps`".into())
+            }
+            _ => Err("not a grid".into()),
         }
     }
 
@@ -251,11 +267,11 @@ impl Distribution {
         match self {
             Distribution::Fixed { value } => *value,
             Distribution::Uniform { min, max } => {
-                if min == max {
-                    *min
-                } else {
-                    rng.random_range(*min..=*max)
-                }
+                // min (1 - u) + max u, u uniform on [0, 1): finite for any
+                // finite bounds (rand's range sampler panics when max - min
+                // overflows), and never outside [min, max].
+                let u = rng.random::<f64>();
+                (min * (1.0 - u) + max * u).clamp(*min, *max)
             }
             Distribution::Triangular { min, mode, max } => {
                 if min == max {
@@ -288,23 +304,37 @@ impl Distribution {
                 )
             }
             Distribution::Choice { values, weights } => {
-                let total: f64 = weights
-                    .as_ref()
-                    .map(|w| w.iter().sum())
-                    .unwrap_or(values.len() as f64);
-                let mut u = rng.random::<f64>() * total;
-                for (i, v) in values.iter().enumerate() {
-                    let w = weights.as_ref().map(|w| w[i]).unwrap_or(1.0);
-                    if u < w {
-                        return *v;
-                    }
-                    u -= w;
-                }
-                *values.last().expect("validated non-empty")
+                let i = match weights {
+                    None => rng.random_range(0..values.len()),
+                    Some(w) => weighted_index(w, rng.random::<f64>()),
+                };
+                values[i]
             }
             Distribution::Grid { .. } => panic!("grid axes are enumerated, not sampled"),
         }
     }
+}
+
+/// The index chosen by `u` in [0, 1) from non-negative finite `weights`
+/// with a positive sum. The weights are divided by their maximum first, so
+/// the running sum stays finite for weights up to f64::MAX (`[1e308, 1e308]`
+/// summed to infinity and always gave the last value).
+fn weighted_index(weights: &[f64], u: f64) -> usize {
+    let max = weights.iter().cloned().fold(0.0, f64::max);
+    let scaled: Vec<f64> = weights.iter().map(|w| w / max).collect();
+    let total: f64 = scaled.iter().sum();
+    let mut left = u * total;
+    for (i, w) in scaled.iter().enumerate() {
+        if left < *w {
+            return i;
+        }
+        left -= w;
+    }
+    // Rounding at the top end: the last value with a positive weight.
+    scaled
+        .iter()
+        .rposition(|w| *w > 0.0)
+        .expect("validated positive sum")
 }
 
 fn truncated<R: Rng>(rng: &mut R, mut draw: impl FnMut(&mut R) -> f64, a: f64, b: f64) -> f64 {
@@ -328,4 +358,80 @@ pub fn erf(x: f64) -> f64 {
             * t
             * (-x * x).exp();
     y.copysign(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::cycle_stream;
+
+    /// Share of draws equal to `values[0]` over 20 000 cycles.
+    fn share_of_first(d: &Distribution) -> f64 {
+        let Distribution::Choice { values, .. } = d else {
+            unreachable!()
+        };
+        let n = 20_000;
+        let hits = (0..n)
+            .filter(|&c| d.sample(&mut cycle_stream(3, c), 0.0, 10.0) == values[0])
+            .count();
+        hits as f64 / n as f64
+    }
+
+    #[test]
+    fn extreme_weights_are_normalised_not_overflowed() {
+        // [1e308, 1e308] summed to infinity and always gave the second value.
+        let huge = Distribution::Choice {
+            values: vec![1.0, 2.0],
+            weights: Some(vec![1e308, 1e308]),
+        };
+        assert!(huge.validate(0.0, 10.0).is_ok());
+        // Binomial sd of the share at n = 20 000: 0.0035; 5 sd.
+        assert!(
+            (share_of_first(&huge) - 0.5).abs() < 0.018,
+            "{}",
+            share_of_first(&huge)
+        );
+        let skewed = Distribution::Choice {
+            values: vec![1.0, 2.0],
+            weights: Some(vec![1e-300, 3e-300]),
+        };
+        assert!((share_of_first(&skewed) - 0.25).abs() < 0.016);
+        let zero_first = Distribution::Choice {
+            values: vec![1.0, 2.0],
+            weights: Some(vec![0.0, f64::MAX]),
+        };
+        assert_eq!(share_of_first(&zero_first), 0.0, "a zero weight is never drawn");
+        let none = Distribution::Choice {
+            values: vec![1.0, 2.0],
+            weights: Some(vec![0.0, 0.0]),
+        };
+        assert!(none.validate(0.0, 10.0).unwrap_err().contains("weights"));
+    }
+
+    #[test]
+    fn uniform_and_grid_stay_finite_for_the_widest_bounds() {
+        let wide = Distribution::Uniform {
+            min: -f64::MAX,
+            max: f64::MAX,
+        };
+        for c in 0..1000 {
+            let x = wide.sample(&mut cycle_stream(1, c), -f64::MAX, f64::MAX);
+            assert!(x.is_finite());
+        }
+        let grid = Distribution::Grid {
+            values: None,
+            min: Some(-f64::MAX),
+            max: Some(f64::MAX),
+            steps: Some(5),
+        };
+        let pts = grid.grid_points().unwrap();
+        assert_eq!((pts[0], pts[2], pts[4]), (-f64::MAX, 0.0, f64::MAX));
+        let too_many = Distribution::Grid {
+            values: None,
+            min: Some(0.0),
+            max: Some(1.0),
+            steps: Some(10_000_000_000),
+        };
+        assert!(too_many.grid_points().unwrap_err().contains("maximum"));
+    }
 }

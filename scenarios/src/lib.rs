@@ -4,6 +4,7 @@
 pub mod builtin;
 pub mod diagnose;
 pub mod distribution;
+pub mod limits;
 pub mod measured;
 pub mod models;
 pub mod parts;

@@ -1,15 +1,21 @@
 //! The Monte-Carlo runner: rayon over cycle indices, chunks of cycles written
 //! as they finish (in cycle order), failures recorded with their reason.
 
-use crate::parts::PartSet;
+use crate::limits::MAX_SERIES_VALUES_PER_CHUNK;
+use crate::parts::{merge_by_cycle, ChunkState, PartSet};
 use crate::progress::Progress;
 use crate::scenario::Plan;
 use crate::table;
+use arrow_array::{Array, RecordBatch, UInt64Array};
+use arrow_schema::SchemaRef;
 use engine::sim::{Model, ModelError, Recording, RunOptions};
 use rayon::prelude::*;
+use std::collections::{BTreeMap, HashSet};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
 
 /// Cycles per part file and row group. Fixed (not tied to the thread count)
 /// so every run of a scenario lays out its table the same way, and so
@@ -80,21 +86,29 @@ pub struct RunConfig {
     pub quiet: bool,
     /// Key-value metadata for the files.
     pub metadata: Vec<(String, String)>,
-    /// Identity of the run for `--resume`.
-    pub manifest: String,
+    /// What makes this run the same run for `--resume` (scenario hash, seed,
+    /// cycles, shard, settings, version, output paths).
+    pub identity: BTreeMap<String, serde_json::Value>,
+    /// Set (to the exit code, 130 or 143) by a SIGINT/SIGTERM handler: no
+    /// new cycles start, the finished ones are saved, the run returns.
+    pub stop: Option<Arc<AtomicUsize>>,
 }
 
-/// What a finished batch reports.
+/// What a finished (or interrupted) batch reports.
 #[derive(Clone, Debug, Default)]
 pub struct Summary {
-    /// Cycles by status, this invocation and resumed parts together (from the files' own counts is not needed: the runner counts).
+    /// Cycles by status, this invocation only.
     pub counts: Vec<(&'static str, u64)>,
     /// Cycles simulated by this invocation.
     pub simulated: u64,
+    /// Cycles of the range finished and saved, by this and earlier invocations.
+    pub saved: u64,
     /// Wall time [s].
     pub wall: f64,
     /// Peak resident memory [bytes], if the OS tells.
     pub peak_rss: Option<u64>,
+    /// The stop code if a signal interrupted the run (the parts are kept for `--resume`).
+    pub interrupted: Option<usize>,
 }
 
 /// Runs one cycle: never panics, never returns an error.
@@ -104,6 +118,7 @@ pub fn run_cycle(
     cycle: u64,
     sample_only: bool,
     keep_series: bool,
+    max_recorded_values: usize,
 ) -> CycleRecord {
     let params = plan.sample(cycle);
     let mut rec = CycleRecord {
@@ -127,10 +142,8 @@ pub fn run_cycle(
         .unwrap_or(0.05);
     let opts = RunOptions {
         record_interval: keep_series.then_some(interval),
-        deadline: plan
-            .scenario
-            .wall_time_budget
-            .map(|s| Instant::now() + Duration::from_secs_f64(s)),
+        deadline: plan.deadline(),
+        max_recorded_values,
     };
     match catch_unwind(AssertUnwindSafe(|| model.simulate(&overrides, &opts))) {
         Ok(Ok(out)) => {
@@ -169,25 +182,57 @@ pub fn run_cycle(
     rec
 }
 
+/// The cycles already stored for a chunk, from its partial rows.
+fn stored_cycles(batch: Option<&RecordBatch>) -> HashSet<u64> {
+    batch
+        .and_then(|b| b.column_by_name("cycle"))
+        .and_then(|c| c.as_any().downcast_ref::<UInt64Array>().cloned())
+        .map(|a| a.values().iter().copied().collect())
+        .unwrap_or_default()
+}
+
+/// `prior` rows (if any) and `new` rows (if any) as one batch in cycle order.
+fn combine(
+    schema: &SchemaRef,
+    prior: Option<RecordBatch>,
+    new: Option<RecordBatch>,
+) -> Result<Option<RecordBatch>, String> {
+    match (prior, new) {
+        (Some(p), Some(n)) => Ok(Some(merge_by_cycle(schema, &p, &n)?)),
+        (p, n) => Ok(p.or(n)),
+    }
+}
+
+fn with_kind(
+    identity: &BTreeMap<String, serde_json::Value>,
+    kind: &str,
+) -> BTreeMap<String, serde_json::Value> {
+    let mut id = identity.clone();
+    id.insert("kind".into(), serde_json::json!(kind));
+    id
+}
+
 /// Runs the cycles of `cfg.range`, writing parts as chunks finish, then
-/// assembles the output files.
+/// assembles the output files. A stop request saves the finished cycles
+/// of the chunk in flight as a partial part and returns with
+/// `interrupted` set, leaving the parts for `--resume`.
 pub fn run_batch(plan: &Plan, model: &dyn Model, cfg: &RunConfig) -> Result<Summary, String> {
     let start = Instant::now();
     let schema = table::results_schema(plan, cfg.sample_only);
-    let results = PartSet::open(
+    let mut results = PartSet::open(
         &cfg.out,
         schema.clone(),
         cfg.metadata.clone(),
-        &cfg.manifest,
+        with_kind(&cfg.identity, "results"),
         cfg.resume,
     )?;
     let ts_schema = table::timeseries_schema(plan);
-    let series = match &cfg.timeseries {
+    let mut series = match &cfg.timeseries {
         Some(p) => Some(PartSet::open(
             p,
             ts_schema.clone(),
             cfg.metadata.clone(),
-            &cfg.manifest,
+            with_kind(&cfg.identity, "timeseries"),
             cfg.resume,
         )?),
         None => None,
@@ -198,67 +243,115 @@ pub fn run_batch(plan: &Plan, model: &dyn Model, cfg: &RunConfig) -> Result<Summ
         .as_ref()
         .and_then(|t| t.cycles)
         .unwrap_or(u64::MAX);
+    // Time series of one chunk are held in memory until the chunk is written.
+    let kept_per_chunk = keep_upto.min(CHUNK).max(1) as usize;
+    let max_recorded_values = MAX_SERIES_VALUES_PER_CHUNK / kept_per_chunk;
     let (lo, hi) = cfg.range;
-    let chunks: Vec<(u64, u64)> = {
-        let mut v = Vec::new();
-        let mut c = lo;
-        while c < hi {
-            let end = ((c / CHUNK + 1) * CHUNK).min(hi);
-            v.push((c, end));
-            c = end;
-        }
-        v
-    };
-    let already: u64 = chunks
-        .iter()
-        .filter(|(a, _)| results.done(*a))
-        .map(|(a, b)| b - a)
-        .sum();
+    let already = results.cycles_done();
     let progress = Progress::new(hi - lo, already, cfg.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(cfg.jobs)
         .build()
         .map_err(|e| format!("cannot start {} worker threads: {e}", cfg.jobs))?;
+    let stopped = || {
+        cfg.stop
+            .as_ref()
+            .map(|s| s.load(Ordering::SeqCst))
+            .filter(|&c| c != 0)
+    };
     let mut counts = std::collections::BTreeMap::<&'static str, u64>::new();
     let mut simulated = 0;
-    for &(a, b) in &chunks {
-        if results.done(a) {
-            continue;
+    let mut interrupted = None;
+    let mut next = lo;
+    while next < hi {
+        // Chunks are aligned to multiples of CHUNK, computed one at a time
+        // (no list of all chunks: a run may hold 10^8 cycles).
+        let (a, b) = (next, ((next / CHUNK + 1) * CHUNK).min(hi));
+        next = b;
+        let prior = match results.state(a)? {
+            ChunkState::Done => continue,
+            ChunkState::Absent => None,
+            ChunkState::Partial(rows) => Some(rows),
+        };
+        // The series part of a chunk is written before its results part, so
+        // it matches the results part or is left over from a kill: redo it.
+        let mut prior_ts = None;
+        let mut prior = prior;
+        if let Some(s) = series.as_mut() {
+            match (s.state(a)?, &prior) {
+                (ChunkState::Partial(rows), Some(_)) => prior_ts = Some(rows),
+                (_, None) => s.discard(a)?,
+                (_, Some(_)) => {
+                    s.discard(a)?;
+                    results.discard(a)?;
+                    prior = None;
+                }
+            }
         }
+        if let Some(code) = stopped() {
+            interrupted = Some(code);
+            break;
+        }
+        let stored = stored_cycles(prior.as_ref());
         let records: Vec<CycleRecord> = pool.install(|| {
             (a..b)
                 .into_par_iter()
-                .map(|c| {
+                .filter(|c| !stored.contains(c))
+                .filter_map(|c| {
+                    if stopped().is_some() {
+                        return None;
+                    }
                     let keep = series.is_some() && c < keep_upto;
-                    let r = run_cycle(plan, model, c, cfg.sample_only, keep);
+                    let r = run_cycle(plan, model, c, cfg.sample_only, keep, max_recorded_values);
                     progress.inc();
-                    r
+                    Some(r)
                 })
                 .collect()
         });
-        simulated += b - a;
+        simulated += records.len() as u64;
         for r in &records {
             *counts.entry(r.status.as_str()).or_default() += 1;
         }
-        // The time-series part first: a chunk counts as done once its results part exists.
-        if let Some(s) = &series {
-            s.write(a, table::timeseries_batch(plan, &ts_schema, &records).as_ref())?;
+        let complete = (stored.len() + records.len()) as u64 == b - a;
+        if records.is_empty() && !complete {
+            interrupted = stopped();
+            break;
         }
-        results.write(
-            a,
-            Some(&table::results_batch(plan, &schema, &records, cfg.sample_only)),
+        // The time-series part first: a chunk counts as done once its results part exists.
+        if let Some(s) = series.as_mut() {
+            let rows = combine(
+                &ts_schema,
+                prior_ts,
+                table::timeseries_batch(plan, &ts_schema, &records),
+            )?;
+            s.write(a, b, rows.as_ref(), complete)?;
+        }
+        let rows = combine(
+            &schema,
+            prior,
+            Some(table::results_batch(plan, &schema, &records, cfg.sample_only)),
         )?;
+        results.write(a, b, rows.as_ref(), complete)?;
+        if !complete {
+            interrupted = stopped();
+            break;
+        }
     }
     progress.finish();
-    results.finish(&cfg.out)?;
-    if let (Some(s), Some(p)) = (series, &cfg.timeseries) {
-        s.finish(p)?;
+    let saved = results.cycles_done();
+    if interrupted.is_none() {
+        results.finish(&cfg.out)?;
+        if let (Some(s), Some(p)) = (series, &cfg.timeseries) {
+            s.finish(p)?;
+        }
     }
     Ok(Summary {
         counts: counts.into_iter().collect(),
         simulated,
+        saved,
         wall: start.elapsed().as_secs_f64(),
         peak_rss: peak_rss(),
+        interrupted,
     })
 }
 
@@ -348,7 +441,7 @@ mod tests {
         let hook = std::panic::take_hook();
         std::panic::set_hook(Box::new(|_| {}));
         let recs: Vec<CycleRecord> = (0..plan.cycles)
-            .map(|c| run_cycle(&plan, &Scripted, c, false, false))
+            .map(|c| run_cycle(&plan, &Scripted, c, false, false, 1000))
             .collect();
         std::panic::set_hook(hook);
         for r in &recs {

@@ -23,10 +23,12 @@
 //! ```
 
 use crate::distribution::Distribution;
+use crate::limits::{MAX_CYCLES, MAX_WALL_TIME_BUDGET};
 use engine::params::{nearest, ParamEntry};
 use engine::sim::{ChannelInfo, Model};
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
 
 /// A parsed scenario file.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -96,20 +98,59 @@ pub struct Plan {
     pub channels: Vec<ChannelInfo>,
 }
 
-/// Parses TOML text; errors carry line and column.
+/// The number of full-factorial grid combinations, checked against
+/// [`MAX_CYCLES`] (the product of the axes' lengths overflowed u64 before).
+fn grid_size(
+    varied: &[(String, Distribution, ParamEntry)],
+    grid: &[(usize, Vec<f64>)],
+) -> Result<u64, String> {
+    let mut size: u64 = 1;
+    for (i, pts) in grid {
+        size = size
+            .checked_mul(pts.len() as u64)
+            .filter(|s| *s <= MAX_CYCLES)
+            .ok_or_else(|| {
+                let axes: Vec<String> = grid
+                    .iter()
+                    .map(|(j, p)| format!("`{}` {}", varied[*j].0, p.len()))
+                    .collect();
+                format!(
+                    "the grid axes ({}) multiply past the maximum of {MAX_CYCLES} cycles (at axis `{}`); use fewer points",
+                    axes.join(" x "),
+                    varied[*i].0
+                )
+            })?;
+    }
+    Ok(size)
+}
+
+/// Parses TOML text; errors carry line and column and the key of the line
+/// (`s.toml:3:10: \`cycles\`: invalid type: floating point ..., expected
+/// a whole number ...`).
 pub fn parse(text: &str, origin: &str) -> Result<Scenario, String> {
     toml::from_str(text).map_err(|e| {
-        let (line, col) = e
-            .span()
-            .map(|s| {
-                let before = &text[..s.start.min(text.len())];
-                (
-                    before.matches('\n').count() + 1,
-                    s.start - before.rfind('\n').map(|i| i + 1).unwrap_or(0) + 1,
-                )
-            })
-            .unwrap_or((0, 0));
-        format!("{origin}:{line}:{col}: {}", e.message())
+        let message = e.message().replace(
+            "expected u64",
+            "expected a whole number from 0 to 18446744073709551615",
+        );
+        let Some(span) = e.span() else {
+            return format!("{origin}: {message}");
+        };
+        let start = span.start.min(text.len());
+        let before = &text[..start];
+        let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
+        let (line, col) = (
+            before.matches('\n').count() + 1,
+            before[line_start..].chars().count() + 1,
+        );
+        let line_text = text[line_start..].lines().next().unwrap_or("");
+        let key = line_text
+            .split_once('=')
+            .map(|(k, _)| k.trim().trim_matches('"'))
+            .filter(|k| !k.is_empty() && !k.starts_with('['))
+            .map(|k| format!("`{k}`: "))
+            .unwrap_or_default();
+        format!("{origin}:{line}:{col}: {key}{message}")
     })
 }
 
@@ -154,13 +195,13 @@ impl Plan {
             .iter()
             .enumerate()
             .filter(|(_, (_, d, _))| d.is_grid())
-            .map(|(i, (_, d, _))| (i, d.grid_points().expect("validated")))
+            .map(|(i, (_, d, _))| (i, d.grid_points().expect("validated above")))
             .collect();
-        let grid_size = grid.iter().map(|(_, p)| p.len() as u64).product::<u64>();
-        let cycles = scenario.cycles.unwrap_or(grid_size);
-        if cycles == 0 {
-            return Err("`cycles` must be at least 1".into());
-        }
+        let grid_size = grid_size(&varied, &grid)?;
+        let cycles = match scenario.cycles {
+            Some(c) => crate::limits::check_cycles(c, "`cycles`")?,
+            None => grid_size,
+        };
         let metrics = match &scenario.metrics {
             None => metrics_available.to_vec(),
             Some(names) => names
@@ -184,9 +225,9 @@ impl Plan {
                 .collect::<Result<_, _>>()?,
         };
         if let Some(b) = scenario.wall_time_budget {
-            if !(b.is_finite() && b > 0.0) {
+            if !(b.is_finite() && b > 0.0 && b <= MAX_WALL_TIME_BUDGET) {
                 return Err(format!(
-                    "`wall_time_budget` = {b} must be a positive number of seconds"
+                    "`wall_time_budget` = {b} must be a positive number of seconds, at most {MAX_WALL_TIME_BUDGET:e} (leave it out for no budget)"
                 ));
             }
         }
@@ -224,6 +265,12 @@ impl Plan {
             metrics,
             channels,
         })
+    }
+
+    /// The wall-clock deadline of a cycle started now, if the scenario has a budget.
+    pub fn deadline(&self) -> Option<Instant> {
+        let budget = Duration::try_from_secs_f64(self.scenario.wall_time_budget?).ok()?;
+        Instant::now().checked_add(budget)
     }
 
     /// The varied parameter values of cycle `cycle`: grid axes enumerated in

@@ -22,5 +22,8 @@ pub mod model;
 pub mod recorder;
 
 pub use implicit::LinearlyImplicitEuler;
-pub use model::{CycleOutput, Metric, Model, ModelError, ReplayChannels, ReplayInput, RunOptions};
+pub use model::{
+    CycleOutput, Metric, Model, ModelError, ReplayChannels, ReplayInput, RunOptions,
+    DEFAULT_MAX_RECORDED_VALUES,
+};
 pub use recorder::{ChannelInfo, Recorder, Recording};

@@ -41,13 +41,20 @@ pub struct RunOptions {
     pub record_interval: Option<f64>,
     /// Give up (with [`ModelError::TimedOut`]) after this wall-clock instant.
     pub deadline: Option<std::time::Instant>,
+    /// Most recorded values (samples x channels) before the cycle fails
+    /// with [`ModelError::Invalid`]: bounds the memory of a recording.
+    pub max_recorded_values: usize,
 }
+
+/// Default of [`RunOptions::max_recorded_values`]: 5e7 values, 400 MB.
+pub const DEFAULT_MAX_RECORDED_VALUES: usize = 50_000_000;
 
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
             record_interval: Some(0.01),
             deadline: None,
+            max_recorded_values: DEFAULT_MAX_RECORDED_VALUES,
         }
     }
 }
@@ -58,7 +65,17 @@ impl RunOptions {
         Self {
             record_interval: interval,
             deadline: None,
+            max_recorded_values: DEFAULT_MAX_RECORDED_VALUES,
         }
+    }
+
+    /// The error of a recording that outgrew [`Self::max_recorded_values`].
+    pub fn recording_too_large(&self, channels: usize) -> ModelError {
+        ModelError::Invalid(format!(
+            "the recording would exceed {} values ({} samples of {channels} channels); raise the recording interval, keep fewer channels or shorten the cycle",
+            self.max_recorded_values,
+            self.max_recorded_values / channels.max(1)
+        ))
     }
 
     /// Whether the deadline has passed (cheap enough to call every few hundred steps).

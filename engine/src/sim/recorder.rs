@@ -73,6 +73,11 @@ impl Recorder {
         self.enabled && t >= self.next - 1e-9 * self.interval
     }
 
+    /// Values (samples x channels) recorded so far.
+    pub fn values(&self) -> usize {
+        self.recording.time.len() * self.recording.channels.len()
+    }
+
     /// Stores one sample; `values` in channel order.
     pub fn push(&mut self, t: f64, values: &[f64]) {
         debug_assert_eq!(values.len(), self.recording.channels.len());
