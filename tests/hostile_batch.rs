@@ -415,6 +415,16 @@ fn hostile_output_paths() {
     fn make_dir(d: &Path) {
         std::fs::create_dir_all(d.join("existing")).unwrap();
     }
+    fn full_disk(d: &Path) {
+        // A 64 KiB file system: the first part (75 KB) does not fit.
+        std::fs::create_dir_all(d.join("full")).unwrap();
+        let ok = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs"])
+            .arg(d.join("full"))
+            .status()
+            .is_ok_and(|s| s.success());
+        assert!(ok, "the disk-full case needs `mount -t tmpfs` (root)");
+    }
     fn parts_is_a_file(d: &Path) {
         std::fs::write(d.join("r.parquet.parts"), "not a directory").unwrap();
     }
@@ -458,6 +468,12 @@ fn hostile_output_paths() {
         )
         .setup(parts_is_a_file),
         Case::error(
+            "disk full while writing a part",
+            &["run", "s.toml", "--quiet", "--cycles", "600", "--out", "full/r.parquet"],
+            &["cannot write", "full/r.parquet.parts"],
+        )
+        .setup(full_disk),
+        Case::error(
             "simulate --out names a directory",
             &["simulate", "boom", "--out", "existing"],
             &["is a directory"],
@@ -472,7 +488,17 @@ fn hostile_output_paths() {
     .into_iter()
     .map(|c| c.file("s.toml", short_text()).timeout(8.0))
     .collect();
-    run_group("output", &root, &cases, &|_| {});
+    let unmount = || {
+        for e in std::fs::read_dir(&root).unwrap() {
+            let full = e.unwrap().path().join("full");
+            if full.exists() {
+                let _ = Command::new("umount").arg(&full).status();
+            }
+        }
+    };
+    let result = std::panic::catch_unwind(|| run_group("output", &root, &cases, &|_| {}));
+    unmount();
+    result.unwrap();
 }
 
 /// Starts `cranesim run s.toml --out r.parquet` with `extra`, and sends

@@ -77,3 +77,57 @@ fn analysis_script_and_notebook_run_on_a_fresh_batch() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// An interrupted run's `OUT.parts/` opens as one table in pyarrow
+/// (`read_table(dir)`), polars (`read_parquet(dir)`, which refuses a
+/// directory holding any file of another extension) and DuckDB, with exactly
+/// the finished cycles (issue 7: the manifest used to sit among the parts).
+#[test]
+fn interrupted_parts_directory_reads_as_a_dataset() {
+    let d = std::env::temp_dir().join(format!("cranesim-parts-read-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let scenario = format!("{}/tests/data/short.toml", env!("CARGO_MANIFEST_DIR"));
+    let child = Command::new(env!("CARGO_BIN_EXE_cranesim"))
+        .args(["run", &scenario, "--cycles", "1500", "--jobs", "1", "--quiet", "--out", "r.parquet"])
+        .current_dir(&d)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let part0 = d.join("r.parquet.parts/part-000000000000.parquet");
+    let t0 = std::time::Instant::now();
+    while !part0.exists() {
+        assert!(t0.elapsed().as_secs() < 120, "no part written");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let saved: u64 = stderr
+        .split("interrupted by SIGINT: ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no interruption message: {stderr}"));
+    let script = r#"
+import sys, pyarrow.parquet as pq, polars as pl, duckdb
+d = sys.argv[1]
+a = pq.read_table(d).num_rows
+b = pl.read_parquet(d).height
+c = duckdb.sql(f"select count(distinct cycle) from read_parquet('{d}/*.parquet')").fetchall()[0][0]
+print(a, b, c)
+"#;
+    let o = Command::new(python())
+        .args(["-c", script])
+        .arg(d.join("r.parquet.parts"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let counts: Vec<u64> = String::from_utf8_lossy(&o.stdout)
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(counts, vec![saved; 3], "pyarrow, polars, DuckDB read the {saved} saved cycles");
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -424,7 +424,9 @@ impl PartSet {
         let mut meta = self.metadata.clone();
         let kind = if complete { "" } else { " partial" };
         meta.push((PART_KEY.to_string(), format!("{first}..{end}{kind}")));
-        write_file(&staged, &self.schema, &meta, batch.into_iter())?;
+        let path = self.dir.join(&name);
+        write_file(&staged, &self.schema, &meta, batch.into_iter())
+            .map_err(|e| format!("writing {}: {e}", path.display()))?;
         let bytes =
             std::fs::read(&staged).map_err(|e| format!("cannot read back {}: {e}", staged.display()))?;
         let path = self.dir.join(&name);

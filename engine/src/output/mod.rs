@@ -63,7 +63,7 @@ impl ParquetFile {
         let file =
             std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
         let writer = ArrowWriter::try_new(file, schema.clone(), Some(writer_properties(metadata)))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
         Ok(Self {
             writer,
             schema,
@@ -74,19 +74,27 @@ impl ParquetFile {
 
     /// Appends the rows of `batch` (same fields as the schema).
     pub fn write(&mut self, batch: &RecordBatch) -> Result<(), String> {
-        let batch =
-            RecordBatch::try_new(self.schema.clone(), batch.columns().to_vec()).map_err(|e| e.to_string())?;
-        self.writer.write(&batch).map_err(|e| e.to_string())
+        let batch = RecordBatch::try_new(self.schema.clone(), batch.columns().to_vec())
+            .map_err(|e| format!("{}: {e}", self.tmp.display()))?;
+        self.writer.write(&batch).map_err(|e| self.write_error(e))
+    }
+
+    /// A write error naming the file (a full disk says which file did not fit).
+    fn write_error(&self, e: impl std::fmt::Display) -> String {
+        format!("cannot write {}: {e}", self.tmp.display())
     }
 
     /// Closes the current row group.
     pub fn flush(&mut self) -> Result<(), String> {
-        self.writer.flush().map_err(|e| e.to_string())
+        self.writer.flush().map_err(|e| self.write_error(e))
     }
 
     /// Writes the footer and renames the file into place.
     pub fn finish(self) -> Result<(), String> {
-        self.writer.close().map_err(|e| e.to_string())?;
+        let tmp = self.tmp.clone();
+        self.writer
+            .close()
+            .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
         std::fs::rename(&self.tmp, &self.path)
             .map_err(|e| format!("cannot rename to {}: {e}", self.path.display()))
     }
