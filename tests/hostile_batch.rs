@@ -469,7 +469,15 @@ fn hostile_output_paths() {
         .setup(parts_is_a_file),
         Case::error(
             "disk full while writing a part",
-            &["run", "s.toml", "--quiet", "--cycles", "600", "--out", "full/r.parquet"],
+            &[
+                "run",
+                "s.toml",
+                "--quiet",
+                "--cycles",
+                "600",
+                "--out",
+                "full/r.parquet",
+            ],
             &["cannot write", "full/r.parquet.parts"],
         )
         .setup(full_disk),

@@ -89,7 +89,17 @@ fn interrupted_parts_directory_reads_as_a_dataset() {
     std::fs::create_dir_all(&d).unwrap();
     let scenario = format!("{}/tests/data/short.toml", env!("CARGO_MANIFEST_DIR"));
     let child = Command::new(env!("CARGO_BIN_EXE_cranesim"))
-        .args(["run", &scenario, "--cycles", "1500", "--jobs", "1", "--quiet", "--out", "r.parquet"])
+        .args([
+            "run",
+            &scenario,
+            "--cycles",
+            "1500",
+            "--jobs",
+            "1",
+            "--quiet",
+            "--out",
+            "r.parquet",
+        ])
         .current_dir(&d)
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -101,7 +111,10 @@ fn interrupted_parts_directory_reads_as_a_dataset() {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
-    Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
     let o = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     let saved: u64 = stderr
@@ -128,6 +141,10 @@ print(a, b, c)
         .split_whitespace()
         .map(|x| x.parse().unwrap())
         .collect();
-    assert_eq!(counts, vec![saved; 3], "pyarrow, polars, DuckDB read the {saved} saved cycles");
+    assert_eq!(
+        counts,
+        vec![saved; 3],
+        "pyarrow, polars, DuckDB read the {saved} saved cycles"
+    );
     std::fs::remove_dir_all(&d).ok();
 }

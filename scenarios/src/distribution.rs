@@ -7,7 +7,7 @@
 
 use crate::limits::MAX_GRID_STEPS;
 use rand::Rng;
-use rand_distr::{Distribution as _, LogNormal, Normal, Triangular};
+use rand_distr::{Distribution as _, LogNormal, Normal};
 use serde::{Deserialize, Serialize};
 
 /// A parameter distribution.
@@ -274,11 +274,7 @@ impl Distribution {
                 (min * (1.0 - u) + max * u).clamp(*min, *max)
             }
             Distribution::Triangular { min, mode, max } => {
-                if min == max {
-                    *min
-                } else {
-                    Triangular::new(*min, *max, *mode).expect("validated").sample(rng)
-                }
+                triangular_inverse(rng.random::<f64>(), *min, *mode, *max)
             }
             Distribution::Normal { mean, sd, min, max } => {
                 let d = Normal::new(*mean, *sd).expect("validated");
@@ -313,6 +309,27 @@ impl Distribution {
             Distribution::Grid { .. } => panic!("grid axes are enumerated, not sampled"),
         }
     }
+}
+
+/// The triangular distribution's inverse CDF at `u` in [0, 1) on
+/// [a, b] with mode c: a + sqrt(u (b-a)(c-a)) below the mode, b -
+/// sqrt((1-u)(b-a)(b-c)) above. Written with square roots of each factor and
+/// on halved values when b - a overflows, so it is finite for any finite
+/// bounds (rand_distr's sampler drew -inf on [2e-308, 1.8e308]).
+fn triangular_inverse(u: f64, a: f64, c: f64, b: f64) -> f64 {
+    if a == b {
+        return a;
+    }
+    if !(b - a).is_finite() {
+        return (2.0 * triangular_inverse(u, a / 2.0, c / 2.0, b / 2.0)).clamp(a, b);
+    }
+    let span = b - a;
+    let x = if u * span < c - a {
+        a + u.sqrt() * span.sqrt() * (c - a).sqrt()
+    } else {
+        b - (1.0 - u).sqrt() * span.sqrt() * (b - c).sqrt()
+    };
+    x.clamp(a, b)
 }
 
 /// The index chosen by `u` in [0, 1) from non-negative finite `weights`
@@ -406,6 +423,25 @@ mod tests {
             weights: Some(vec![0.0, 0.0]),
         };
         assert!(none.validate(0.0, 10.0).unwrap_err().contains("weights"));
+    }
+
+    #[test]
+    fn triangular_inverse_cdf_matches_the_density() {
+        // Mean (a + b + c) / 3 and the share below the mode (c - a) / (b - a).
+        let (a, c, b) = (1.0, 2.0, 5.0);
+        let n = 40_000;
+        let xs: Vec<f64> = (0..n)
+            .map(|i| triangular_inverse((i as f64 + 0.5) / n as f64, a, c, b))
+            .collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        assert!((mean - (a + b + c) / 3.0).abs() < 1e-4, "{mean}");
+        let below = xs.iter().filter(|x| **x < c).count() as f64 / n as f64;
+        assert!((below - 0.25).abs() < 1e-4, "{below}");
+        // The fuzzer's case: finite on the widest bounds.
+        for u in [0.0, 1e-300, 0.5, 0.999999] {
+            let x = triangular_inverse(u, 2.2e-308, 4e-296, f64::MAX);
+            assert!(x.is_finite() && x >= 2.2e-308, "{x}");
+        }
     }
 
     #[test]
