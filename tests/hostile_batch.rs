@@ -603,10 +603,10 @@ fn hostile_part_directories() {
     }
     fn locked(d: &Path) {
         // Another process holds the directory's lock for 30 s.
-        Command::new("flock")
-            .args(["r.parquet.parts", "sleep", "30"])
+        Command::new("sh")
+            .args(["-c", "flock r.parquet.parts sleep 30 >/dev/null 2>&1 &"])
             .current_dir(d)
-            .spawn()
+            .status()
             .unwrap();
         std::thread::sleep(Duration::from_millis(300));
     }

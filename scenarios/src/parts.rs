@@ -377,7 +377,7 @@ impl PartSet {
         let tmp = PathBuf::from(tmp);
         let text = serde_json::to_string_pretty(&self.manifest).expect("serialisable");
         std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, &path)
+        std::fs::rename(&tmp, path)
             .map_err(|e| format!("cannot rename {} to {}: {e}", tmp.display(), path.display()))
     }
 
@@ -556,6 +556,39 @@ pub fn write_file<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn schema() -> SchemaRef {
+        std::sync::Arc::new(arrow_schema::Schema::new(vec![arrow_schema::Field::new(
+            "cycle",
+            arrow_schema::DataType::UInt64,
+            false,
+        )]))
+    }
+
+    #[test]
+    fn a_run_that_fails_before_writing_leaves_nothing_to_block_the_rerun() {
+        let d = std::env::temp_dir().join(format!("cranesim-parts-drop-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let out = d.join("r.parquet");
+        let set = PartSet::open(&out, schema(), vec![], BTreeMap::new(), false).unwrap();
+        assert!(partial_dir(&out).is_dir() && manifest_path(&out).is_file());
+        drop(set); // as when the run returns an error or unwinds from a panic
+        assert!(!partial_dir(&out).exists() && !manifest_path(&out).exists());
+        // Once a part is written the directory is kept for --resume.
+        let mut set = PartSet::open(&out, schema(), vec![], BTreeMap::new(), false).unwrap();
+        let batch = RecordBatch::try_new(
+            schema(),
+            vec![std::sync::Arc::new(UInt64Array::from(vec![0u64, 1]))],
+        )
+        .unwrap();
+        set.write(0, 2, Some(&batch), true).unwrap();
+        drop(set);
+        assert!(partial_dir(&out).join(part_name(0, true)).is_file());
+        let again = PartSet::open(&out, schema(), vec![], BTreeMap::new(), true).unwrap();
+        assert!(again.done(0));
+        std::fs::remove_dir_all(&d).ok();
+    }
 
     #[test]
     fn part_names_round_trip_and_strays_do_not_parse() {

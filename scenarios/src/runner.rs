@@ -244,7 +244,7 @@ pub fn run_batch(plan: &Plan, model: &dyn Model, cfg: &RunConfig) -> Result<Summ
         .and_then(|t| t.cycles)
         .unwrap_or(u64::MAX);
     // Time series of one chunk are held in memory until the chunk is written.
-    let kept_per_chunk = keep_upto.min(CHUNK).max(1) as usize;
+    let kept_per_chunk = keep_upto.clamp(1, CHUNK) as usize;
     let max_recorded_values = MAX_SERIES_VALUES_PER_CHUNK / kept_per_chunk;
     let (lo, hi) = cfg.range;
     let already = results.cycles_done();
