@@ -71,57 +71,81 @@ pub fn to_json(d: &Diagnosis, channels: &serde_json::Value) -> serde_json::Value
         "baseline": {"cost_estimation": d.baseline.0, "cost_heldout": d.baseline.1,
                      "samples_estimation": d.baseline.2, "samples_heldout": d.baseline.3},
         "channels": channels,
+        "warnings": d.warnings,
         "final_overrides": d.final_overrides.iter().map(|(p, v)| (p.clone(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
     })
+}
+
+/// The `--set` overrides, parsed and checked against the parameters of
+/// `model`: an unknown path (with the nearest known one) or a value out of
+/// its range is refused here, before any data is read.
+fn fixed_settings(model: &dyn engine::sim::Model, set: &[String]) -> Result<Vec<(String, f64)>, String> {
+    use engine::params::ParamError;
+    let fixed = crate::simulate::parse_overrides(set).map_err(|e| format!("--set: {e}"))?;
+    let entries = model.parameters();
+    for (path, value) in &fixed {
+        let error = match entries.iter().find(|e| &e.path == path) {
+            None => {
+                let known: Vec<String> = entries.iter().map(|e| e.path.clone()).collect();
+                Some(ParamError::UnknownPath {
+                    path: path.clone(),
+                    nearest: engine::params::nearest(path, &known),
+                })
+            }
+            Some(e) if !(value.is_finite() && *value >= e.info.min && *value <= e.info.max) => {
+                Some(ParamError::OutOfRange {
+                    path: path.clone(),
+                    value: *value,
+                    min: e.info.min,
+                    max: e.info.max,
+                    unit: e.info.unit,
+                })
+            }
+            Some(_) => None,
+        };
+        if let Some(e) = error {
+            return Err(format!("--set: {e} (model `{}`)", model.name()));
+        }
+    }
+    Ok(fixed)
+}
+
+/// The indices of the `--holdout` experiments; an unknown name (with the
+/// nearest one) or a name given twice is refused.
+fn holdout_indices(holdout: &[String], names: &[&str]) -> Result<Option<Vec<usize>>, String> {
+    if holdout.is_empty() {
+        return Ok(None);
+    }
+    let mut out = Vec::new();
+    for (k, h) in holdout.iter().enumerate() {
+        if holdout[..k].contains(h) {
+            return Err(format!(
+                "--holdout `{h}` is given twice; name each held-out experiment once"
+            ));
+        }
+        let i = names.iter().position(|n| n == h).ok_or_else(|| {
+            let hint = scenarios::measured::nearest(h, names.iter().copied())
+                .map(|n| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            format!(
+                "--holdout `{h}`: no such experiment{hint}; the data has {}",
+                names.join(", ")
+            )
+        })?;
+        out.push(i);
+    }
+    Ok(Some(out))
 }
 
 /// Runs `cranesim diagnose`.
 pub fn run(a: DiagnoseArgs) -> Result<(), String> {
     let model = scenarios::models::find(&a.model)?;
-    let rc = model.replay_channels();
-    if rc.inputs.is_empty() {
+    if model.replay_channels().inputs.is_empty() {
         return Err(format!("model `{}` cannot replay measured data", model.name()));
     }
-    let mc = ModelChannels {
-        inputs: rc
-            .inputs
-            .iter()
-            .map(|c| (c.name.to_string(), c.unit.to_string()))
-            .collect(),
-        outputs: rc
-            .outputs
-            .iter()
-            .map(|c| (c.name.to_string(), c.unit.to_string()))
-            .collect(),
-    };
-    let map = a.map.as_deref().map(read_channel_map).transpose()?;
-    let data = load_measured(&a.measured, map.as_ref(), &mc)?;
-    if let Some(dir) = &a.report {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("--report: cannot create {}: {e}", dir.display()))?;
-    }
-    for w in &data.warnings {
-        eprintln!("warning: {w}");
-    }
-    let fixed = crate::simulate::parse_overrides(&a.set)?;
-    let names: Vec<&str> = data.experiments.iter().map(|e| e.name.as_str()).collect();
-    let holdout = if a.holdout.is_empty() {
-        None
-    } else {
-        Some(
-            a.holdout
-                .iter()
-                .map(|h| {
-                    names.iter().position(|n| n == h).ok_or_else(|| {
-                        format!(
-                            "--holdout `{h}`: no such experiment; the data has {}",
-                            names.join(", ")
-                        )
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-        )
-    };
+    // Everything that can be checked without the data first: settings,
+    // causes, the report directory.
+    let fixed = fixed_settings(model, &a.set)?;
     let known: Vec<&str> = model.causes().iter().map(|c| c.name).collect();
     for c in &a.causes {
         if !known.contains(&c.as_str()) {
@@ -132,15 +156,30 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
             ));
         }
     }
+    if let Some(dir) = &a.report {
+        engine::output::check_output_dir(dir, "--report")?;
+    }
+    let mc = ModelChannels::of_model(model, &fixed);
+    let map = a.map.as_deref().map(read_channel_map).transpose()?;
+    let data = load_measured(&a.measured, map.as_ref(), &mc)?;
+    for w in &data.warnings {
+        eprintln!("warning: {w}");
+    }
+    let names: Vec<&str> = data.experiments.iter().map(|e| e.name.as_str()).collect();
+    let holdout = holdout_indices(&a.holdout, &names)?;
     let opts = DiagnoseOptions {
         holdout,
         only: (!a.causes.is_empty()).then(|| a.causes.clone()),
+        channels: data.channels.clone(),
         ..DiagnoseOptions::default()
     };
     let settings = vec![fixed.clone(); data.experiments.len()];
     let start = std::time::Instant::now();
     let d = diagnose(model, &data.experiments, settings.clone(), &opts)?;
     let wall = start.elapsed().as_secs_f64();
+    for w in &d.warnings {
+        eprintln!("warning: {w}");
+    }
     let report = crate::report::channel_report(model, &data.experiments, &settings, &d);
     if let Some(dir) = &a.report {
         crate::report::write_report(dir, model, &data.experiments, &settings, &d)?;

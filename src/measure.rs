@@ -1,7 +1,8 @@
 //! `cranesim measure MODEL --plant-effect NAME=VALUE ... --noise ... --out FILE`:
-//! synthetic measured data with a planted effect (issue 4).
+//! synthetic measured data with a planted effect (issue 4), as Parquet
+//! (`FILE.parquet`) or CSV (`FILE.csv`).
 
-use scenarios::synth::{default_experiments, synthesize, write_measured, PlantSpec};
+use scenarios::synth::{default_experiments, synthesize, write_measured, write_measured_csv, PlantSpec};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `cranesim measure`.
@@ -27,7 +28,7 @@ pub struct MeasureArgs {
     /// Mechanical step of the plant [s] (default: the model's own `numerics.dt`).
     #[arg(long)]
     pub plant_dt: Option<f64>,
-    /// Output file (Parquet).
+    /// Output file: `.parquet` or `.csv` (by extension).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -96,10 +97,35 @@ fn per_channel(flag: &str, texts: &[String], outputs: &[String]) -> Result<Vec<(
     Ok(out)
 }
 
+/// The output formats of `--out`, by file extension.
+#[derive(Clone, Copy, PartialEq)]
+enum Format {
+    Parquet,
+    Csv,
+}
+
+/// The format of `--out` from its extension.
+fn format_of(out: &Path) -> Result<Format, String> {
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("parquet") => Ok(Format::Parquet),
+        Some("csv") => Ok(Format::Csv),
+        other => Err(format!(
+            "--out {}: unknown format {}; give a .parquet or .csv file name",
+            out.display(),
+            other.map_or("(no extension)".to_string(), |e| format!("`.{e}`"))
+        )),
+    }
+}
+
 /// Runs `cranesim measure`.
 pub fn run(a: MeasureArgs) -> Result<(), String> {
     let model = scenarios::models::find(&a.model)?;
-    crate::simulate::check_writable(&a.out)?;
+    let format = format_of(&a.out)?;
+    engine::output::check_output_file(&a.out, "--out")?;
     let effects = a
         .effects
         .iter()
@@ -170,7 +196,10 @@ pub fn run(a: MeasureArgs) -> Result<(), String> {
         ("cranesim.offsets".to_string(), json(&offsets)),
         ("cranesim.seed".to_string(), a.seed.to_string()),
     ];
-    write_measured(&a.out, &data, &units, &meta)?;
+    match format {
+        Format::Parquet => write_measured(&a.out, &data, &units, &meta)?,
+        Format::Csv => write_measured_csv(&a.out, &data, &units, &meta)?,
+    }
     let total: f64 = data.iter().map(|e| e.time.last().copied().unwrap_or(0.0)).sum();
     println!(
         "{} experiments, {total:.1} s in all, planted {:?}, written to {}",

@@ -25,6 +25,18 @@ fn line_plot(
     ylabel: &str,
     series: &[Series],
 ) -> Result<(), String> {
+    draw(path, title, x, xlabel, ylabel, series).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Draws the plot of [`line_plot`] (errors without the file name).
+fn draw(
+    path: &Path,
+    title: &str,
+    x: &[f64],
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+) -> Result<(), String> {
     let root = SVGBackend::new(path, (960, 420)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (lo, hi) = series
@@ -71,6 +83,28 @@ fn line_plot(
 }
 
 /// Unit label and scale for plotting an SI channel (bar for pressures).
+/// `name` as a safe part of a file name: characters other than ASCII
+/// letters, digits, `-`, `_` and `.` become `_` (an experiment named
+/// `../x` or `a/b` stays inside the report directory), at most 80 long.
+fn file_part(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .take(80)
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.trim_matches('.').is_empty() {
+        format!("_{s}")
+    } else {
+        s
+    }
+}
+
 fn display(name: &str) -> (&'static str, f64) {
     if name.starts_with('p') {
         ("bar", 1e-5)
@@ -137,7 +171,7 @@ pub fn write(
             let sc = |v: &[f64]| v.iter().map(|x| x * k).collect::<Vec<f64>>();
             let (ym, yb, ya) = (sc(y), sc(&before.outputs[c]), sc(&after.outputs[c]));
             line_plot(
-                &dir.join(format!("{}_{}.svg", e.name, name)),
+                &dir.join(format!("{}_{}.svg", file_part(&e.name), name)),
                 &format!("{} {name}: measured vs simulated", e.name),
                 &e.time,
                 "t [s]",
@@ -156,7 +190,7 @@ pub fn write(
             let kmax = ((15.0 / sb.df) as usize).min(sb.amplitude.len() - 1);
             let f: Vec<f64> = (0..=kmax).map(|j| j as f64 * sb.df).collect();
             line_plot(
-                &dir.join(format!("{}_{}_residual_spectrum.svg", e.name, name)),
+                &dir.join(format!("{}_{}_residual_spectrum.svg", file_part(&e.name), name)),
                 &format!("{} {name}: residual amplitude spectrum", e.name),
                 &f,
                 "f [Hz]",

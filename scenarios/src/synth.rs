@@ -148,6 +148,92 @@ pub fn synthesize(model: &dyn Model, spec: &PlantSpec) -> Result<Vec<Experiment>
     Ok(out)
 }
 
+/// The channel names of the experiments (inputs then outputs of the first).
+fn channel_names(experiments: &[Experiment]) -> Result<Vec<String>, String> {
+    let first = experiments.first().ok_or("no experiments to write")?;
+    Ok(first
+        .inputs
+        .iter()
+        .chain(&first.outputs)
+        .map(|(n, _)| n.clone())
+        .collect())
+}
+
+/// The series `n` of experiment `e` (an input or an output).
+fn series_of<'a>(e: &'a Experiment, n: &str) -> Result<&'a [f64], String> {
+    e.input(n)
+        .or_else(|| e.output(n))
+        .ok_or_else(|| format!("experiment `{}` lacks `{n}`", e.name))
+}
+
+/// A CSV field, quoted if it holds a separator, a quote or a line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', ';', '"', '\n', '\r']) || s.trim() != s {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Writes experiments as one measured-data CSV file: `#` comment lines with
+/// the metadata and the units, then a header `t,experiment,CHANNELS...` and
+/// one row per sample (SI units, shortest exact decimals), the layout of
+/// [`write_measured`] readable by `cranesim diagnose` without a channel
+/// map. Written to a temporary name and renamed when complete; a write
+/// error (e.g. disk full) names the file.
+pub fn write_measured_csv(
+    path: &std::path::Path,
+    experiments: &[Experiment],
+    units: &[(String, String)],
+    metadata: &[(String, String)],
+) -> Result<(), String> {
+    use std::io::Write;
+    let names = channel_names(experiments)?;
+    let tmp = engine::output::temporary_path(path);
+    let failed = |e: std::io::Error| {
+        format!(
+            "cannot write {} (temporary file {}): {e}",
+            path.display(),
+            tmp.display()
+        )
+    };
+    let file = std::fs::File::create(&tmp).map_err(failed)?;
+    let mut w = std::io::BufWriter::new(file);
+    let mut text = String::new();
+    for (k, v) in metadata {
+        text.push_str(&format!("# {k}: {}\n", v.replace(['\n', '\r'], " ")));
+    }
+    let unit_of = |n: &str| {
+        units
+            .iter()
+            .find(|(c, _)| c == n)
+            .map_or("-", |(_, u)| u.as_str())
+    };
+    let listed: Vec<String> = names.iter().map(|n| format!("{n} [{}]", unit_of(n))).collect();
+    text.push_str(&format!("# units: t [s], {}\n", listed.join(", ")));
+    text.push_str(&format!("t,experiment,{}\n", names.join(",")));
+    w.write_all(text.as_bytes()).map_err(failed)?;
+    for e in experiments {
+        let cols = names
+            .iter()
+            .map(|n| series_of(e, n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let name = csv_field(&e.name);
+        for (k, t) in e.time.iter().enumerate() {
+            let mut row = format!("{t},{name}");
+            for c in &cols {
+                row.push_str(&format!(",{}", c[k]));
+            }
+            row.push('\n');
+            w.write_all(row.as_bytes()).map_err(failed)?;
+        }
+    }
+    let file = w.into_inner().map_err(|e| failed(e.into_error()))?;
+    file.sync_all().map_err(failed)?;
+    drop(file);
+    std::fs::rename(&tmp, path).map_err(|e| format!("cannot rename to {}: {e}", path.display()))
+}
+
 /// Writes experiments as one measured-data Parquet file: `t` [s] (from 0
 /// in each experiment), `experiment`, the inputs and outputs (SI, units in
 /// the field metadata), `metadata` in the file metadata.
@@ -161,13 +247,7 @@ pub fn write_measured(
     use arrow_schema::{DataType, Field, Schema};
     use engine::output::{field_with_unit, ParquetFile};
     use std::sync::Arc;
-    let first = experiments.first().ok_or("no experiments to write")?;
-    let names: Vec<String> = first
-        .inputs
-        .iter()
-        .chain(&first.outputs)
-        .map(|(n, _)| n.clone())
-        .collect();
+    let names = channel_names(experiments)?;
     let unit_of = |n: &str| {
         units
             .iter()
@@ -192,11 +272,7 @@ pub fn write_measured(
             Arc::new(StringArray::from(vec![e.name.as_str(); e.time.len()])),
         ];
         for n in &names {
-            let series = e
-                .input(n)
-                .or_else(|| e.output(n))
-                .ok_or_else(|| format!("experiment `{}` lacks `{n}`", e.name))?;
-            cols.push(Arc::new(Float64Array::from(series.to_vec())));
+            cols.push(Arc::new(Float64Array::from(series_of(e, n)?.to_vec())));
         }
         let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?;
         file.write(&batch)?;

@@ -36,11 +36,102 @@ pub fn writer_properties(metadata: &[(String, String)]) -> WriterProperties {
         .build()
 }
 
+/// A probe file in `dir` is created and removed: whether files can be
+/// written there (`flag` and `what` name the output in the message).
+fn probe_dir(dir: &Path, flag: &str, what: &Path) -> Result<(), String> {
+    let probe = dir.join(format!(".cranesim-probe-{}", std::process::id()));
+    std::fs::File::create(&probe).map_err(|e| format!("{flag}: cannot write {}: {e}", what.display()))?;
+    std::fs::remove_file(&probe).ok();
+    Ok(())
+}
+
+/// The directory `path` is created in (`.` for a bare file name).
+fn parent_of(path: &Path) -> &Path {
+    path.parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// Checks, before any work, that the file `path` can be written: it is not
+/// an existing directory, its parent is an existing directory (not a file),
+/// and a file can be created there. `flag` names the option in messages
+/// (`--out`).
+pub fn check_output_file(path: &Path, flag: &str) -> Result<(), String> {
+    if path.as_os_str().is_empty() {
+        return Err(format!("{flag}: the file name is empty"));
+    }
+    if path.is_dir() {
+        return Err(format!(
+            "{flag}: {} is an existing directory; give a file name (e.g. {})",
+            path.display(),
+            path.join("out.parquet").display()
+        ));
+    }
+    let dir = parent_of(path);
+    if !dir.exists() {
+        return Err(format!(
+            "{flag}: directory {} of {} does not exist; create it first",
+            dir.display(),
+            path.display()
+        ));
+    }
+    if !dir.is_dir() {
+        return Err(format!(
+            "{flag}: {} is a file, not a directory, so {} cannot be created in it",
+            dir.display(),
+            path.display()
+        ));
+    }
+    probe_dir(dir, flag, path)
+}
+
+/// Checks, before any work, that `dir` can take output files: an existing
+/// directory, or one that can be created in an existing parent directory
+/// (it is created now); not a file; writable.
+pub fn check_output_dir(dir: &Path, flag: &str) -> Result<(), String> {
+    if dir.as_os_str().is_empty() {
+        return Err(format!("{flag}: the directory name is empty"));
+    }
+    if dir.exists() && !dir.is_dir() {
+        return Err(format!(
+            "{flag}: {} is an existing file; give a directory (it is created if missing)",
+            dir.display()
+        ));
+    }
+    if !dir.exists() {
+        let parent = parent_of(dir);
+        if !parent.is_dir() {
+            let why = if parent.exists() {
+                "is a file, not a directory"
+            } else {
+                "does not exist"
+            };
+            return Err(format!(
+                "{flag}: cannot create directory {}: its parent {} {why}",
+                dir.display(),
+                parent.display()
+            ));
+        }
+        std::fs::create_dir(dir)
+            .map_err(|e| format!("{flag}: cannot create directory {}: {e}", dir.display()))?;
+    }
+    probe_dir(dir, flag, dir)
+}
+
 /// The temporary name a file is written under before the final rename.
 pub fn temporary_path(path: &Path) -> std::path::PathBuf {
     let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
     name.push(".partial");
     path.with_file_name(name)
+}
+
+/// The message of a failed write of `path` (under its temporary name `tmp`).
+fn write_failed(path: &Path, tmp: &Path, e: impl std::fmt::Display) -> String {
+    format!(
+        "cannot write {} (temporary file {}): {e}",
+        path.display(),
+        tmp.display()
+    )
 }
 
 /// A Parquet file being written under its temporary name; [`Self::finish`]
@@ -63,7 +154,7 @@ impl ParquetFile {
         let file =
             std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
         let writer = ArrowWriter::try_new(file, schema.clone(), Some(writer_properties(metadata)))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| write_failed(path, &tmp, e))?;
         Ok(Self {
             writer,
             schema,
@@ -72,21 +163,32 @@ impl ParquetFile {
         })
     }
 
+    /// The message of a write error, naming the file.
+    fn failed(&self, e: impl std::fmt::Display) -> String {
+        write_failed(&self.path, &self.tmp, e)
+    }
+
     /// Appends the rows of `batch` (same fields as the schema).
     pub fn write(&mut self, batch: &RecordBatch) -> Result<(), String> {
-        let batch =
-            RecordBatch::try_new(self.schema.clone(), batch.columns().to_vec()).map_err(|e| e.to_string())?;
-        self.writer.write(&batch).map_err(|e| e.to_string())
+        let batch = RecordBatch::try_new(self.schema.clone(), batch.columns().to_vec())
+            .map_err(|e| self.failed(e))?;
+        let result = self.writer.write(&batch);
+        result.map_err(|e| self.failed(e))
     }
 
     /// Closes the current row group.
     pub fn flush(&mut self) -> Result<(), String> {
-        self.writer.flush().map_err(|e| e.to_string())
+        let result = self.writer.flush();
+        result.map_err(|e| self.failed(e))
     }
 
-    /// Writes the footer and renames the file into place.
+    /// Writes the footer and renames the file into place; on failure the
+    /// temporary file is removed.
     pub fn finish(self) -> Result<(), String> {
-        self.writer.close().map_err(|e| e.to_string())?;
+        if let Err(e) = self.writer.close() {
+            std::fs::remove_file(&self.tmp).ok();
+            return Err(write_failed(&self.path, &self.tmp, e));
+        }
         std::fs::rename(&self.tmp, &self.path)
             .map_err(|e| format!("cannot rename to {}: {e}", self.path.display()))
     }

@@ -22,5 +22,7 @@ pub mod model;
 pub mod recorder;
 
 pub use implicit::LinearlyImplicitEuler;
-pub use model::{CycleOutput, Metric, Model, ModelError, ReplayChannels, ReplayInput, RunOptions};
+pub use model::{
+    CycleOutput, Metric, Model, ModelError, PlausibleRange, ReplayChannels, ReplayInput, RunOptions,
+};
 pub use recorder::{ChannelInfo, Recorder, Recording};

@@ -112,6 +112,32 @@ pub struct ReplayChannels {
     pub outputs: Vec<super::recorder::ChannelInfo>,
 }
 
+/// The values a measured channel can plausibly hold [the channel's SI
+/// unit], from the model's parameters: a reading outside it is a unit
+/// error, a wrong column or a broken sensor, not a model discrepancy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlausibleRange {
+    /// Lowest plausible value [SI].
+    pub lo: f64,
+    /// Highest plausible value [SI].
+    pub hi: f64,
+    /// Where the bounds come from, for messages, e.g.
+    /// `absolute vacuum to 4 x the highest set pressure`.
+    pub basis: String,
+}
+
+impl PlausibleRange {
+    /// Whether `value` [SI] lies in the range (NaN does not).
+    pub fn contains(&self, value: f64) -> bool {
+        value >= self.lo && value <= self.hi
+    }
+
+    /// Width of the range [SI].
+    pub fn span(&self) -> f64 {
+        self.hi - self.lo
+    }
+}
+
 /// Measured inputs of one experiment, uniformly sampled from t = 0.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReplayInput<'a> {
@@ -139,6 +165,19 @@ pub trait Model: Sync {
     /// (issue 4); empty if the model cannot replay.
     fn replay_channels(&self) -> ReplayChannels {
         ReplayChannels::default()
+    }
+    /// The plausible range of replay channel `channel` (an input or output
+    /// of [`Self::replay_channels`]) with the parameter `overrides` applied
+    /// (invalid ones ignored); `None`: no range is known, any finite value
+    /// is accepted.
+    fn plausible_range(&self, _channel: &str, _overrides: &[(String, f64)]) -> Option<PlausibleRange> {
+        None
+    }
+    /// The longest sample step [s] of measured data the model can be
+    /// compared at (coarser data cannot resolve its dynamics, and a time
+    /// column in the wrong unit shows here); `None`: no limit.
+    fn max_sample_step(&self) -> Option<f64> {
+        None
     }
     /// Runs the model driven by measured inputs, recording at `input.dt`.
     fn replay(

@@ -11,6 +11,7 @@ pub mod geometry;
 pub mod mechanism;
 pub mod metrics;
 pub mod params;
+pub mod plausible;
 pub mod sensors;
 pub mod simulate;
 
@@ -18,7 +19,9 @@ pub use params::BoomParams;
 pub use simulate::simulate;
 
 use engine::params::{ParamEntry, Parameters};
-use engine::sim::{ChannelInfo, CycleOutput, Model, ModelError, ReplayChannels, ReplayInput, RunOptions};
+use engine::sim::{
+    ChannelInfo, CycleOutput, Model, ModelError, PlausibleRange, ReplayChannels, ReplayInput, RunOptions,
+};
 
 /// The boom model as seen by the CLI and the batch runner.
 #[derive(Clone, Copy, Debug, Default)]
@@ -48,6 +51,19 @@ impl Model for BoomModel {
             inputs: pick(&["u_ref"]),
             outputs: pick(&["x", "p1", "p2", "p3"]),
         }
+    }
+
+    fn plausible_range(&self, channel: &str, overrides: &[(String, f64)]) -> Option<PlausibleRange> {
+        let mut prm = BoomParams::default();
+        for (path, value) in overrides {
+            // Invalid overrides are reported where they are applied (replay).
+            let _ = prm.set(path, *value);
+        }
+        plausible::plausible_range(&prm, channel)
+    }
+
+    fn max_sample_step(&self) -> Option<f64> {
+        Some(plausible::MAX_SAMPLE_STEP)
     }
 
     fn replay(

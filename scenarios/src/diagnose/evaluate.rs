@@ -3,35 +3,11 @@
 //! / sigma_channel, sigma the sensor noise estimated from the data, so a
 //! model that explains everything but the noise has sum(r^2) ≈ N.
 
+use crate::measured::sanity::robust_span;
 use crate::measured::Experiment;
 use engine::sim::{Model, ReplayInput, RunOptions};
 
-/// Sensor noise std of `y` [unit of y] from fourth differences
-/// d = y[i-2] - 4y[i-1] + 6y[i] - 4y[i+1] + y[i+2] (white noise -> std
-/// sigma sqrt(70)), scaled robustly by 1.4826 MAD. Fourth rather than second
-/// differences (`engine::identify::features::noise_std`): an oil-column
-/// oscillation of 3.4 Hz sampled at 100 Hz passes (2 sin(pi f dt))^2 = 4.6 %
-/// into second differences, which overestimated the 0.25 bar noise of an
-/// oscillating pressure by 60 %; fourth differences pass 0.2 %.
-pub fn noise_std_oscillating(y: &[f64]) -> f64 {
-    if y.len() < 5 {
-        return f64::NAN;
-    }
-    let mut d: Vec<f64> = y
-        .windows(5)
-        .map(|w| w[0] - 4.0 * w[1] + 6.0 * w[2] - 4.0 * w[3] + w[4])
-        .collect();
-    let med = {
-        let mut s = d.clone();
-        s.sort_by(|a, b| a.total_cmp(b));
-        s[s.len() / 2]
-    };
-    for v in d.iter_mut() {
-        *v = (*v - med).abs();
-    }
-    d.sort_by(|a, b| a.total_cmp(b));
-    1.4826 * d[d.len() / 2] / 70f64.sqrt()
-}
+pub use crate::measured::sanity::noise_std_oscillating;
 
 /// Measured data prepared for replay.
 pub struct Evaluator<'a> {
@@ -66,14 +42,17 @@ impl<'a> Evaluator<'a> {
                 continue;
             }
             // Pooled noise estimate: median over experiments; floored at 1e-6
-            // of the signal's spread so noiseless data still normalise.
+            // of the signal's robust span (1st to 99th percentile, so a
+            // spike of 1e200 does not set it) so noiseless data still normalise.
             let mut s: Vec<f64> = series.iter().map(|y| noise_std_oscillating(y)).collect();
             s.sort_by(|a, b| a.total_cmp(b));
-            let spread = series
-                .iter()
-                .flat_map(|y| y.iter())
-                .fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-            let floor = 1e-6 * (spread.1 - spread.0).abs().max(1e-12);
+            let pooled: Vec<f64> = series.iter().flat_map(|y| y.iter().copied()).collect();
+            let span = robust_span(&pooled);
+            let floor = if span.is_finite() {
+                1e-6 * span.max(1e-12)
+            } else {
+                1e-12
+            };
             channels.push((c.name.to_string(), s[s.len() / 2].max(floor)));
         }
         Self {
@@ -111,8 +90,16 @@ impl<'a> Evaluator<'a> {
         &self.experiments[i].name
     }
 
-    /// Replays experiment `i` with `overrides` (after its own settings).
+    /// Replays experiment `i` with `overrides` (after its own settings);
+    /// `None` if the replay fails (see [`Self::replay_checked`] for why).
     pub fn replay(&self, i: usize, overrides: &[(String, f64)]) -> Option<Replayed> {
+        self.replay_checked(i, overrides).ok()
+    }
+
+    /// Replays experiment `i` with `overrides` (after its own settings), or
+    /// why it fails: the model's error (an unknown parameter path, a value
+    /// out of range, a divergence) or a channel it did not record.
+    pub fn replay_checked(&self, i: usize, overrides: &[(String, f64)]) -> Result<Replayed, String> {
         let e = &self.experiments[i];
         let dt = e.dt();
         let mut all = self.settings[i].clone();
@@ -138,11 +125,13 @@ impl<'a> Evaluator<'a> {
         let out = self
             .model
             .replay(&all, &input, &RunOptions::recording(Some(dt)))
-            .ok()?;
+            .map_err(|e| e.to_string())?;
         let rec = &out.recording;
         let mut outputs = Vec::with_capacity(self.channels.len());
         for (name, _) in &self.channels {
-            let col = rec.channel(name)?;
+            let col = rec
+                .channel(name)
+                .ok_or_else(|| format!("the replay did not record channel `{name}`"))?;
             // Simulated samples at the measured times t_k = k dt (linear interpolation).
             let y: Vec<f64> = (0..e.time.len())
                 .map(|k| {
@@ -157,12 +146,15 @@ impl<'a> Evaluator<'a> {
                     }
                 })
                 .collect();
-            if y.iter().any(|v| !v.is_finite()) {
-                return None;
+            if let Some(k) = y.iter().position(|v| !v.is_finite()) {
+                return Err(format!(
+                    "the simulated {name} is not finite at t = {:.4} s",
+                    k as f64 * dt
+                ));
             }
             outputs.push(y);
         }
-        Some(Replayed { outputs })
+        Ok(Replayed { outputs })
     }
 
     /// Normalised residuals of experiments `which` with `overrides`, one

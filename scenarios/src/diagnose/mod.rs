@@ -22,8 +22,9 @@
 pub mod evaluate;
 pub mod fitting;
 pub mod offsets;
+pub mod sanity;
 
-use crate::measured::Experiment;
+use crate::measured::{ChannelSpec, Experiment};
 use engine::identify::cause::Cause;
 use engine::identify::fit::{Bound, Scale};
 use engine::sim::Model;
@@ -49,6 +50,10 @@ pub struct DiagnoseOptions {
     /// effect on the fitted parameters is added to their intervals.
     /// Assumption: 0.1 mm, the absolute accuracy of a cylinder position sensor.
     pub initial_uncertainty: f64,
+    /// The measured channels as declared in the channel map (column and
+    /// unit), for the unit checks' messages; empty: the model's channel
+    /// names in SI units.
+    pub channels: Vec<ChannelSpec>,
 }
 
 impl Default for DiagnoseOptions {
@@ -60,6 +65,7 @@ impl Default for DiagnoseOptions {
             ambiguity: 0.05,
             only: None,
             initial_uncertainty: 1e-4,
+            channels: Vec::new(),
         }
     }
 }
@@ -129,6 +135,9 @@ pub struct Diagnosis {
     pub verdict: String,
     /// Overrides of the final model (named causes fitted).
     pub final_overrides: Vec<(String, f64)>,
+    /// What the user should know about the data or the validation, e.g.
+    /// that a single experiment was judged on its own estimation data.
+    pub warnings: Vec<String>,
 }
 
 fn bounds_of(c: &Cause) -> Vec<Bound> {
@@ -152,27 +161,40 @@ pub fn diagnose(
     if experiments.is_empty() {
         return Err("no experiments to diagnose".into());
     }
-    let ev = Evaluator::new(model, experiments, settings);
+    if settings.len() != experiments.len() {
+        return Err(format!(
+            "{} settings for {} experiments; give one (possibly empty) list per experiment",
+            settings.len(),
+            experiments.len()
+        ));
+    }
+    let ev = Evaluator::new(model, experiments, settings.clone());
     if ev.channels.is_empty() {
         return Err(format!(
             "the measured data has none of the outputs model `{}` can be compared on",
             model.name()
         ));
     }
-    let n_exp = experiments.len();
-    let held: Vec<usize> = match &opts.holdout {
-        Some(h) => {
-            if let Some(bad) = h.iter().find(|&&i| i >= n_exp) {
-                return Err(format!(
-                    "held-out experiment index {bad} out of range (the data has {n_exp})"
-                ));
-            }
-            h.clone()
-        }
-        None if n_exp >= 2 => vec![n_exp - 1],
-        None => vec![0],
+    let mut warnings = Vec::new();
+    let (est, held) = split_holdout(experiments, opts.holdout.as_deref(), &mut warnings)?;
+    // The nominal model must replay every experiment; its own error (an
+    // unknown parameter path, a value out of range) is the message.
+    let replay_nominal = |i: usize| {
+        ev.replay_checked(i, &[]).map_err(|e| {
+            format!(
+                "the nominal model fails to replay experiment `{}`: {e}",
+                ev.name(i)
+            )
+        })
     };
-    let est: Vec<usize> = (0..n_exp).filter(|i| !held.contains(i) || n_exp == 1).collect();
+    let nominal = est
+        .iter()
+        .map(|&i| replay_nominal(i))
+        .collect::<Result<Vec<_>, _>>()?;
+    for &i in &held {
+        replay_nominal(i)?;
+    }
+    sanity::check_scales(&ev, model, &est, &nominal, &opts.channels, &mut warnings)?;
     // Baseline: the nominal model, sensor offsets estimated on the estimation
     // experiments (nuisance parameters of every model) and kept for held-out.
     let (base_est, offsets0) = ev
@@ -181,6 +203,16 @@ pub fn diagnose(
     let (base_held, _) = ev
         .residuals(&held, &[], Some(&offsets0))
         .ok_or("the nominal model fails to replay the held-out experiments")?;
+    sanity::check_offsets(&ev, model, &offsets0, &settings[est[0]], &opts.channels)?;
+    for (what, r, which) in [("estimation", &base_est, &est), ("held-out", &base_held, &held)] {
+        if r.is_empty() {
+            let names: Vec<&str> = which.iter().map(|&i| ev.name(i)).collect();
+            return Err(format!(
+                "the {what} experiments ({}) have no unmasked samples to compare; every sample is masked (gaps, outliers)",
+                names.join(", ")
+            ));
+        }
+    }
     let (n_est, n_held) = (base_est.len(), base_held.len());
     let (j0_est, j0_held) = (sum_sq(&Some(base_est)), sum_sq(&Some(base_held)));
 
@@ -343,5 +375,67 @@ pub fn diagnose(
         ambiguous_with,
         verdict,
         final_overrides,
+        warnings,
     })
+}
+
+/// The estimation and held-out experiment indices for `holdout` (default:
+/// the last experiment held out). Refused: an index out of range, the same
+/// experiment twice, every experiment held out (nothing left to fit), any
+/// holdout of a single experiment. A single experiment without `holdout`
+/// is both estimation and held-out data, with a warning.
+pub fn split_holdout(
+    experiments: &[Experiment],
+    holdout: Option<&[usize]>,
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<usize>, Vec<usize>), String> {
+    let n = experiments.len();
+    let names = || {
+        experiments
+            .iter()
+            .map(|e| format!("`{}`", e.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let held: Vec<usize> = match holdout {
+        Some(h) if !h.is_empty() => {
+            if let Some(bad) = h.iter().find(|&&i| i >= n) {
+                return Err(format!(
+                    "held-out experiment index {bad} out of range (the data has {n}: {})",
+                    names()
+                ));
+            }
+            if let Some((k, &i)) = h.iter().enumerate().find(|(k, i)| h[..*k].contains(i)) {
+                return Err(format!(
+                    "held-out experiment `{}` is named twice (positions {} and {k}); name each held-out experiment once",
+                    experiments[i].name,
+                    h.iter().position(|&j| j == i).unwrap_or(0)
+                ));
+            }
+            if n == 1 {
+                return Err(format!(
+                    "the data has only one experiment ({}); holding it out leaves none to fit — record at least two experiments, or give no holdout to fit and judge on the same one (no independent check)",
+                    names()
+                ));
+            }
+            if h.len() == n {
+                return Err(format!(
+                    "every experiment is held out ({}), which leaves zero estimation samples; hold out at most {} of the {n}",
+                    names(),
+                    n - 1
+                ));
+            }
+            h.to_vec()
+        }
+        _ if n >= 2 => vec![n - 1],
+        _ => {
+            warnings.push(format!(
+                "only one experiment ({}): it is both estimation and held-out data, so the held-out gains and significance are optimistic (no independent check); record at least two experiments",
+                names()
+            ));
+            return Ok((vec![0], vec![0]));
+        }
+    };
+    let est = (0..n).filter(|i| !held.contains(i)).collect();
+    Ok((est, held))
 }

@@ -1,7 +1,7 @@
 //! The channel-map TOML: which file column is which model channel, in which unit.
 
 use super::units;
-use super::{ChannelMap, ChannelSpec, GapPolicy, ModelChannels};
+use super::{ChannelMap, ChannelSpec, GapPolicy, ModelChannels, OutlierPolicy};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use toml::Spanned;
@@ -39,6 +39,7 @@ struct RawSpec {
 #[serde(deny_unknown_fields)]
 struct RawOptions {
     gaps: Option<Spanned<String>>,
+    outliers: Option<Spanned<String>>,
     min_duration: Option<Spanned<f64>>,
 }
 
@@ -73,6 +74,17 @@ impl GapPolicy {
             GapPolicy::Error => "error",
             GapPolicy::Interpolate => "interpolate",
             GapPolicy::Mask => "mask",
+        }
+    }
+}
+
+impl OutlierPolicy {
+    /// The policy named `s` in the channel map.
+    pub fn parse(s: &str) -> Option<OutlierPolicy> {
+        match s {
+            "error" => Some(OutlierPolicy::Error),
+            "mask" => Some(OutlierPolicy::Mask),
+            _ => None,
         }
     }
 }
@@ -186,6 +198,7 @@ pub fn parse_channel_map(text: &str, origin: &str) -> Result<ChannelMap, String>
     }
 
     let mut gaps = GapPolicy::Error;
+    let mut outliers = OutlierPolicy::Error;
     let mut min_duration = DEFAULT_MIN_DURATION;
     if let Some(o) = &raw.options {
         if let Some(g) = &o.gaps {
@@ -195,6 +208,16 @@ pub fn parse_channel_map(text: &str, origin: &str) -> Result<ChannelMap, String>
                     origin,
                     g.span(),
                     format!("options.gaps = \"{}\" is not a gap policy; allowed: \"error\" (default), \"interpolate\", \"mask\"", g.get_ref()),
+                )
+            })?;
+        }
+        if let Some(g) = &o.outliers {
+            outliers = OutlierPolicy::parse(g.get_ref().trim()).ok_or_else(|| {
+                at(
+                    text,
+                    origin,
+                    g.span(),
+                    format!("options.outliers = \"{}\" is not an outlier policy; allowed: \"error\" (default: refuse isolated spikes and implausible values), \"mask\" (exclude them from the residuals)", g.get_ref()),
                 )
             })?;
         }
@@ -218,6 +241,7 @@ pub fn parse_channel_map(text: &str, origin: &str) -> Result<ChannelMap, String>
         inputs,
         outputs,
         gaps,
+        outliers,
         min_duration,
     })
 }
@@ -374,6 +398,7 @@ pub fn default_channel_map(columns: &[String], model: &ModelChannels) -> Result<
         inputs,
         outputs,
         gaps: GapPolicy::Error,
+        outliers: OutlierPolicy::Error,
         min_duration: DEFAULT_MIN_DURATION,
     })
 }

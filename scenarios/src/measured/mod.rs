@@ -13,9 +13,12 @@
 
 mod channel_map;
 mod read;
+pub mod sanity;
 mod units;
 mod validate;
 
+#[cfg(test)]
+mod proptests;
 #[cfg(test)]
 mod tests;
 
@@ -24,6 +27,9 @@ pub use channel_map::{
     DEFAULT_EXPERIMENT_COLUMN, DEFAULT_MIN_DURATION, DEFAULT_TIME_COLUMN,
 };
 pub use units::{conversion, supported_units, to_si, units_for, Conversion};
+pub use validate::{MAX_GAP_SECONDS, MAX_GAP_STEPS, MAX_RESAMPLE_GROWTH};
+
+use engine::sim::{Model, PlausibleRange};
 
 use std::path::Path;
 
@@ -47,8 +53,31 @@ pub struct ChannelMap {
     pub inputs: Vec<ChannelSpec>,
     pub outputs: Vec<ChannelSpec>,
     pub gaps: GapPolicy,
+    /// What to do with isolated spikes and implausible samples.
+    pub outliers: OutlierPolicy,
     /// Shortest accepted experiment, s.
     pub min_duration: f64,
+}
+
+impl ChannelMap {
+    /// The mapped channels, inputs then outputs.
+    pub fn channels(&self) -> impl Iterator<Item = &ChannelSpec> {
+        self.inputs.iter().chain(&self.outputs)
+    }
+}
+
+/// What to do with outliers: isolated spikes ([`sanity::spikes`]) and a few
+/// values outside the channel's plausible range (at most
+/// [`sanity::MAX_SPIKE_FRACTION`] of an experiment).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum OutlierPolicy {
+    /// Refuse the file, naming channel, experiment, rows and values (default).
+    #[default]
+    Error,
+    /// Exclude them from the residuals (values interpolated from their
+    /// neighbours so that replay and noise estimate stay sound); listed in
+    /// the warnings.
+    Mask,
 }
 
 /// What to do with missing samples (NaN/empty cells) and time gaps.
@@ -113,14 +142,23 @@ pub struct MeasuredSet {
     pub warnings: Vec<String>,
     /// The file the set was read from.
     pub source: String,
+    /// The mapped channels as declared (model name, file column, unit).
+    pub channels: Vec<ChannelSpec>,
 }
 
 /// The channels a model accepts, with their SI units, e.g. inputs
-/// `[("u_ref", "-")]`, outputs `[("x", "m"), ("p1", "Pa"), ("p2", "Pa"), ("p3", "Pa")]`.
+/// `[("u_ref", "-")]`, outputs `[("x", "m"), ("p1", "Pa"), ("p2", "Pa"), ("p3", "Pa")]`,
+/// and the plausible range of each channel the model knows one for.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct ModelChannels {
     pub inputs: Vec<(String, String)>,
     pub outputs: Vec<(String, String)>,
+    /// (channel, plausible range [SI]); a channel without one accepts any finite value.
+    pub ranges: Vec<(String, PlausibleRange)>,
+    /// Longest accepted median sample step [s] (`Model::max_sample_step`); `None`: any.
+    pub max_step: Option<f64>,
+    /// The model's name, for messages (empty: unnamed).
+    pub model: String,
 }
 
 impl ModelChannels {
@@ -130,7 +168,43 @@ impl ModelChannels {
         Self {
             inputs: own(inputs),
             outputs: own(outputs),
+            ranges: Vec::new(),
+            max_step: None,
+            model: String::new(),
         }
+    }
+
+    /// The replay channels of `model` with their plausible ranges under the
+    /// parameter `overrides`.
+    pub fn of_model(model: &dyn Model, overrides: &[(String, f64)]) -> Self {
+        let rc = model.replay_channels();
+        let own = |v: &[engine::sim::ChannelInfo]| {
+            v.iter()
+                .map(|c| (c.name.to_string(), c.unit.to_string()))
+                .collect()
+        };
+        let ranges = rc
+            .inputs
+            .iter()
+            .chain(&rc.outputs)
+            .filter_map(|c| {
+                model
+                    .plausible_range(c.name, overrides)
+                    .map(|r| (c.name.to_string(), r))
+            })
+            .collect();
+        Self {
+            inputs: own(&rc.inputs),
+            outputs: own(&rc.outputs),
+            ranges,
+            max_step: model.max_sample_step(),
+            model: model.name().to_string(),
+        }
+    }
+
+    /// The plausible range of channel `name`, if the model states one.
+    pub fn range(&self, name: &str) -> Option<&PlausibleRange> {
+        self.ranges.iter().find(|(n, _)| n == name).map(|(_, r)| r)
     }
 }
 
@@ -228,5 +302,6 @@ pub fn load_measured(
         experiments,
         warnings,
         source: file,
+        channels: map.channels().cloned().collect(),
     })
 }
