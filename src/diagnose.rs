@@ -112,7 +112,7 @@ fn fixed_settings(model: &dyn engine::sim::Model, set: &[String]) -> Result<Vec<
 
 /// The indices of the `--holdout` experiments; an unknown name (with the
 /// nearest one) or a name given twice is refused.
-fn holdout_indices(holdout: &[String], names: &[&str]) -> Result<Option<Vec<usize>>, String> {
+fn holdout_indices(holdout: &[String], names: &[&str], file: &str) -> Result<Option<Vec<usize>>, String> {
     if holdout.is_empty() {
         return Ok(None);
     }
@@ -120,7 +120,7 @@ fn holdout_indices(holdout: &[String], names: &[&str]) -> Result<Option<Vec<usiz
     for (k, h) in holdout.iter().enumerate() {
         if holdout[..k].contains(h) {
             return Err(format!(
-                "--holdout `{h}` is given twice; name each held-out experiment once"
+                "--holdout `{h}` is given twice; name each held-out experiment of {file} once"
             ));
         }
         let i = names.iter().position(|n| n == h).ok_or_else(|| {
@@ -128,7 +128,7 @@ fn holdout_indices(holdout: &[String], names: &[&str]) -> Result<Option<Vec<usiz
                 .map(|n| format!(" (did you mean `{n}`?)"))
                 .unwrap_or_default();
             format!(
-                "--holdout `{h}`: no such experiment{hint}; the data has {}",
+                "--holdout `{h}`: no such experiment in {file}{hint}; it has {}",
                 names.join(", ")
             )
         })?;
@@ -166,7 +166,8 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         eprintln!("warning: {w}");
     }
     let names: Vec<&str> = data.experiments.iter().map(|e| e.name.as_str()).collect();
-    let holdout = holdout_indices(&a.holdout, &names)?;
+    let file = a.measured.display().to_string();
+    let holdout = holdout_indices(&a.holdout, &names, &file)?;
     let opts = DiagnoseOptions {
         holdout,
         only: (!a.causes.is_empty()).then(|| a.causes.clone()),
@@ -175,7 +176,8 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
     };
     let settings = vec![fixed.clone(); data.experiments.len()];
     let start = std::time::Instant::now();
-    let d = diagnose(model, &data.experiments, settings.clone(), &opts)?;
+    let d =
+        diagnose(model, &data.experiments, settings.clone(), &opts).map_err(|e| format!("{file}: {e}"))?;
     let wall = start.elapsed().as_secs_f64();
     for w in &d.warnings {
         eprintln!("warning: {w}");

@@ -96,6 +96,11 @@ impl OutlierPolicy {
 /// unit/quantity agreement are checked against the model by
 /// [`check_channel_map`] (done by `load_measured`).
 pub fn parse_channel_map(text: &str, origin: &str) -> Result<ChannelMap, String> {
+    parse(text, origin).map_err(super::one_line)
+}
+
+/// [`parse_channel_map`] before the message is put on one line.
+fn parse(text: &str, origin: &str) -> Result<ChannelMap, String> {
     let raw: RawMap = toml::from_str(text).map_err(|e| {
         let msg = e.message().trim().replace('\n', " ");
         match e.span() {

@@ -68,7 +68,7 @@ impl ChannelMap {
 
 /// What to do with outliers: isolated spikes ([`sanity::spikes`]) and a few
 /// values outside the channel's plausible range (at most
-/// [`sanity::MAX_SPIKE_FRACTION`] of an experiment).
+/// [`sanity::max_isolated`] of an experiment).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum OutlierPolicy {
     /// Refuse the file, naming channel, experiment, rows and values (default).
@@ -208,12 +208,32 @@ impl ModelChannels {
     }
 }
 
+/// `text` on one line: line breaks (which names read from a file may hold)
+/// written as `\n` and `\r`, so every message stays one line.
+pub fn one_line(text: String) -> String {
+    if text.contains(['\n', '\r']) {
+        text.replace('\n', "\\n").replace('\r', "\\r")
+    } else {
+        text
+    }
+}
+
 /// Reads the channel-map file at `path` (see [`parse_channel_map`]).
 pub fn read_channel_map(path: &Path) -> Result<ChannelMap, String> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => format!("channel map {origin}: file not found"),
-        _ => format!("channel map {origin}: cannot read: {e}"),
+    if path.is_dir() {
+        return Err(one_line(format!(
+            "channel map {origin}: is a directory; give a .toml file"
+        )));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        one_line(match e.kind() {
+            std::io::ErrorKind::NotFound => format!("channel map {origin}: file not found"),
+            std::io::ErrorKind::InvalidData => {
+                format!("channel map {origin}: not UTF-8 text; save it as UTF-8 TOML")
+            }
+            _ => format!("channel map {origin}: cannot read: {e}"),
+        })
     })?;
     parse_channel_map(&text, &origin)
 }
@@ -229,6 +249,13 @@ pub fn load_measured(
     map: Option<&ChannelMap>,
     model: &ModelChannels,
 ) -> Result<MeasuredSet, String> {
+    let mut set = load(path, map, model).map_err(one_line)?;
+    set.warnings = set.warnings.into_iter().map(one_line).collect();
+    Ok(set)
+}
+
+/// [`load_measured`] before the messages are put on one line.
+fn load(path: &Path, map: Option<&ChannelMap>, model: &ModelChannels) -> Result<MeasuredSet, String> {
     let file = path.display().to_string();
     let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => format!("{file}: measured data file not found"),

@@ -44,9 +44,19 @@ pub const SPIKE_SIGMAS: f64 = 10.0;
 /// flag a numerical blip.
 pub const SPIKE_SPAN_FRACTION: f64 = 1.0e-3;
 /// Largest share of one series that may be flagged and still be called
-/// isolated spikes [-]; more is high-frequency content or a broken sensor,
-/// reported as a warning, neither masked nor refused.
+/// isolated spikes [-] (but at least one glitch of [`SPIKE_GAP`] + 1
+/// samples always is, see [`max_isolated`]); more is high-frequency
+/// content or a broken sensor, reported as a warning, neither masked nor
+/// refused.
 pub const MAX_SPIKE_FRACTION: f64 = 0.01;
+
+/// The most samples of a series of `n` that count as isolated outliers:
+/// [`MAX_SPIKE_FRACTION`] of them, but at least one glitch of
+/// [`SPIKE_GAP`] + 1 samples (so a single spike in a short experiment is
+/// never waved through as "too many to be isolated").
+pub fn max_isolated(n: usize) -> usize {
+    ((MAX_SPIKE_FRACTION * n as f64).ceil() as usize).max(SPIKE_GAP + 1)
+}
 
 /// The `q` quantile (0..=1) of `sorted` (ascending, finite), linearly
 /// interpolated; NaN for an empty slice.

@@ -145,7 +145,11 @@ fn fill_nan(t: &[f64], v: &mut [f64]) -> Vec<usize> {
         let after = (i < v.len()).then_some(i);
         for j in start..i {
             v[j] = match (before, after) {
-                (Some(a), Some(b)) => v[a] + (v[b] - v[a]) * (t[j] - t[a]) / (t[b] - t[a]),
+                (Some(a), Some(b)) => {
+                    // Convex form: no overflow between values near ±f64::MAX.
+                    let w = (t[j] - t[a]) / (t[b] - t[a]);
+                    v[a] * (1.0 - w) + v[b] * w
+                }
                 (Some(a), None) => v[a],
                 (None, Some(b)) => v[b],
                 (None, None) => f64::NAN,
@@ -168,7 +172,7 @@ fn resample(t: &[f64], v: &[f64], grid: &[f64]) -> Vec<f64> {
                 v[a]
             } else {
                 let w = ((g - t[a]) / (t[b] - t[a])).clamp(0.0, 1.0);
-                v[a] + (v[b] - v[a]) * w
+                v[a] * (1.0 - w) + v[b] * w
             }
         })
         .collect()
@@ -385,6 +389,7 @@ impl Ctx<'_> {
         self.missing(&t, &steps, med, &gaps, &mut chans, &mut mask, warnings)?;
         for (c, bad) in chans.iter_mut().zip(implausible) {
             self.outliers(&t, c, bad, &mut mask, warnings)?;
+            self.finite(&t, c)?;
         }
         let (time, mut values, mask) = self.uniform(&t, &steps, med, &gaps, &chans, mask, warnings)?;
         let mut inputs = Vec::new();
@@ -556,7 +561,7 @@ impl Ctx<'_> {
 
     /// The samples of `c` outside the model's plausible range of the
     /// channel (NaN = missing is not one). Refused unless they are a few
-    /// isolated outliers (at most [`sanity::MAX_SPIKE_FRACTION`], no unit
+    /// isolated outliers (at most [`sanity::max_isolated`], no unit
     /// would make the values plausible) and the map masks outliers.
     fn implausible(&self, t: &[f64], c: &Chan) -> Result<Vec<usize>, String> {
         let Some(range) = self.model.range(&c.spec.name) else {
@@ -574,7 +579,7 @@ impl Ctx<'_> {
             .filter_map(|u| conversion(u, c.si).ok().map(|k| (u, k)))
             .collect();
         let fits = sanity::fitting_units(&c.raw(), &c.spec.unit, &candidates, range);
-        let few = bad.len() as f64 <= sanity::MAX_SPIKE_FRACTION * n as f64;
+        let few = bad.len() <= sanity::max_isolated(n);
         if few && fits.is_empty() && self.map.outliers == OutlierPolicy::Mask {
             return Ok(bad);
         }
@@ -591,8 +596,8 @@ impl Ctx<'_> {
                 )
             }
             None if few => format!(
-                "; fix the file, or if these are isolated outliers set options.outliers = \"mask\" in the channel map to exclude them (at most {} % of an experiment)",
-                100.0 * sanity::MAX_SPIKE_FRACTION
+                "; fix the file, or if these are isolated outliers set options.outliers = \"mask\" in the channel map to exclude them (at most {} here)",
+                sanity::max_isolated(n)
             ),
             None => "; check that the column holds this channel and its unit".to_string(),
         };
@@ -612,6 +617,23 @@ impl Ctx<'_> {
             num(range.hi),
             c.si,
             range.basis
+        ))
+    }
+
+    /// After conversion and repair every value of `c` is finite; a value
+    /// that overflows f64 in SI (e.g. 1e308 bar = 1e313 Pa) is refused.
+    fn finite(&self, t: &[f64], c: &Chan) -> Result<(), String> {
+        let Some(i) = c.values.iter().position(|v| !v.is_finite()) else {
+            return Ok(());
+        };
+        Err(format!(
+            "{}: {}: the value at {}, t = {} s, is not a finite number in {} (it overflows when converted from `{}`); fix the file or the unit",
+            self.at,
+            c.label(),
+            self.row(i),
+            num(t[i]),
+            c.si,
+            c.spec.unit
         ))
     }
 
@@ -708,13 +730,14 @@ impl Ctx<'_> {
         }
         fill_nan(t, &mut c.values);
         let found = sanity::spikes(&c.values);
-        let spikes = if found.len() as f64 > sanity::MAX_SPIKE_FRACTION * n as f64 {
+        let spikes = if found.len() > sanity::max_isolated(n) {
             warnings.push(format!(
-                "experiment {}: {}: {} of {n} samples ({:.1} %) stand out like spikes, too many to be isolated outliers (more than {} %): high-frequency content or a noisy sensor; kept as they are",
+                "experiment {}: {}: {} of {n} samples ({:.1} %) stand out like spikes, too many to be isolated outliers (more than {}, {} % of the experiment): high-frequency content or a noisy sensor; kept as they are",
                 self.name,
                 c.label(),
                 found.len(),
                 100.0 * found.len() as f64 / n as f64,
+                sanity::max_isolated(n),
                 100.0 * sanity::MAX_SPIKE_FRACTION
             ));
             Vec::new()
