@@ -970,3 +970,339 @@ fn measured_parquet_dictionary_nulls_float32() {
         ],
     );
 }
+
+// ------------------------------------------- issue 7: plausibility, outliers, gaps
+
+/// The boom's channels with their plausible ranges and sample-step limit.
+fn boom() -> ModelChannels {
+    ModelChannels::of_model(crate::models::find("boom").unwrap(), &[])
+}
+
+/// `rows` loaded through the map of the brief with `options.gaps = gaps`,
+/// `options.outliers = outliers` and column `col` of the rows changed by
+/// `edit(row, value) -> value`, against the boom.
+fn load_edited(
+    name: &str,
+    rows: &[Vec<String>],
+    (gaps, outliers): (&str, &str),
+    col: usize,
+    edit: impl Fn(usize, f64) -> f64,
+) -> Result<MeasuredSet, String> {
+    let mut r = rows.to_vec();
+    for (i, row) in r.iter_mut().enumerate() {
+        row[col] = format!("{:e}", edit(i, row[col].parse::<f64>().unwrap()));
+    }
+    let p = write(name, &csv(&r));
+    let text = map_text(gaps).replace("[options]", &format!("[options]\noutliers = \"{outliers}\""));
+    load_measured(&p, Some(&parse_channel_map(&text, "test.toml").unwrap()), &boom())
+}
+
+/// Default policies: refuse gaps and outliers.
+const STRICT: (&str, &str) = ("error", "error");
+/// Outliers masked.
+const MASK_OUTLIERS: (&str, &str) = ("error", "mask");
+/// Gaps interpolated.
+const INTERPOLATE: (&str, &str) = ("interpolate", "error");
+
+/// Column indices of `rows`: exp, t, cmd, stroke_mm, p_piston, p_rod.
+const T: usize = 1;
+const CMD: usize = 2;
+const STROKE: usize = 3;
+const P_PISTON: usize = 4;
+
+/// The refusal of `result`: one line, naming the file.
+fn refusal(name: &str, result: Result<MeasuredSet, String>) -> String {
+    let e = result.unwrap_err();
+    assert!(!e.contains('\n'), "one line: {e}");
+    assert!(e.contains(name), "names the file: {e}");
+    e
+}
+
+#[test]
+fn measured_pa_declared_as_bar_is_refused_naming_the_unit() {
+    // p_piston holds Pa (50e5..) but the map says bar: 5e6 bar = 5e11 Pa.
+    let r = rows(&[("1", 300)]);
+    let e = refusal(
+        "pa_as_bar.csv",
+        load_edited("pa_as_bar.csv", &r, STRICT, P_PISTON, |_, v| v * 1e5),
+    );
+    has(
+        &e,
+        &[
+            "experiment 1",
+            "output p2 (column `p_piston`, unit `bar`)",
+            "300 of 300 values implausible",
+            "row 1 (line 2), t = 0 s: 5000000 bar = 5e11 Pa",
+            "plausible: [-51, 990] bar = [-5100000, 99000000] Pa",
+            "the values look like Pa, not bar",
+        ],
+    );
+    // 1e9 bar everywhere: implausible, and no unit makes it plausible.
+    let e = refusal(
+        "gbar.csv",
+        load_edited("gbar.csv", &r, STRICT, P_PISTON, |_, _| 1e9),
+    );
+    has(
+        &e,
+        &["1e9 bar = 1e14 Pa", "check that the column holds this channel"],
+    );
+    assert!(!e.contains("look like"), "{e}");
+}
+
+#[test]
+fn measured_stroke_beyond_the_cylinder_is_refused() {
+    // stroke_mm holds mm, the map says m: 600..899 m, beyond the 1 m stroke.
+    let r = rows(&[("1", 300)]);
+    let mut r2 = r.clone();
+    for row in r2.iter_mut() {
+        row[STROKE] = format!("{}", row[STROKE].parse::<f64>().unwrap() + 500.0);
+    }
+    let p = write("stroke_m.csv", &csv(&r2));
+    let text = map_text("error").replace(r#"unit = "mm""#, r#"unit = "m""#);
+    let e = refusal(
+        "stroke_m.csv",
+        load_measured(&p, Some(&parse_channel_map(&text, "t.toml").unwrap()), &boom()),
+    );
+    has(
+        &e,
+        &[
+            "output x (column `stroke_mm`, unit `m`)",
+            "row 1 (line 2), t = 0 s: 600 m",
+            "plausible: [-0.1, 1.1] m",
+            "cylinder.stroke = 1 m",
+            "the values look like mm, not m",
+        ],
+    );
+    // A command in percent declared as `-`.
+    let e = refusal(
+        "cmd_percent.csv",
+        load_edited("cmd_percent.csv", &r, STRICT, CMD, |_, v| 100.0 * v),
+    );
+    has(
+        &e,
+        &[
+            "input u_ref (column `cmd`, unit `-`)",
+            "50 -",
+            "the values look like %, not -",
+        ],
+    );
+}
+
+#[test]
+fn measured_single_implausible_sample_refused_or_masked() {
+    let r = rows(&[("1", 300)]);
+    let spike = |i: usize, v: f64| if i == 150 { 1e200 } else { v };
+    let e = refusal(
+        "spike200.csv",
+        load_edited("spike200.csv", &r, STRICT, P_PISTON, spike),
+    );
+    has(
+        &e,
+        &[
+            "output p2 (column `p_piston`, unit `bar`)",
+            "1 of 300 values implausible",
+            "row 151 (line 152), t = 1.5 s: 1e200 bar = 1e205 Pa",
+            "options.outliers = \"mask\"",
+        ],
+    );
+    let set = load_edited("spike200m.csv", &r, MASK_OUTLIERS, P_PISTON, spike).unwrap();
+    let e = &set.experiments[0];
+    assert!(!e.mask[150] && e.mask.iter().filter(|m| !**m).count() == 1);
+    // Interpolated from its neighbours (the column is linear).
+    assert!(close(e.output("p2").unwrap()[150], 65.0e5));
+    assert_eq!(set.warnings.len(), 1, "{:?}", set.warnings);
+    has(
+        &set.warnings[0],
+        &[
+            "outliers masked",
+            "1 value implausible: row 151 (line 152), t = 1.5 s: 1e200 bar",
+        ],
+    );
+}
+
+#[test]
+fn measured_spike_refused_or_masked() {
+    let r = rows(&[("1", 300)]);
+    // +100 bar at one sample of a pressure ramp 50..80 bar, and a 2-sample glitch.
+    let spike = |i: usize, v: f64| {
+        if i == 120 || i == 200 || i == 201 {
+            v + 100.0
+        } else {
+            v
+        }
+    };
+    let e = refusal("spike.csv", load_edited("spike.csv", &r, STRICT, P_PISTON, spike));
+    has(
+        &e,
+        &[
+            "output p2 (column `p_piston`, unit `bar`): 3 spikes",
+            "row 121 (line 122), t = 1.2 s: 162 bar = 16200000 Pa (about 62.4 bar",
+            "row 201 (line 202)",
+            "row 202 (line 203)",
+            "options.outliers = \"mask\"",
+        ],
+    );
+    let set = load_edited("spikem.csv", &r, MASK_OUTLIERS, P_PISTON, spike).unwrap();
+    let e = &set.experiments[0];
+    let masked: Vec<usize> = (0..e.mask.len()).filter(|&i| !e.mask[i]).collect();
+    assert_eq!(masked, [120, 200, 201]);
+    assert!(close(e.output("p2").unwrap()[120], 62.0e5));
+    has(&set.warnings[0], &["3 spikes", "row 121 (line 122)"]);
+    // The clean ramp itself raises nothing.
+    assert!(load_edited("ramp.csv", &r, STRICT, P_PISTON, |_, v| v)
+        .unwrap()
+        .warnings
+        .is_empty());
+}
+
+#[test]
+fn measured_outlier_option_parsed_and_checked() {
+    let text = map_text("error").replace("[options]", "[options]\noutliers = \"drop\"");
+    let e = parse_channel_map(&text, "o.toml").unwrap_err();
+    has(
+        &e,
+        &[
+            "channel map o.toml:11:",
+            "options.outliers = \"drop\"",
+            "\"error\"",
+            "\"mask\"",
+        ],
+    );
+    let text = map_text("error").replace("[options]", "[options]\noutliers = \"mask\"");
+    assert_eq!(
+        parse_channel_map(&text, "o.toml").unwrap().outliers,
+        OutlierPolicy::Mask
+    );
+    assert_eq!(map("error").outliers, OutlierPolicy::Error);
+}
+
+#[test]
+fn measured_gap_longer_than_the_limit_is_refused_naming_the_rows() {
+    let r = rows(&[("1", 300)]);
+    // The last timestamp at 1e5 s (or 1e6 s): resampling would ask for 1e7 samples.
+    for (name, t_last) in [("t1e5.csv", 1e5), ("t1e6.csv", 1e6)] {
+        for gaps in ["interpolate", "mask"] {
+            let e = refusal(
+                name,
+                load_edited(
+                    name,
+                    &r,
+                    (gaps, "error"),
+                    T,
+                    |i, v| {
+                        if i == 299 {
+                            t_last
+                        } else {
+                            v
+                        }
+                    },
+                ),
+            );
+            has(
+                &e,
+                &[
+                    "experiment 1: time gap in column `t`",
+                    "from t = 2.98 s at row 299 (line 300)",
+                    "at row 300 (line 301)",
+                    "too long to bridge",
+                    "at most 100 median steps of 0.01 s and at most 1 s",
+                    "split the experiment",
+                ],
+            );
+        }
+    }
+    // 0.9 s is bridged (under both limits); 1.1 s is not.
+    let gap = |g: f64| move |i: usize, v: f64| if i >= 150 { v + g } else { v };
+    assert!(load_edited("g09.csv", &r, INTERPOLATE, T, gap(0.9)).is_ok());
+    refusal("g11.csv", load_edited("g11.csv", &r, INTERPOLATE, T, gap(1.1)));
+}
+
+#[test]
+fn measured_resampling_growth_is_bounded() {
+    // 160 samples at 0.01 s, then 140 at 0.5 s: each step is a gap under
+    // the bridging limits, but the grid would grow 300 -> 7000 samples.
+    let r = rows(&[("1", 300)]);
+    let t = |i: usize, _: f64| {
+        if i < 160 {
+            i as f64 * 0.01
+        } else {
+            1.59 + (i - 159) as f64 * 0.5
+        }
+    };
+    let e = refusal("grow.csv", load_edited("grow.csv", &r, INTERPOLATE, T, t));
+    has(
+        &e,
+        &[
+            "would grow the experiment from 300 to",
+            "more than 4 ×",
+            "row 1 (line 2)",
+            "row 300 (line 301)",
+        ],
+    );
+}
+
+#[test]
+fn measured_sample_step_beyond_the_model_is_refused() {
+    // Time in ms declared as s: steps of 10 s.
+    let r = rows(&[("1", 300)]);
+    let e = refusal(
+        "ms_as_s.csv",
+        load_edited("ms_as_s.csv", &r, STRICT, T, |_, v| v * 1e3),
+    );
+    has(
+        &e,
+        &[
+            "experiment 1: median sample step 10 s is longer than the 0.1 s model `boom` can be compared at",
+            "declare unit = \"ms\"",
+        ],
+    );
+}
+
+#[test]
+fn measured_overflow_in_si_is_refused() {
+    // Without plausible ranges, 1e308 bar still overflows f64 in Pa.
+    let mut r = rows(&[("1", 300)]);
+    r[7][P_PISTON] = "1e308".into();
+    let e = err_csv("overflow.csv", &r, "error");
+    has(
+        &e,
+        &[
+            "output p2 (column `p_piston`, unit `bar`)",
+            "row 8 (line 9)",
+            "not a finite number in Pa",
+        ],
+    );
+}
+
+#[test]
+fn measured_messages_are_one_line_for_names_with_line_breaks() {
+    // A Parquet column and an experiment named with a line break.
+    let n = 300;
+    let cols: Vec<(&str, ArrayRef)> = vec![
+        (
+            "t",
+            Arc::new(Float64Array::from(
+                (0..n).map(|i| i as f64 * 0.01).collect::<Vec<_>>(),
+            )),
+        ),
+        ("experiment", Arc::new(StringArray::from(vec!["a\nb"; n]))),
+        ("u_ref", Arc::new(Float64Array::from(vec![0.0; n]))),
+        ("x", Arc::new(Float64Array::from(vec![900.0; n]))),
+        ("bad\nname", Arc::new(Float64Array::from(vec![0.0; n]))),
+    ];
+    let batch = RecordBatch::try_from_iter(cols).unwrap();
+    let p = tmp("newline.parquet");
+    let mut w = ArrowWriter::try_new(std::fs::File::create(&p).unwrap(), batch.schema(), None).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
+    let e = load_measured(&p, None, &boom()).unwrap_err();
+    assert!(!e.contains('\n'), "{e}");
+    has(
+        &e,
+        &[
+            "experiment a\\nb",
+            "output x (column `x`, unit `m`)",
+            "look like mm",
+        ],
+    );
+}

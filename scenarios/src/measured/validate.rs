@@ -33,7 +33,7 @@ pub(crate) fn num(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
-    if !(1e-6..1e12).contains(&x.abs()) {
+    if !(1e-6..1e9).contains(&x.abs()) {
         let s = format!("{x:.6e}");
         let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
         let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
@@ -388,8 +388,8 @@ impl Ctx<'_> {
         let mut mask = vec![true; n];
         self.missing(&t, &steps, med, &gaps, &mut chans, &mut mask, warnings)?;
         for (c, bad) in chans.iter_mut().zip(implausible) {
+            self.finite(&t, c, &bad)?;
             self.outliers(&t, c, bad, &mut mask, warnings)?;
-            self.finite(&t, c)?;
         }
         let (time, mut values, mask) = self.uniform(&t, &steps, med, &gaps, &chans, mask, warnings)?;
         let mut inputs = Vec::new();
@@ -620,10 +620,11 @@ impl Ctx<'_> {
         ))
     }
 
-    /// After conversion and repair every value of `c` is finite; a value
+    /// After conversion and the repair of missing samples every value of
+    /// `c` but the implausible ones `bad` (masked next) is finite; a value
     /// that overflows f64 in SI (e.g. 1e308 bar = 1e313 Pa) is refused.
-    fn finite(&self, t: &[f64], c: &Chan) -> Result<(), String> {
-        let Some(i) = c.values.iter().position(|v| !v.is_finite()) else {
+    fn finite(&self, t: &[f64], c: &Chan, bad: &[usize]) -> Result<(), String> {
+        let Some(i) = (0..t.len()).find(|i| !c.values[*i].is_finite() && !bad.contains(i)) else {
             return Ok(());
         };
         Err(format!(
