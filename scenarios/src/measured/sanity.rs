@@ -24,6 +24,10 @@
 //!   boom's replays (p1 when the valves open) exceed it by at most 2.0 x,
 //!   measured over the default experiments with and without noise and with
 //!   planted bulk modulus, friction, flexibility and deadband.
+//!   The price: a spike inside 5 x the range of a strong oscillation
+//!   around it is not flagged (the diagnosis tests show it does not change
+//!   the verdict: it adds nearly the same cost to every candidate), and a
+//!   spike of less than 10 noise sigmas is noise.
 
 use engine::sim::PlausibleRange;
 
