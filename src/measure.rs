@@ -124,8 +124,8 @@ fn format_of(out: &Path) -> Result<Format, String> {
 /// Runs `cranesim measure`.
 pub fn run(a: MeasureArgs) -> Result<(), String> {
     let model = scenarios::models::find(&a.model)?;
-    let format = format_of(&a.out)?;
     engine::output::check_output_file(&a.out, "--out")?;
+    let format = format_of(&a.out)?;
     let effects = a
         .effects
         .iter()
@@ -162,6 +162,23 @@ pub fn run(a: MeasureArgs) -> Result<(), String> {
         .map(|e| e.value)
         .unwrap_or(5e-3);
     let plant_dt = a.plant_dt.unwrap_or(default_dt);
+    // The data must be usable: no finer than the plant records, no coarser
+    // than the model can be compared at (`Model::max_sample_step`).
+    if a.sample_dt < plant_dt {
+        return Err(format!(
+            "--sample-dt {} s is finer than the plant step {plant_dt} s (--plant-dt or numerics.dt); the plant records at most one sample per step",
+            a.sample_dt
+        ));
+    }
+    if let Some(max) = model.max_sample_step() {
+        if a.sample_dt > max {
+            return Err(format!(
+                "--sample-dt {} s is coarser than the {max} s model `{}` can be compared at",
+                a.sample_dt,
+                model.name()
+            ));
+        }
+    }
     let spec = PlantSpec {
         effects: effects.clone(),
         noise: noise.clone(),
