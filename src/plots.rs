@@ -205,3 +205,17 @@ pub fn write(
     }
     file.finish()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::file_part;
+
+    #[test]
+    fn experiment_names_stay_inside_the_report_directory() {
+        assert_eq!(file_part("high-stroke"), "high-stroke");
+        assert_eq!(file_part("../../etc/passwd"), ".._.._etc_passwd");
+        assert_eq!(file_part(".."), "_..");
+        assert_eq!(file_part("a/b\nc ü"), "a_b_c__");
+        assert_eq!(file_part(&"x".repeat(200)).len(), 80);
+    }
+}

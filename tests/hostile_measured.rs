@@ -275,6 +275,18 @@ fn make_inputs(base: &Path) -> impl Fn(&str) -> String + '_ {
         map("m", "Pa", "gaps = \"interpolate\"").as_bytes(),
     );
 
+    // An experiment name that is a path.
+    let e = m.col("experiment");
+    put(
+        "evil_name.csv",
+        m.with(|r, _| {
+            r.iter_mut()
+                .filter(|r| r[e] == "high-stroke")
+                .for_each(|r| r[e] = "../../evil name".into())
+        })
+        .as_bytes(),
+    );
+
     // One experiment.
     put(
         "single.csv",
@@ -637,6 +649,11 @@ fn hostile_measured_data() {
             &["residuals.parquet", "no space left"],
         ),
         ok("--report written", d(&m_pq, &["--report", "rep"]), verdict),
+        ok(
+            "--report with a path as experiment name",
+            d(&f("evil_name.csv"), &["--report", "rep"]),
+            verdict,
+        ),
         err(
             "--out is a directory",
             out("a_dir"),

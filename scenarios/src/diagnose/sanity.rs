@@ -99,7 +99,7 @@ pub fn check_scales(
             continue;
         }
         let ratio = span_m / span_s;
-        if ratio.is_finite() && ratio <= SCALE_RATIO_LIMIT && ratio >= 1.0 / SCALE_RATIO_LIMIT {
+        if (1.0 / SCALE_RATIO_LIMIT..=SCALE_RATIO_LIMIT).contains(&ratio) {
             continue;
         }
         let si = si_unit(model, name);
@@ -149,7 +149,7 @@ pub fn check_offsets(
             continue;
         };
         let offset = o * sigma;
-        if !(offset.abs() > OFFSET_SPAN_FRACTION * range.span()) {
+        if offset.is_nan() || offset.abs() <= OFFSET_SPAN_FRACTION * range.span() {
             continue;
         }
         let si = si_unit(model, name);

@@ -840,7 +840,7 @@ impl Ctx<'_> {
         }
         self.check_gap_limit(t, steps, med, gaps)?;
         let intervals = (t[n - 1] - t[0]) / med + 1e-6;
-        if !(intervals + 1.0 <= MAX_RESAMPLE_GROWTH * n as f64) {
+        if intervals.is_nan() || intervals + 1.0 > MAX_RESAMPLE_GROWTH * n as f64 {
             return Err(format!(
                 "{}: resampling onto the median step {} s would grow the experiment from {n} to {} samples, more than {MAX_RESAMPLE_GROWTH} × (from {} to {}); the time column `{}` has too many or too long gaps — fix it or split the experiment",
                 self.at,
