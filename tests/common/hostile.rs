@@ -140,29 +140,20 @@ pub fn classify(case: &Case, dir: &Path) -> Verdict {
     } else if stderr.contains("panicked") {
         (Outcome::Panic, first_lines(&stderr))
     } else if code.is_none() || stderr.contains("memory allocation of") {
-        (
-            Outcome::Abort,
-            format!("killed by a signal: {}", first_lines(&stderr)),
-        )
+        (Outcome::Abort, format!("killed by a signal: {}", first_lines(&stderr)))
     } else {
         match (&case.expect, code) {
             (Expect::Error(_), Some(0)) => (Outcome::Silent, format!("exit 0: {}", first_lines(&stdout))),
             (Expect::Error(words), Some(_)) => {
                 let lower = stderr.to_lowercase();
-                let missing: Vec<&&str> = words
-                    .iter()
-                    .filter(|w| !lower.contains(&w.to_lowercase()))
-                    .collect();
+                let missing: Vec<&&str> = words.iter().filter(|w| !lower.contains(&w.to_lowercase())).collect();
                 let error_lines = stderr.lines().filter(|l| l.starts_with("error")).count();
                 if missing.is_empty() && error_lines == 1 {
                     (Outcome::Clean, first_lines(&stderr))
                 } else {
                     (
                         Outcome::Wrong,
-                        format!(
-                            "missing {missing:?} ({error_lines} error lines): {}",
-                            first_lines(&stderr)
-                        ),
+                        format!("missing {missing:?} ({error_lines} error lines): {}", first_lines(&stderr)),
                     )
                 }
             }
