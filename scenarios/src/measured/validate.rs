@@ -608,7 +608,7 @@ impl Ctx<'_> {
             format!("[{}, {}] {} = ", back(range.lo), back(range.hi), c.spec.unit)
         };
         Err(format!(
-            "{}: {}: {} of {n} values implausible for the model, first {}; plausible: {unit_range}[{}, {}] {} ({}){hint}",
+            "{}: {}: {} of {n} values implausible for the model, the first at {}; plausible: {unit_range}[{}, {}] {} ({}){hint}",
             self.at,
             c.label(),
             bad.len(),
