@@ -2,7 +2,8 @@
 //! [--timeseries FILE] [--shard K/N] [--resume] [--set path=value]...` and
 //! `cranesim show NAME`.
 
-use crate::simulate::{check_writable, parse_overrides};
+use crate::simulate::parse_overrides;
+use engine::output::check_output_file;
 use scenarios::builtin::{builtin, default_name, BUILTIN};
 use scenarios::limits;
 use scenarios::parts::sha256_hex;
@@ -134,9 +135,9 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.parquet", plan.scenario.name)));
-    check_writable(&out).map_err(|e| e.replace("--out", "output"))?;
+    check_output_file(&out, if args.out.is_some() { "--out" } else { "output" })?;
     if let Some(ts) = &args.timeseries {
-        check_writable(ts).map_err(|e| e.replace("--out", "--timeseries"))?;
+        check_output_file(ts, "--timeseries")?;
         if ts == &out {
             return Err("--timeseries must name a different file than --out".into());
         }

@@ -34,7 +34,7 @@ pub fn run(
     let model = crate::models::find(model)?;
     let overrides = parse_overrides(set)?;
     if let Some(path) = out {
-        check_writable(path)?;
+        engine::output::check_output_file(path, "--out")?;
     }
     if !(record_interval.is_finite() && record_interval > 0.0) {
         return Err(format!(
@@ -79,27 +79,5 @@ pub fn run(
             println!("channels written to {}", path.display());
         }
     }
-    Ok(())
-}
-
-/// Fails early (before simulating) if `path` cannot be created.
-pub fn check_writable(path: &Path) -> Result<(), String> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        return Err(format!("--out: directory {} does not exist", dir.display()));
-    }
-    if path.is_dir() {
-        return Err(format!(
-            "--out: {} is a directory; name the file to write, e.g. {}",
-            path.display(),
-            path.join("results.parquet").display()
-        ));
-    }
-    let probe = engine::output::temporary_path(path);
-    std::fs::File::create(&probe).map_err(|e| format!("--out: cannot write {}: {e}", path.display()))?;
-    std::fs::remove_file(&probe).ok();
     Ok(())
 }

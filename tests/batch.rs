@@ -574,7 +574,7 @@ fn bad_input_is_a_clear_one_line_error() {
         (vec!["--shard", "x"], "--shard"),
         (vec!["--cycles", "0"], "--cycles"),
         (vec!["--jobs", "0"], "--jobs"),
-        (vec!["--out", "/nonexistent-dir/r.parquet"], "output"),
+        (vec!["--out", "/nonexistent-dir/r.parquet"], "--out"),
         (vec!["--set", "cbv.psi=99"], "cbv.psi"),
     ] {
         let mut a = vec!["run", sc.as_str(), "--quiet"];

@@ -432,7 +432,7 @@ fn hostile_output_paths() {
         Case::error(
             "--out names a directory",
             &with(&["--out", "existing"]),
-            &["is a directory"],
+            &["existing directory"],
         )
         .setup(make_dir),
         Case::error(
@@ -448,7 +448,7 @@ fn hostile_output_paths() {
         Case::error(
             "--timeseries names a directory",
             &with(&["--out", "r.parquet", "--timeseries", "existing"]),
-            &["--timeseries", "is a directory"],
+            &["--timeseries", "existing directory"],
         )
         .setup(make_dir),
         Case::error(
@@ -484,7 +484,7 @@ fn hostile_output_paths() {
         Case::error(
             "simulate --out names a directory",
             &["simulate", "boom", "--out", "existing"],
-            &["is a directory"],
+            &["existing directory"],
         )
         .setup(make_dir),
         Case::error(
