@@ -5,6 +5,12 @@
 //! horizontal outward, y up, metres; angles counter-clockwise positive in
 //! that plane (so a boom rising is a positive rotation).
 
+/// Tolerance on joint limits [rad or m]: the published work-space extremes
+/// (Table 9 start, Table 10 full reach) lie exactly on the limits by
+/// construction (D4, D5), and the parameter defaults are rounded to 1e-6 m,
+/// which moves those extremes by up to 8e-6 m (levers of ~5 m).
+pub const LIMIT_TOL: f64 = 1e-5;
+
 /// A point or vector in the crane's vertical plane (x outward, y up) [m].
 pub type Point = [f64; 2];
 
@@ -304,5 +310,93 @@ mod tests {
         assert!((annulus_area(0.14, 0.09) - 0.009032).abs() < 1e-6);
         assert!((wrap(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
         assert!((wrap(-0.5) + 0.5).abs() < 1e-15);
+    }
+}
+
+/// One-dimensional searches over a joint coordinate for the inverse
+/// kinematics: a dense scan (so a feasible set of any shape is found) refined
+/// by bisection on the feasibility boundary or by golden section.
+pub mod search {
+    /// Samples of the scan over [lo, hi].
+    pub const SCAN: usize = 4000;
+
+    fn at(lo: f64, hi: f64, i: usize) -> f64 {
+        lo + (hi - lo) * i as f64 / SCAN as f64
+    }
+
+    /// Bisects the boundary between a feasible `good` and an infeasible `bad`.
+    pub fn boundary(mut good: f64, mut bad: f64, ok: &impl Fn(f64) -> bool) -> f64 {
+        for _ in 0..100 {
+            let m = 0.5 * (good + bad);
+            if ok(m) {
+                good = m;
+            } else {
+                bad = m;
+            }
+        }
+        good
+    }
+
+    /// Largest x in [lo, hi] with `ok(x)`.
+    pub fn largest(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
+        (0..=SCAN).rev().find(|&i| ok(at(lo, hi, i))).map(|i| {
+            if i == SCAN {
+                hi
+            } else {
+                boundary(at(lo, hi, i), at(lo, hi, i + 1), &ok)
+            }
+        })
+    }
+
+    /// Smallest x in [lo, hi] with `ok(x)`.
+    pub fn smallest(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
+        (0..=SCAN).find(|&i| ok(at(lo, hi, i))).map(|i| {
+            if i == 0 {
+                lo
+            } else {
+                boundary(at(lo, hi, i), at(lo, hi, i - 1), &ok)
+            }
+        })
+    }
+
+    /// Feasible x in [lo, hi] closest to `target`.
+    pub fn closest(lo: f64, hi: f64, target: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
+        if (lo..=hi).contains(&target) && ok(target) {
+            return Some(target);
+        }
+        let below = if target > lo { largest(lo, target.min(hi), &ok) } else { None };
+        let above = if target < hi { smallest(target.max(lo), hi, &ok) } else { None };
+        match (below, above) {
+            (Some(b), Some(a)) => Some(if target - b <= a - target { b } else { a }),
+            (b, a) => b.or(a),
+        }
+    }
+
+    /// Feasible x in [lo, hi] minimising `f` (scan, then golden section in
+    /// the best sample's feasible neighbourhood).
+    pub fn minimise(lo: f64, hi: f64, ok: impl Fn(f64) -> bool, f: impl Fn(f64) -> f64) -> Option<f64> {
+        let best = (0..=SCAN)
+            .filter(|&i| ok(at(lo, hi, i)))
+            .min_by(|&i, &j| f(at(lo, hi, i)).total_cmp(&f(at(lo, hi, j))))?;
+        let x = at(lo, hi, best);
+        let mut a = if best == 0 { lo } else { at(lo, hi, best - 1) };
+        let mut b = if best == SCAN { hi } else { at(lo, hi, best + 1) };
+        if !ok(a) {
+            a = boundary(x, a, &ok);
+        }
+        if !ok(b) {
+            b = boundary(x, b, &ok);
+        }
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..100 {
+            let (c, d) = (b - g * (b - a), a + g * (b - a));
+            if f(c) < f(d) {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        let m = 0.5 * (a + b);
+        Some(if f(m) <= f(x) { m } else { x })
     }
 }

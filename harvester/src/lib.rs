@@ -2,5 +2,7 @@
 
 #[macro_use]
 pub mod common;
+pub mod c2;
+pub mod c22;
 pub mod derive;
 pub mod published;
