@@ -112,7 +112,9 @@ impl RevoluteDrive {
     /// Pin-to-pin length [m] at joint coordinate `q` [rad].
     pub fn length(&self, q: f64) -> f64 {
         let (a, b) = (self.r_base, self.r_eye);
-        (a * a + b * b - 2.0 * a * b * (self.psi0 + q).cos()).max(0.0).sqrt()
+        (a * a + b * b - 2.0 * a * b * (self.psi0 + q).cos())
+            .max(0.0)
+            .sqrt()
     }
 
     /// Joint coordinate [rad] at pin-to-pin length `l` [m], on the branch of
@@ -125,7 +127,11 @@ impl RevoluteDrive {
             return None;
         }
         let psi = c.acos();
-        Some(if self.psi0 >= 0.0 { psi - self.psi0 } else { -psi - self.psi0 })
+        Some(if self.psi0 >= 0.0 {
+            psi - self.psi0
+        } else {
+            -psi - self.psi0
+        })
     }
 
     /// Moment arm of the cylinder line about the pivot [m] at `q`.
@@ -364,8 +370,16 @@ pub mod search {
         if (lo..=hi).contains(&target) && ok(target) {
             return Some(target);
         }
-        let below = if target > lo { largest(lo, target.min(hi), &ok) } else { None };
-        let above = if target < hi { smallest(target.max(lo), hi, &ok) } else { None };
+        let below = if target > lo {
+            largest(lo, target.min(hi), &ok)
+        } else {
+            None
+        };
+        let above = if target < hi {
+            smallest(target.max(lo), hi, &ok)
+        } else {
+            None
+        };
         match (below, above) {
             (Some(b), Some(a)) => Some(if target - b <= a - target { b } else { a }),
             (b, a) => b.or(a),

@@ -127,7 +127,9 @@ pub struct EqualArmDrive {
 
 impl EqualArmDrive {
     fn psi(long: f64, short: f64, l: f64) -> f64 {
-        ((long * long + short * short - l * l) / (2.0 * long * short)).clamp(-1.0, 1.0).acos()
+        ((long * long + short * short - l * l) / (2.0 * long * short))
+            .clamp(-1.0, 1.0)
+            .acos()
     }
 
     /// Layout for a given short arm `r_short` (D1).
@@ -539,7 +541,10 @@ pub fn c22_mass_coefficient() -> f64 {
 }
 
 fn c22_ext_cylinder(stroke: f64) -> CylinderTable {
-    CylinderTable { stroke, ..pb::c22::EXTENSION }
+    CylinderTable {
+        stroke,
+        ..pb::c22::EXTENSION
+    }
 }
 
 fn c22_ext_cylinder_delta() -> f64 {
@@ -562,7 +567,10 @@ pub fn c22() -> C22Design {
     // line, retracted). Lift: base r_long below P1 on the pillar, eye at
     // r_short on the lifting boom; signed angle base->eye psi_min - lift_low.
     let lift_base = [p1[0], p1[1] - lift.r_long];
-    let lift_eye = add_pt(p1, scale_pt(unit(-FRAC_PI_2 + lift.psi_min - t.lift_low), lift.r_short));
+    let lift_eye = add_pt(
+        p1,
+        scale_pt(unit(-FRAC_PI_2 + lift.psi_min - t.lift_low), lift.r_short),
+    );
     // Luff: base on the lifting boom axis r_long behind K, eye on the luffing
     // boom's lever at r_short, clockwise from the base direction by psi_min
     // (extension folds the luffing boom down).

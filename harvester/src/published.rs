@@ -70,20 +70,41 @@ pub mod c2 {
     pub const HEIGHT_FROM_MOUNT: f64 = 2.6;
 
     /// Tilt cylinder, two in parallel (Table 3; Table 1 item 6 "2 pcs").
-    pub const TILT: CylinderTable = CylinderTable { bore: 0.080, rod: 0.050, stroke: 0.925 };
+    pub const TILT: CylinderTable = CylinderTable {
+        bore: 0.080,
+        rod: 0.050,
+        stroke: 0.925,
+    };
     /// Number of tilt cylinders (Table 1).
     pub const TILT_COUNT: f64 = 2.0;
     /// Lift cylinder (Table 3).
-    pub const LIFT: CylinderTable = CylinderTable { bore: 0.140, rod: 0.090, stroke: 0.940 };
+    pub const LIFT: CylinderTable = CylinderTable {
+        bore: 0.140,
+        rod: 0.090,
+        stroke: 0.940,
+    };
     /// Extension cylinder (Table 3).
-    pub const EXTENSION: CylinderTable = CylinderTable { bore: 0.075, rod: 0.050, stroke: 2.150 };
+    pub const EXTENSION: CylinderTable = CylinderTable {
+        bore: 0.075,
+        rod: 0.050,
+        stroke: 2.150,
+    };
 
     /// Table 8, C2 tilt cylinder areas.
-    pub const TILT_AREAS: AreasTable = AreasTable { a: 0.00503, b: 0.00306 };
+    pub const TILT_AREAS: AreasTable = AreasTable {
+        a: 0.00503,
+        b: 0.00306,
+    };
     /// Table 8, C2 lift cylinder areas.
-    pub const LIFT_AREAS: AreasTable = AreasTable { a: 0.01539, b: 0.00903 };
+    pub const LIFT_AREAS: AreasTable = AreasTable {
+        a: 0.01539,
+        b: 0.00903,
+    };
     /// Table 8, C2 extension cylinder areas.
-    pub const EXTENSION_AREAS: AreasTable = AreasTable { a: 0.00442, b: 0.00245 };
+    pub const EXTENSION_AREAS: AreasTable = AreasTable {
+        a: 0.00442,
+        b: 0.00245,
+    };
 
     /// Table 12, C2 masses.
     pub const MASSES: MassesTable = MassesTable {
@@ -129,23 +150,51 @@ pub mod c22 {
     pub const HEIGHT_FROM_MOUNT_MAX: f64 = 2.7;
 
     /// Lift cylinder (Table 6).
-    pub const LIFT: CylinderTable = CylinderTable { bore: 0.130, rod: 0.080, stroke: 0.800 };
+    pub const LIFT: CylinderTable = CylinderTable {
+        bore: 0.130,
+        rod: 0.080,
+        stroke: 0.800,
+    };
     /// Pump cylinder (Table 6).
-    pub const PUMP: CylinderTable = CylinderTable { bore: 0.120, rod: 0.056, stroke: 1.005 };
+    pub const PUMP: CylinderTable = CylinderTable {
+        bore: 0.120,
+        rod: 0.056,
+        stroke: 1.005,
+    };
     /// Luffing cylinder (Table 6).
-    pub const LUFF: CylinderTable = CylinderTable { bore: 0.120, rod: 0.063, stroke: 1.005 };
+    pub const LUFF: CylinderTable = CylinderTable {
+        bore: 0.120,
+        rod: 0.063,
+        stroke: 1.005,
+    };
     /// Extension cylinder (Table 6: stroke 2500 mm, which is the C22+ 110's
     /// boom extension stroke of Table 5; the C22+ 100 extends 1.9 m).
-    pub const EXTENSION: CylinderTable = CylinderTable { bore: 0.063, rod: 0.040, stroke: 2.500 };
+    pub const EXTENSION: CylinderTable = CylinderTable {
+        bore: 0.063,
+        rod: 0.040,
+        stroke: 2.500,
+    };
 
     /// Table 8, C22 lift cylinder areas.
-    pub const LIFT_AREAS: AreasTable = AreasTable { a: 0.01327, b: 0.00825 };
+    pub const LIFT_AREAS: AreasTable = AreasTable {
+        a: 0.01327,
+        b: 0.00825,
+    };
     /// Table 8, C22 pump cylinder areas.
-    pub const PUMP_AREAS: AreasTable = AreasTable { a: 0.01131, b: 0.00885 };
+    pub const PUMP_AREAS: AreasTable = AreasTable {
+        a: 0.01131,
+        b: 0.00885,
+    };
     /// Table 8, C22 luffing cylinder areas.
-    pub const LUFF_AREAS: AreasTable = AreasTable { a: 0.01131, b: 0.00819 };
+    pub const LUFF_AREAS: AreasTable = AreasTable {
+        a: 0.01131,
+        b: 0.00819,
+    };
     /// Table 8, C22 extension cylinder areas.
-    pub const EXTENSION_AREAS: AreasTable = AreasTable { a: 0.00312, b: 0.00186 };
+    pub const EXTENSION_AREAS: AreasTable = AreasTable {
+        a: 0.00312,
+        b: 0.00186,
+    };
 
     /// Table 12, C22 masses ("without oil" 2900 kg is the C22+ 110's figure of
     /// Table 5; the C22+ 100 weighs 2800 kg).

@@ -13,8 +13,9 @@
 //! tip = P2 + (ext2.front_retracted + chain_ratio s) u(tilt + lift).
 
 use super::params::C2Params;
-use crate::common::{LIMIT_TOL, 
-    add, angle, dist, rotate_about, rod_slew_inertia, scale, search, sub, unit, Point, RevoluteDrive,
+use crate::common::{
+    add, angle, dist, rod_slew_inertia, rotate_about, scale, search, sub, unit, Point, RevoluteDrive,
+    LIMIT_TOL,
 };
 
 /// Joint coordinates of the C2.
@@ -105,13 +106,21 @@ impl C2Params {
 
     /// Tilt cylinders on the pillar joint (pivot P1, base on the base, eye on the pillar).
     pub fn tilt_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(self.p1(), [self.tilt.base_x, self.tilt.base_y], [self.tilt.eye_x, self.tilt.eye_y])
+        RevoluteDrive::new(
+            self.p1(),
+            [self.tilt.base_x, self.tilt.base_y],
+            [self.tilt.eye_x, self.tilt.eye_y],
+        )
     }
 
     /// Lift cylinder on the boom joint (pivot P2, base on the pillar, eye on
     /// the boom), in the pillar's frame: its joint coordinate is `lift`.
     pub fn lift_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(self.p2_ref(), [self.lift.base_x, self.lift.base_y], [self.lift.eye_x, self.lift.eye_y])
+        RevoluteDrive::new(
+            self.p2_ref(),
+            [self.lift.base_x, self.lift.base_y],
+            [self.lift.eye_x, self.lift.eye_y],
+        )
     }
 
     /// Pillar tilt [rad] at tilt-cylinder stroke `s` [m].
@@ -176,7 +185,10 @@ impl C2Params {
 
     /// Crane tip (rotator link) [m].
     pub fn tip(&self, pose: &C2Pose) -> Point {
-        add(self.p2(pose), scale(unit(self.boom_angle(pose)), self.tip_distance(pose.extension)))
+        add(
+            self.p2(pose),
+            scale(unit(self.boom_angle(pose)), self.tip_distance(pose.extension)),
+        )
     }
 
     /// Cylinder pins in `pose`.
@@ -186,7 +198,10 @@ impl C2Params {
         let e = &self.extension;
         C2Pins {
             tilt: ([t.base_x, t.base_y], self.on_pillar([t.eye_x, t.eye_y], pose)),
-            lift: (self.on_pillar([l.base_x, l.base_y], pose), self.on_boom([l.eye_x, l.eye_y], pose)),
+            lift: (
+                self.on_pillar([l.base_x, l.base_y], pose),
+                self.on_boom([l.eye_x, l.eye_y], pose),
+            ),
             extension: (
                 self.on_boom([e.base_x, e.base_y], pose),
                 self.on_boom([e.eye_x + pose.extension, e.eye_y], pose),
@@ -231,7 +246,11 @@ impl C2Params {
     /// limit it misses by less than [`LIMIT_TOL`], so the tip may then be off
     /// by ~1e-4 m at most).
     pub fn pose_with_tilt(&self, target: Point, tilt: f64) -> Option<C2Pose> {
-        let probe = C2Pose { tilt, lift: 0.0, extension: 0.0 };
+        let probe = C2Pose {
+            tilt,
+            lift: 0.0,
+            extension: 0.0,
+        };
         let p2 = self.p2(&probe);
         let d = sub(target, p2);
         let pose = C2Pose {
@@ -262,7 +281,14 @@ impl C2Params {
             C2Redundancy::ExtensionFirst => search::largest(lo, hi, ok),
             C2Redundancy::UprightPillar => search::closest(lo, hi, 0.0, ok),
             C2Redundancy::MinExtension => search::minimise(lo, hi, ok, |q| {
-                dist(target, self.p2(&C2Pose { tilt: q, lift: 0.0, extension: 0.0 }))
+                dist(
+                    target,
+                    self.p2(&C2Pose {
+                        tilt: q,
+                        lift: 0.0,
+                        extension: 0.0,
+                    }),
+                )
             }),
         }?;
         self.pose_with_tilt(target, q)
@@ -285,7 +311,10 @@ impl C2Params {
         let pins = self.pins(pose);
         let cyl = self.tilt.spec().slew_inertia(pins.tilt.0, pins.tilt.1)
             + self.lift.spec().slew_inertia(pins.lift.0, pins.lift.1)
-            + self.extension.spec().slew_inertia(pins.extension.0, pins.extension.1);
+            + self
+                .extension
+                .spec()
+                .slew_inertia(pins.extension.0, pins.extension.1);
         let tip = self.tip(pose);
         C2Inertia {
             base: 0.5 * self.base.mass * self.base.radius * self.base.radius,
@@ -295,7 +324,12 @@ impl C2Params {
                 pillar_len,
                 pillar_dir,
             ),
-            main_boom: rod_slew_inertia(self.main_boom.mass, on_axis(self.main_boom.cog), self.main_boom.length, th),
+            main_boom: rod_slew_inertia(
+                self.main_boom.mass,
+                on_axis(self.main_boom.cog),
+                self.main_boom.length,
+                th,
+            ),
             ext1: rod_slew_inertia(
                 self.ext1.mass,
                 on_axis(self.ext1.front_retracted - 0.5 * self.ext1.length + s),

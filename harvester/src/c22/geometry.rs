@@ -18,7 +18,10 @@
 //! stroke and the tip moves roughly level (the parallel function, §2.2.2).
 
 use super::params::C22Params;
-use crate::common::{LIMIT_TOL, add, angle, dist, rod_slew_inertia, rotate_about, scale, search, unit, wrap, Point, RevoluteDrive};
+use crate::common::{
+    add, angle, dist, rod_slew_inertia, rotate_about, scale, search, unit, wrap, Point, RevoluteDrive,
+    LIMIT_TOL,
+};
 
 /// Joint coordinates of the C22.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,22 +112,37 @@ impl C22Params {
 
     /// Knuckle K in the reference pose [m].
     pub fn knuckle_ref(&self) -> Point {
-        [self.pillar.pivot_x + self.lifting_boom.length, self.pillar.pivot_y]
+        [
+            self.pillar.pivot_x + self.lifting_boom.length,
+            self.pillar.pivot_y,
+        ]
     }
 
     /// Lift cylinder on the lifting-boom joint (pivot P1).
     pub fn lift_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(self.p1(), [self.lift.base_x, self.lift.base_y], [self.lift.eye_x, self.lift.eye_y])
+        RevoluteDrive::new(
+            self.p1(),
+            [self.lift.base_x, self.lift.base_y],
+            [self.lift.eye_x, self.lift.eye_y],
+        )
     }
 
     /// Luffing cylinder on the knuckle (pivot K), in the lifting boom's frame.
     pub fn luff_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(self.knuckle_ref(), [self.luff.base_x, self.luff.base_y], [self.luff.eye_x, self.luff.eye_y])
+        RevoluteDrive::new(
+            self.knuckle_ref(),
+            [self.luff.base_x, self.luff.base_y],
+            [self.luff.eye_x, self.luff.eye_y],
+        )
     }
 
     /// Pump cylinder on the knuckle (pivot K), in the lifting boom's frame.
     pub fn pump_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(self.knuckle_ref(), [self.pump.base_x, self.pump.base_y], [self.pump.eye_x, self.pump.eye_y])
+        RevoluteDrive::new(
+            self.knuckle_ref(),
+            [self.pump.base_x, self.pump.base_y],
+            [self.pump.eye_x, self.pump.eye_y],
+        )
     }
 
     /// Lifting-boom angle [rad] at lift stroke `s` [m].
@@ -185,12 +203,19 @@ impl C22Params {
 
     /// A point given in the reference pose on the luffing boom, in `pose`.
     fn on_luffing(&self, p: Point, pose: &C22Pose) -> Point {
-        rotate_about(rotate_about(p, self.knuckle_ref(), pose.luff), self.p1(), pose.lift)
+        rotate_about(
+            rotate_about(p, self.knuckle_ref(), pose.luff),
+            self.p1(),
+            pose.lift,
+        )
     }
 
     /// Crane tip (rotator link) [m].
     pub fn tip(&self, pose: &C22Pose) -> Point {
-        add(self.knuckle(pose), scale(unit(self.luffing_angle(pose)), self.tip_distance(pose.extension)))
+        add(
+            self.knuckle(pose),
+            scale(unit(self.luffing_angle(pose)), self.tip_distance(pose.extension)),
+        )
     }
 
     /// Cylinder pins in `pose`.
@@ -198,8 +223,14 @@ impl C22Params {
         let (l, f, p, e) = (&self.lift, &self.luff, &self.pump, &self.extension);
         C22Pins {
             lift: ([l.base_x, l.base_y], self.on_lifting([l.eye_x, l.eye_y], pose)),
-            luff: (self.on_lifting([f.base_x, f.base_y], pose), self.on_luffing([f.eye_x, f.eye_y], pose)),
-            pump: (self.on_lifting([p.base_x, p.base_y], pose), self.on_luffing([p.eye_x, p.eye_y], pose)),
+            luff: (
+                self.on_lifting([f.base_x, f.base_y], pose),
+                self.on_luffing([f.eye_x, f.eye_y], pose),
+            ),
+            pump: (
+                self.on_lifting([p.base_x, p.base_y], pose),
+                self.on_luffing([p.eye_x, p.eye_y], pose),
+            ),
             extension: (
                 self.on_luffing([e.base_x, e.base_y], pose),
                 self.on_luffing([e.eye_x + pose.extension, e.eye_y], pose),
@@ -259,7 +290,11 @@ impl C22Params {
         let luff = self.luff_at_stroke(s.luff + ds)?;
         let pump_after = self.pump_drive().length(luff) - self.pump.min_length;
         let lift = self.lift_at_stroke(s.lift + self.parallel_ratio() * (pump_after - pump_before))?;
-        let next = C22Pose { lift, luff, extension: pose.extension };
+        let next = C22Pose {
+            lift,
+            luff,
+            extension: pose.extension,
+        };
         self.within_limits(&next).then_some(next)
     }
 
@@ -278,7 +313,11 @@ impl C22Params {
         let lift = base + ((a * a + d * d - b * b) / (2.0 * a * d)).clamp(-1.0, 1.0).acos();
         let k = add(p1, scale(unit(lift), a));
         let th = angle([target[0] - k[0], target[1] - k[1]]);
-        let pose = C22Pose { lift, luff: wrap(th - lift), extension: s };
+        let pose = C22Pose {
+            lift,
+            luff: wrap(th - lift),
+            extension: s,
+        };
         self.within_limits(&pose).then(|| self.clamped(pose))
     }
 
@@ -319,7 +358,10 @@ impl C22Params {
         let cyl = self.lift.spec().slew_inertia(pins.lift.0, pins.lift.1)
             + self.luff.spec().slew_inertia(pins.luff.0, pins.luff.1)
             + self.pump.spec().slew_inertia(pins.pump.0, pins.pump.1)
-            + self.extension.spec().slew_inertia(pins.extension.0, pins.extension.1);
+            + self
+                .extension
+                .spec()
+                .slew_inertia(pins.extension.0, pins.extension.1);
         let tip = self.tip(pose);
         let up = std::f64::consts::FRAC_PI_2;
         C22Inertia {
@@ -344,7 +386,9 @@ impl C22Params {
             ),
             extension_boom: rod_slew_inertia(
                 self.extension_boom.mass,
-                on_luffing(self.extension_boom.front_retracted - 0.5 * self.extension_boom.length + pose.extension),
+                on_luffing(
+                    self.extension_boom.front_retracted - 0.5 * self.extension_boom.length + pose.extension,
+                ),
                 self.extension_boom.length,
                 th,
             ),
