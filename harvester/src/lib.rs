@@ -1,4 +1,4 @@
-//! Ponsse C2 (sliding boom) and C22 (parallel) harvester cranes of seed 002.
+#![doc = include_str!("../README.md")]
 
 #[macro_use]
 pub mod common;
