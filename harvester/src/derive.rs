@@ -625,25 +625,47 @@ pub fn c22() -> C22Design {
 mod tests {
     use super::*;
 
+    /// The unrounded derivation meets its own defining conditions.
     #[test]
-    fn print_design() {
+    fn derivation_meets_its_conditions() {
         let a = c2();
+        let p2 = |q: f64| c2_p2(a.p1, a.p2[1] - a.p1[1], q);
+        let (s, f) = (pb::table9::START, pb::table10::POSITIONS[1]);
+        // D4: (9.9, 0) extended at the forward limit, (3, 0) retracted at the back limit.
+        assert!((dist(p2(a.tilt_forward), f) - a.l_max).abs() < 1e-12);
+        assert!((dist(p2(a.tilt_back), s) - a.l_min).abs() < 1e-9);
+        assert!((a.l_max - a.l_min - pb::c2::BOOM_EXTENSION_STROKE).abs() < 1e-12);
+        // D1: equal arms at both ends, largest arm = r_short (D2 moment).
+        for d in [a.tilt, a.lift] {
+            assert!((d.arm_at_length(d.l_min) - d.arm_at_length(d.l_max)).abs() < 1e-12);
+            assert!((d.arm_at_length((d.l_min * d.l_max).sqrt()) - d.r_short).abs() < 1e-12);
+        }
+        assert!(
+            (pb::P_MAX * piston_area(pb::c2::LIFT.bore) * a.lift.r_short - pb::c2::LIFTING_MOMENT).abs()
+                < 1e-6
+        );
+        // M3: the masses add up to Table 12's unstripped CAD mass.
+        let cyl: f64 = a
+            .cylinders
+            .iter()
+            .zip([2.0, 1.0, 1.0])
+            .map(|(c, n)| n * (c.tube_mass + c.rod_mass))
+            .sum();
+        assert!((a.masses.iter().sum::<f64>() + cyl - pb::c2::MASSES.cad_unstripped).abs() < 1e-9);
+
         let b = c22();
-        println!("{a:#?}");
-        println!("{b:#?}");
-        println!(
-            "C2 tilt q [{:.3}, {:.3}] deg lift [{:.3}, {:.3}] deg",
-            a.tilt_forward.to_degrees(),
-            a.tilt_back.to_degrees(),
-            a.lift_low.to_degrees(),
-            a.lift_high.to_degrees()
-        );
-        println!(
-            "C22 lift [{:.3}, {:.3}] deg fold {:.3} deg start lift {:.3}",
-            b.lift_low.to_degrees(),
-            b.lift_high.to_degrees(),
-            b.fold.to_degrees(),
-            b.start_lift.to_degrees()
-        );
+        // D4: in line at full reach; D6: the coupled sweep ends level.
+        assert!((b.lifting_len + b.l2_max - dist(b.p1, f)).abs() < 1e-12);
+        assert!(b.parallel_dy.abs() < 1e-9);
+        assert!((b.luff.range() + b.fold).abs() < 1e-9);
+        for d in [b.lift, b.luff] {
+            assert!((d.arm_at_length(d.l_min) - d.arm_at_length(d.l_max)).abs() < 1e-12);
+        }
+        let cyl: f64 = b.cylinders.iter().map(|c| c.tube_mass + c.rod_mass).sum();
+        assert!((b.masses.iter().sum::<f64>() + cyl - pb::c22::MASSES.cad_unstripped).abs() < 1e-9);
+        // M2 calibration reproduces Table 5's 100 kg.
+        let per = |i: usize| mass_per_metre(b.mass_coefficient, b.moments[i]);
+        let d110 = 0.4 * per(1) + 0.6 * per(2) + b.ext_cylinder_delta;
+        assert!((d110 - (pb::c22::MASS_110 - pb::c22::MASS_100)).abs() < 1e-9);
     }
 }

@@ -153,6 +153,9 @@ fn defaults_equal_the_derivation() {
     assert_close("ext2 front", p.ext2.front_retracted, d.ext2_front, m);
     assert_close("ext lengths", p.ext1.length, d.ext_len, m);
     assert_close("ext lengths", p.ext2.length, d.ext_len, m);
+    assert_close("ext1 cog", p.ext1.cog, 0.5 * d.ext_len, m);
+    assert_close("ext2 cog", p.ext2.cog, 0.5 * d.ext_len, m);
+    assert_close("pillar cog", p.pillar.cog, 0.5 * dist(d.p1, d.p2), m);
     for (got, want) in [
         p.main_boom.mass,
         p.ext1.mass,
@@ -186,6 +189,8 @@ fn defaults_equal_the_derivation() {
     assert_close("extension front", p.extension_boom.front_retracted, d.l2_min, m);
     assert_close("extension length", p.extension_boom.length, d.ext_len, m);
     assert_close("pillar", p.pillar.length, d.pillar_len, m);
+    assert_close("pillar cog", p.pillar.cog, 0.5 * d.pillar_len, m);
+    assert_close("extension cog", p.extension_boom.cog, 0.5 * d.ext_len, m);
     let pins = [
         p.lift.base_x,
         p.lift.base_y,

@@ -332,13 +332,13 @@ impl C2Params {
             ),
             ext1: rod_slew_inertia(
                 self.ext1.mass,
-                on_axis(self.ext1.front_retracted - 0.5 * self.ext1.length + s),
+                on_axis(self.ext1.front_retracted - self.ext1.cog + s),
                 self.ext1.length,
                 th,
             ),
             ext2: rod_slew_inertia(
                 self.ext2.mass,
-                on_axis(self.ext2.front_retracted - 0.5 * self.ext2.length + self.ext2.chain_ratio * s),
+                on_axis(self.ext2.front_retracted - self.ext2.cog + self.ext2.chain_ratio * s),
                 self.ext2.length,
                 th,
             ),

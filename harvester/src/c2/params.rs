@@ -15,7 +15,7 @@ parameters! {
     pub struct C2Base {
         /// Mass of the slewing base
         mass: "kg" = 264.46, [0.0, 5000.0], "derived (M3): Table 12 unstripped CAD mass 2164.1 kg minus every other body and cylinder";
-        /// Radius of the base taken as a uniform disc about the slew axis (slewing inertia m r^2/2)
+        /// Radius of the base taken as a uniform disc centred on the slew axis, its centre of gravity on the axis (slewing inertia m r^2/2)
         radius: "m" = 0.4, [0.0, 2.0], "assumption: slewing ring and housings ~0.8 m across; adds < 0.3 % to Table 10 values";
     }
 }
@@ -59,6 +59,8 @@ parameters! {
         front_retracted: "m" = 4.408048, [0.1, 15.0], "assumption: flush with the main boom's front when retracted";
         /// Mass
         mass: "kg" = 303.88, [0.0, 2000.0], "derived (M2): m' = c M^(2/3), root moment 205 kNm x (9.008 - 4.408)/9.008 at full extension";
+        /// Centre of gravity from its front end, along the boom axis towards P2
+        cog: "m" = 1.375, [0.0, 10.0], "assumption: uniform member, mid-length";
     }
 }
 
@@ -73,6 +75,8 @@ parameters! {
         chain_ratio: "-" = 2.0, [1.0, 3.0], "Table 2/3: 4.3 m boom extension stroke = 2 x 2.15 m cylinder stroke (chain 2:1, §6.2)";
         /// Mass
         mass: "kg" = 199.67, [0.0, 2000.0], "derived (M2): m' = c M^(2/3), root moment 205 kNm x 2.45/9.008 at full extension";
+        /// Centre of gravity from its front end (the tip), along the boom axis towards P2
+        cog: "m" = 1.375, [0.0, 10.0], "assumption: uniform member, mid-length";
     }
 }
 

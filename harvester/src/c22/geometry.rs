@@ -368,7 +368,7 @@ impl C22Params {
             base: 0.5 * self.base.mass * self.base.radius * self.base.radius,
             pillar: rod_slew_inertia(
                 self.pillar.mass,
-                [p1[0], p1[1] - 0.5 * self.pillar.length],
+                [p1[0], p1[1] - self.pillar.cog],
                 self.pillar.length,
                 up,
             ),
@@ -457,6 +457,7 @@ impl C22Params {
         p.extension_boom.length += extra_ext;
         p.extension_boom.front_retracted += extra_luff;
         p.extension_boom.mass += per_m(2) * extra_ext;
+        p.extension_boom.cog += 0.5 * extra_ext;
         let cyl = derive::cylinder_mass(pb::c22::EXTENSION);
         let e = &mut p.extension;
         e.stroke = pb::c22::EXTENSION_STROKE_110;

@@ -15,7 +15,7 @@ parameters! {
     pub struct C22Base {
         /// Mass of the slewing base
         mass: "kg" = 185.87, [0.0, 5000.0], "derived (M3): Table 12 unstripped CAD mass 2161.5 kg minus every other body and cylinder";
-        /// Radius of the base taken as a uniform disc about the slew axis (slewing inertia m r^2/2)
+        /// Radius of the base taken as a uniform disc centred on the slew axis, its centre of gravity on the axis (slewing inertia m r^2/2)
         radius: "m" = 0.4, [0.0, 2.0], "assumption: slewing ring and housings ~0.8 m across; adds < 0.3 % to Table 10 values";
     }
 }
@@ -31,6 +31,8 @@ parameters! {
         length: "m" = 1.75, [0.0, 5.0], "derived: P1 height minus the assumed 0.45 m base (A1)";
         /// Mass of the pillar
         mass: "kg" = 312.45, [0.0, 3000.0], "derived (M2): m' = c M^(2/3) with M = 215 kNm (Table 5) over 1.75 m";
+        /// Centre of gravity below P1, on the slew axis
+        cog: "m" = 0.875, [0.0, 5.0], "assumption: uniform member, mid-length";
     }
 }
 
@@ -67,6 +69,8 @@ parameters! {
         front_retracted: "m" = 4.215065, [0.1, 15.0], "derived (D4): booms in line reach (9.9, 0) extended, minus the lifting boom and the 1.9 m stroke";
         /// Mass
         mass: "kg" = 161.15, [0.0, 2000.0], "derived (M2): m' = c M^(2/3), root moment 215 kNm x 2.2/10.141 at full reach";
+        /// Centre of gravity from its front end (the tip), along the boom axis towards K
+        cog: "m" = 1.25, [0.0, 10.0], "assumption: uniform member, mid-length";
     }
 }
 
