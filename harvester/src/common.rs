@@ -187,6 +187,10 @@ impl CylinderSpec {
     pub fn max_length(&self) -> f64 {
         self.min_length + self.stroke
     }
+    /// The cylinder as a drive of the revolute joint at `pivot` (reference pose) [m].
+    pub fn drive(&self, pivot: Point) -> RevoluteDrive {
+        RevoluteDrive::new(pivot, self.base, self.eye)
+    }
     /// Mass of all `count` cylinders [kg].
     pub fn total_mass(&self) -> f64 {
         self.count * (self.tube_mass + self.rod_mass)
@@ -200,6 +204,13 @@ impl CylinderSpec {
         let rod = sub(eye, scale(e, self.rod_cog));
         self.count * (point_slew_inertia(self.tube_mass, tube) + point_slew_inertia(self.rod_mass, rod))
     }
+}
+
+/// The joint range (smallest, largest) [rad] from the angles at the two
+/// stroke ends (an end the cylinder cannot reach counts as the other).
+pub fn sorted(a: Option<f64>, b: Option<f64>) -> (f64, f64) {
+    let (a, b) = (a.unwrap_or(f64::NAN), b.unwrap_or(f64::NAN));
+    (a.min(b), a.max(b))
 }
 
 /// Slewing inertia [kg m^2] of a point mass `m` [kg] at `p` (distance from

@@ -14,7 +14,7 @@
 
 use super::params::C2Params;
 use crate::common::{
-    add, angle, dist, rod_slew_inertia, rotate_about, scale, search, sub, unit, Point, RevoluteDrive,
+    add, angle, dist, rod_slew_inertia, rotate_about, scale, search, sorted, sub, unit, Point, RevoluteDrive,
     LIMIT_TOL,
 };
 
@@ -106,21 +106,13 @@ impl C2Params {
 
     /// Tilt cylinders on the pillar joint (pivot P1, base on the base, eye on the pillar).
     pub fn tilt_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(
-            self.p1(),
-            [self.tilt.base_x, self.tilt.base_y],
-            [self.tilt.eye_x, self.tilt.eye_y],
-        )
+        self.tilt.spec().drive(self.p1())
     }
 
     /// Lift cylinder on the boom joint (pivot P2, base on the pillar, eye on
     /// the boom), in the pillar's frame: its joint coordinate is `lift`.
     pub fn lift_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(
-            self.p2_ref(),
-            [self.lift.base_x, self.lift.base_y],
-            [self.lift.eye_x, self.lift.eye_y],
-        )
+        self.lift.spec().drive(self.p2_ref())
     }
 
     /// Pillar tilt [rad] at tilt-cylinder stroke `s` [m].
@@ -380,9 +372,4 @@ impl C2Params {
         self.ext2.mass *= f;
         f
     }
-}
-
-fn sorted(a: Option<f64>, b: Option<f64>) -> (f64, f64) {
-    let (a, b) = (a.unwrap_or(f64::NAN), b.unwrap_or(f64::NAN));
-    (a.min(b), a.max(b))
 }

@@ -19,8 +19,8 @@
 
 use super::params::C22Params;
 use crate::common::{
-    add, angle, dist, rod_slew_inertia, rotate_about, scale, search, unit, wrap, Point, RevoluteDrive,
-    LIMIT_TOL,
+    add, angle, dist, rod_slew_inertia, rotate_about, scale, search, sorted, unit, wrap, Point,
+    RevoluteDrive, LIMIT_TOL,
 };
 
 /// Joint coordinates of the C22.
@@ -120,29 +120,17 @@ impl C22Params {
 
     /// Lift cylinder on the lifting-boom joint (pivot P1).
     pub fn lift_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(
-            self.p1(),
-            [self.lift.base_x, self.lift.base_y],
-            [self.lift.eye_x, self.lift.eye_y],
-        )
+        self.lift.spec().drive(self.p1())
     }
 
     /// Luffing cylinder on the knuckle (pivot K), in the lifting boom's frame.
     pub fn luff_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(
-            self.knuckle_ref(),
-            [self.luff.base_x, self.luff.base_y],
-            [self.luff.eye_x, self.luff.eye_y],
-        )
+        self.luff.spec().drive(self.knuckle_ref())
     }
 
     /// Pump cylinder on the knuckle (pivot K), in the lifting boom's frame.
     pub fn pump_drive(&self) -> RevoluteDrive {
-        RevoluteDrive::new(
-            self.knuckle_ref(),
-            [self.pump.base_x, self.pump.base_y],
-            [self.pump.eye_x, self.pump.eye_y],
-        )
+        self.pump.spec().drive(self.knuckle_ref())
     }
 
     /// Lifting-boom angle [rad] at lift stroke `s` [m].
@@ -472,9 +460,4 @@ impl C22Params {
         e.rod_cog = cyl.rod_cog;
         p
     }
-}
-
-fn sorted(a: Option<f64>, b: Option<f64>) -> (f64, f64) {
-    let (a, b) = (a.unwrap_or(f64::NAN), b.unwrap_or(f64::NAN));
-    (a.min(b), a.max(b))
 }
