@@ -1,5 +1,7 @@
 //! The batch runner's contract (issue 3), driven through the real binary.
 
+mod common;
+
 use arrow_array::RecordBatch;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use std::path::{Path, PathBuf};
@@ -164,17 +166,7 @@ fn interrupted_run_resumes_to_the_same_table(signal: &str, code: Option<i32>) {
         .spawn()
         .unwrap();
     let parts = d.join("r.parquet.parts");
-    let part0 = parts.join("part-000000000000.parquet");
-    let t0 = std::time::Instant::now();
-    while !part0.exists() {
-        assert!(t0.elapsed().as_secs() < 120, "no part written");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
+    common::signal_after_first_part(child.id(), &parts, 300, signal);
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), code, "{signal}: exit code");
     let stderr = String::from_utf8_lossy(&o.stderr);

@@ -29,10 +29,6 @@ fn ok_done(stdout: &str, _: &str) -> Result<(), String> {
         .ok_or_else(|| format!("no summary: {stdout}"))
 }
 
-fn ok_any(_: &str, _: &str) -> Result<(), String> {
-    Ok(())
-}
-
 fn run_case(name: &str, toml: &str, words: &[&'static str]) -> Case {
     Case::error(name, &["run", "s.toml", "--quiet", "--out", "r.parquet"], words).file("s.toml", toml)
 }
@@ -529,17 +525,7 @@ fn interrupt(dir: &Path, extra: &[&str], signal: &str) -> Option<i32> {
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    let part0 = dir.join("r.parquet.parts/part-000000000000.parquet");
-    let t0 = Instant::now();
-    while !part0.exists() {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no part written");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    std::thread::sleep(Duration::from_millis(200));
-    Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
+    common::signal_after_first_part(child.id(), &dir.join("r.parquet.parts"), 200, signal);
     child.wait().unwrap().code()
 }
 
@@ -755,10 +741,7 @@ fn hostile_signals() {
         .unwrap();
     std::thread::sleep(Duration::from_millis(1500));
     for _ in 0..2 {
-        Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
+        common::send_signal(child.id(), "-INT");
         std::thread::sleep(Duration::from_millis(50));
     }
     let t0 = Instant::now();
@@ -768,9 +751,11 @@ fn hostile_signals() {
         t0.elapsed() < Duration::from_secs(2),
         "second signal exits at once"
     );
+    rows.push("second -INT: exit 130 at once".into());
+    // Every check above asserts, so reaching here means each case was clean.
+    let n = rows.len();
     println!(
-        "HOSTILE | signals | 3 tried | 3 clean | 0 panic | 0 abort | 0 hang | 0 wrong | 0 silent ({})",
+        "HOSTILE | signals | {n} tried | {n} clean | 0 panic | 0 abort | 0 hang | 0 wrong | 0 silent ({})",
         rows.join(", ")
     );
-    let _ = ok_any;
 }

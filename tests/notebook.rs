@@ -3,6 +3,8 @@
 //! matplotlib) and executes `examples/analysis.ipynb` headless against it.
 //! Needs `pip install -r examples/requirements.txt` (`.ci/run` does it).
 
+mod common;
+
 use std::process::Command;
 
 fn python() -> String {
@@ -104,17 +106,7 @@ fn interrupted_parts_directory_reads_as_a_dataset() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let part0 = d.join("r.parquet.parts/part-000000000000.parquet");
-    let t0 = std::time::Instant::now();
-    while !part0.exists() {
-        assert!(t0.elapsed().as_secs() < 120, "no part written");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
+    common::signal_after_first_part(child.id(), &d.join("r.parquet.parts"), 300, "-INT");
     let o = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     let saved: u64 = stderr

@@ -26,7 +26,7 @@
 //! temporary name and a rename; one row group per part, memory bounded by
 //! one part) and the directory is removed.
 
-use arrow_array::{Array, RecordBatch, UInt64Array};
+use arrow_array::RecordBatch;
 use arrow_schema::SchemaRef;
 use engine::output::ParquetFile;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -395,11 +395,6 @@ impl PartSet {
         )?))
     }
 
-    /// Whether the chunk starting at `first` is complete.
-    pub fn done(&self, first: u64) -> bool {
-        self.manifest.parts.get(&first).is_some_and(|p| p.complete)
-    }
-
     /// The cycles finished in parts (complete and partial), for progress.
     pub fn cycles_done(&self) -> u64 {
         self.manifest
@@ -525,20 +520,6 @@ fn read_all(path: &Path, schema: &SchemaRef) -> Result<RecordBatch, String> {
     arrow_select::concat::concat_batches(schema, &batches).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// `a` and `b` (same schema) as one batch sorted by the `cycle` column,
-/// stably (the rows of one cycle keep their order, e.g. time in a series).
-pub fn merge_by_cycle(schema: &SchemaRef, a: &RecordBatch, b: &RecordBatch) -> Result<RecordBatch, String> {
-    let all = arrow_select::concat::concat_batches(schema, [a, b]).map_err(|e| e.to_string())?;
-    let cycles = all
-        .column_by_name("cycle")
-        .and_then(|c| c.as_any().downcast_ref::<UInt64Array>())
-        .ok_or("internal error: no `cycle` column")?;
-    let mut order: Vec<u32> = (0..cycles.len() as u32).collect();
-    order.sort_by_key(|&i| cycles.value(i as usize));
-    arrow_select::take::take_record_batch(&all, &arrow_array::UInt32Array::from(order))
-        .map_err(|e| e.to_string())
-}
-
 /// Writes `batches` to `path` via a temporary name and a rename.
 pub fn write_file<'a>(
     path: &Path,
@@ -579,14 +560,14 @@ mod tests {
         let mut set = PartSet::open(&out, schema(), vec![], BTreeMap::new(), false).unwrap();
         let batch = RecordBatch::try_new(
             schema(),
-            vec![std::sync::Arc::new(UInt64Array::from(vec![0u64, 1]))],
+            vec![std::sync::Arc::new(arrow_array::UInt64Array::from(vec![0u64, 1]))],
         )
         .unwrap();
         set.write(0, 2, Some(&batch), true).unwrap();
         drop(set);
         assert!(partial_dir(&out).join(part_name(0, true)).is_file());
         let again = PartSet::open(&out, schema(), vec![], BTreeMap::new(), true).unwrap();
-        assert!(again.done(0));
+        assert!(matches!(again.state(0).unwrap(), ChunkState::Done));
         std::fs::remove_dir_all(&d).ok();
     }
 

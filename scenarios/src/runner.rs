@@ -2,10 +2,10 @@
 //! as they finish (in cycle order), failures recorded with their reason.
 
 use crate::limits::MAX_SERIES_VALUES_PER_CHUNK;
-use crate::parts::{merge_by_cycle, ChunkState, PartSet};
+use crate::parts::{ChunkState, PartSet};
 use crate::progress::Progress;
 use crate::scenario::Plan;
-use crate::table;
+use crate::table::{self, merge_by_cycle};
 use arrow_array::{Array, RecordBatch, UInt64Array};
 use arrow_schema::SchemaRef;
 use engine::sim::{Model, ModelError, Recording, RunOptions};

@@ -11,7 +11,7 @@
 
 use crate::runner::{CycleRecord, Status};
 use crate::scenario::Plan;
-use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray, UInt32Array, UInt64Array};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use engine::output::field_with_unit;
 use std::collections::HashMap;
@@ -134,4 +134,17 @@ pub fn timeseries_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]
             .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef),
     );
     Some(RecordBatch::try_new(schema.clone(), arrays).expect("columns match the schema"))
+}
+
+/// `a` and `b` (same schema) as one batch sorted by the `cycle` column,
+/// stably (the rows of one cycle keep their order, e.g. time in a series).
+pub fn merge_by_cycle(schema: &SchemaRef, a: &RecordBatch, b: &RecordBatch) -> Result<RecordBatch, String> {
+    let all = arrow_select::concat::concat_batches(schema, [a, b]).map_err(|e| e.to_string())?;
+    let cycles = all
+        .column_by_name("cycle")
+        .and_then(|c| c.as_any().downcast_ref::<UInt64Array>())
+        .ok_or("internal error: no `cycle` column")?;
+    let mut order: Vec<u32> = (0..cycles.len() as u32).collect();
+    order.sort_by_key(|&i| cycles.value(i as usize));
+    arrow_select::take::take_record_batch(&all, &UInt32Array::from(order)).map_err(|e| e.to_string())
 }
