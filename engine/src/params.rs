@@ -200,8 +200,25 @@ pub fn join(prefix: &str, name: &str) -> String {
     }
 }
 
+/// The default of a [`parameters!`] group: the given instance, else the
+/// type's `Default`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! group_default {
+    ($gty:ty) => {
+        <$gty>::default()
+    };
+    ($gty:ty, $gdefault:expr) => {
+        $gdefault
+    };
+}
+
 /// Declares a parameter struct: every scalar once, with unit, default, range
-/// and source; nested parameter structs as groups.
+/// and source; nested parameter structs as groups. A group takes its type's
+/// defaults, or the instance after `=` (`inner: Cylinder = inner_cylinder();`)
+/// when one struct serves several components with different data; the model
+/// then states those values' sources (e.g. `offshore::knuckle` overrides the
+/// source column of `params` for them).
 ///
 /// ```
 /// engine::parameters! {
@@ -229,7 +246,7 @@ macro_rules! parameters {
                 groups {
                     $(
                         $(#[doc = $gdoc:literal])+
-                        $group:ident : $gty:ty;
+                        $group:ident : $gty:ty $(= $gdefault:expr)?;
                     )*
                 }
             )?
@@ -253,7 +270,7 @@ macro_rules! parameters {
             fn default() -> Self {
                 Self {
                     $($field: $default,)*
-                    $($($group: <$gty>::default(),)*)?
+                    $($($group: $crate::group_default!($gty $(, $gdefault)?),)*)?
                 }
             }
         }

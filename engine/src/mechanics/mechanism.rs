@@ -136,6 +136,19 @@ impl JointSpec {
     }
 }
 
+/// Motion of a body at one instant, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyMotion {
+    /// Centre of gravity [m].
+    pub com: Vec3,
+    /// Velocity of the centre of gravity [m/s].
+    pub velocity: Vec3,
+    /// Angular velocity [rad/s].
+    pub angular_velocity: Vec3,
+    /// Orientation (body frame to world).
+    pub rotation: rapier3d_f64::math::Rotation,
+}
+
 /// Collects bodies and joints, then builds a [`Mechanism`].
 #[derive(Clone, Debug)]
 pub struct MechanismBuilder {
@@ -391,6 +404,59 @@ impl Mechanism {
     pub fn point_velocity(&self, body: BodyId, local: Vec3) -> Vec3 {
         let rb = &self.world.bodies[self.handles[body.0]];
         rb.velocity_at_point(rb.position().transform_point(local))
+    }
+
+    /// Sets the gravity [m/s^2] the next steps apply (a moving base tilts it,
+    /// [`super::base_motion`]).
+    pub fn set_gravity(&mut self, gravity: Vec3) {
+        self.world.gravity = gravity;
+    }
+
+    /// Number of joints.
+    pub fn num_joints(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Spring of joint `j`: stiffness [N m/rad or N/m] and relaxed coordinate [rad or m].
+    pub fn joint_spring(&self, j: JointId) -> (f64, f64) {
+        let s = &self.joints[j.0];
+        (s.stiffness, s.rest)
+    }
+
+    /// The joints between `body` and the ground, from the body's own parent
+    /// joint inwards (empty for the ground).
+    pub fn supporting_joints(&self, body: BodyId) -> Vec<JointId> {
+        let mut out = Vec::new();
+        let mut b = body;
+        while b != BodyId::GROUND {
+            let Some(j) = self.joints.iter().position(|s| s.child == b) else {
+                break;
+            };
+            out.push(JointId(j));
+            b = self.joints[j].parent;
+        }
+        out
+    }
+
+    /// Motion of body `id` at its centre of gravity: world position [m],
+    /// velocity [m/s], angular velocity [rad/s] and orientation.
+    pub fn body_motion(&self, id: BodyId) -> BodyMotion {
+        let rb = &self.world.bodies[self.handles[id.0]];
+        BodyMotion {
+            com: rb.position().transform_point(self.bodies[id.0].com),
+            velocity: rb.linvel(),
+            angular_velocity: rb.angvel(),
+            rotation: *rb.rotation(),
+        }
+    }
+
+    /// Adds an external torque [N m] (world frame) on `body`; ignored on the
+    /// ground. Acts during the next [`Self::step`].
+    pub fn add_torque(&mut self, body: BodyId, torque: Vec3) {
+        if body == BodyId::GROUND {
+            return;
+        }
+        self.world.bodies[self.handles[body.0]].add_torque(torque, false);
     }
 
     /// Removes the external forces applied since the last step.

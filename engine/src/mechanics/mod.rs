@@ -4,13 +4,20 @@
 //!   kinematic queries, energies.
 //! * [`flexible`]: flexible members by the finite segment method (seed 000,
 //!   paper I eq. 1–3, paper IV §3.2–3.3).
+//! * [`statics`]: static equilibrium with prescribed cylinder lengths (start at rest).
+//! * [`base_motion`]: a foundation that moves (a vessel), as inertial loads in the base frame.
 //! * [`two_point`]: a force element between attachment points on two bodies
 //!   (hydraulic cylinders close kinematic loops this way, DESIGN.md Numerics).
 
+pub mod base_motion;
 pub mod flexible;
 pub mod mechanism;
+pub mod statics;
 pub mod two_point;
 
+pub use base_motion::{apply_base_motion, BaseMotion, BaseState};
 pub use flexible::{FlexibleMember, Segment, SegmentChain, SegmentedMember};
-pub use mechanism::{BodyId, BodySpec, JointId, JointKind, JointSpec, Mechanism, MechanismBuilder, Vec3};
+pub use mechanism::{
+    BodyId, BodyMotion, BodySpec, JointId, JointKind, JointSpec, Mechanism, MechanismBuilder, Vec3,
+};
 pub use two_point::{TwoPointElement, TwoPointKinematics};

@@ -1,5 +1,23 @@
 //! Recorder of named channels (SI units) at a chosen sample rate.
 
+/// Declares a model's recorded channels once: an enum `Ch` of column
+/// indices (plus `Ch::Count`) and `channel_infos()` with name, SI unit and
+/// description in column order.
+#[macro_export]
+macro_rules! channels {
+    ($($idx:ident = $name:literal, $unit:literal, $doc:literal;)*) => {
+        /// Column indices of the recorded channels.
+        #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
+        #[derive(Clone, Copy)]
+        #[repr(usize)]
+        pub enum Ch { $($idx),* , Count }
+        /// Channel descriptions in column order.
+        pub fn channel_infos() -> Vec<$crate::sim::ChannelInfo> {
+            vec![$($crate::sim::ChannelInfo { name: $name, unit: $unit, doc: $doc }),*]
+        }
+    };
+}
+
 /// Name, unit and description of a recorded channel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChannelInfo {

@@ -1,22 +1,6 @@
 //! The recorded channels of the boom model (SI units).
 
-use engine::sim::ChannelInfo;
-
-macro_rules! channels {
-    ($($idx:ident = $name:literal, $unit:literal, $doc:literal;)*) => {
-        /// Column indices of the recorded channels.
-        #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
-        #[derive(Clone, Copy)]
-        #[repr(usize)]
-        pub enum Ch { $($idx),* , Count }
-        /// Channel descriptions in column order.
-        pub fn channel_infos() -> Vec<ChannelInfo> {
-            vec![$(ChannelInfo { name: $name, unit: $unit, doc: $doc }),*]
-        }
-    };
-}
-
-channels! {
+engine::channels! {
     X = "x", "m", "cylinder stroke (0 = fully retracted)";
     V = "v", "m/s", "cylinder stroke rate";
     THETA = "theta", "rad", "boom angle from horizontal";

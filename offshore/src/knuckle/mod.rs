@@ -1,6 +1,93 @@
-//! The knuckle-boom crane of seed 000 (issue 9). This is the start of that
-//! model: so far only the paper I check of the outer jib as a finite-segment
-//! member lives here ([`outer_jib`]); pedestal, inner jib, cylinders and
-//! hydraulics follow.
+//! The offshore pipe-handling knuckle-boom crane of seed 000 (paper IV,
+//! "Analysis of Offshore Knuckle Boom Crane - Part One"; paper V): pedestal,
+//! king, inner, intermediate and outer jib and gripping yoke, with the
+//! pedestal and the inner and outer jibs flexible by the finite segment
+//! method, and three motion-control sub-systems (servo DCV + vented CBV for
+//! the inner jib, PVG32-type DCVs + two black-box CBVs each for the
+//! intermediate and outer jibs). Model `knuckle`.
+//!
+//! * [`geometry`]: the assumed dimensions and the Table 2 stiffnesses;
+//! * [`mechanism`]: the rapier multibody;
+//! * [`circuit`] and [`axis`]: the hydraulics of each jib;
+//! * [`drive`]: open or closed loop, the paper IV sequence;
+//! * [`simulate`]: the stepping, optionally on a moving base;
+//! * [`metrics`], [`channels`], [`presets`];
+//! * [`outer_jib`]: the paper I check of the outer jib alone.
 
+pub mod axis;
+pub mod channels;
+pub mod circuit;
+pub mod drive;
+pub mod geometry;
+pub mod mechanism;
+pub mod metrics;
 pub mod outer_jib;
+pub mod params;
+pub mod presets;
+pub mod simulate;
+
+pub use params::KnuckleParams;
+pub use simulate::{simulate, simulate_with};
+
+use engine::params::{ParamEntry, Parameters};
+use engine::sim::{ChannelInfo, CycleOutput, Metric, Model, ModelError, Preset, RunOptions};
+
+/// The knuckle-boom crane as seen by the CLI and the batch runner.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct KnuckleModel;
+
+/// The parameters with `overrides` applied.
+pub fn with_overrides(overrides: &[(String, f64)]) -> Result<KnuckleParams, ModelError> {
+    let mut prm = KnuckleParams::default();
+    for (path, value) in overrides {
+        prm.set(path, *value)?;
+    }
+    Ok(prm)
+}
+
+impl Model for KnuckleModel {
+    fn name(&self) -> &'static str {
+        "knuckle"
+    }
+
+    fn description(&self) -> &'static str {
+        "offshore knuckle-boom crane, flexible pedestal and jibs, three motion-control sub-systems (seed 000, papers I, II, IV, V)"
+    }
+
+    fn parameters(&self) -> Vec<ParamEntry> {
+        let mut entries = KnuckleParams::default().entries();
+        for e in &mut entries {
+            if let Some((_, source)) = params::SOURCES.iter().find(|(p, _)| *p == e.path) {
+                e.info.source = source;
+            } else if e.path.contains(".cylinder.")
+                && [
+                    "dead_volume_piston",
+                    "dead_volume_rod",
+                    "end_stop_stiffness",
+                    "end_stop_damping",
+                ]
+                .iter()
+                .any(|s| e.path.ends_with(s))
+            {
+                e.info.source = params::END_STOP_SOURCE;
+            }
+        }
+        entries
+    }
+
+    fn channels(&self) -> Vec<ChannelInfo> {
+        channels::channel_infos()
+    }
+
+    fn metrics(&self) -> Vec<Metric> {
+        metrics::declarations()
+    }
+
+    fn presets(&self) -> Vec<Preset> {
+        presets::presets()
+    }
+
+    fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError> {
+        simulate(&with_overrides(overrides)?, options)
+    }
+}

@@ -1,0 +1,156 @@
+//! The three motion-control sub-systems of paper IV §2 and §4 (seed 000),
+//! hydraulically independent behind the 210 bar constant-pressure supply.
+//!
+//! * Inner jib (Fig. 2): servo DCV without compensator, externally vented
+//!   CBV with check valve on the piston side, piloted by the rod side.
+//!   States p1 (line from DCV port B to the CBV), p2 (piston chamber),
+//!   p3 (rod chamber with its line from port A).
+//! * Intermediate and outer jibs (Fig. 3): pressure-compensated PVG32-type
+//!   DCV (paper IV eq. 10-11, the ideal compensator) and a non-vented CBV on
+//!   each line, each piloted by the other line (black-box model, paper IV
+//!   §4.2; the pilot orifices' effect is in the identified C1, C2, so the
+//!   pilot pressure is the other line's pressure, as paper IV §5.2 takes it).
+//!   States p1 (port B to CBV1), p2 (piston chamber), p3 (rod chamber),
+//!   p4 (port A to CBV2), the numbering of paper IV Table 1 and eq. 30-33.
+//!
+//! Ports as in `engine::hydraulics::dcv`: positive spool feeds port B, i.e.
+//! the piston side: positive command extends the cylinder.
+
+use super::params::{InnerSubsystem, PcSubsystem};
+use engine::hydraulics::{
+    blackbox_cbv_flow, cbv_flow, dcv_flows, uncompensated_dcv_flows, CbvFlow, ConstantPressureSupply,
+    Cylinder, DcvFlows, Fluid,
+};
+
+/// Index of the piston chamber pressure p2 in every sub-system's state.
+pub const P2: usize = 1;
+/// Index of the rod chamber pressure p3 in every sub-system's state.
+pub const P3: usize = 2;
+
+/// Everything that flows in a sub-system at one instant.
+#[derive(Clone, Copy, Debug)]
+pub struct Flows<const N: usize> {
+    /// State derivatives [Pa/s].
+    pub rates: [f64; N],
+    /// Capacitance V/beta of each volume [m^3/Pa].
+    pub capacitance: [f64; N],
+    /// DCV flows and losses.
+    pub dcv: DcvFlows,
+    /// CBV on the piston line, and (PC sub-systems) on the rod line.
+    pub cbv: [CbvFlow; 2],
+    /// Internal leakage piston -> rod [m^3/s].
+    pub q_leak: f64,
+}
+
+impl<const N: usize> Flows<N> {
+    /// Throttling loss of the DCV and the CBVs [W].
+    pub fn valve_loss(&self) -> f64 {
+        self.dcv.loss_compensator
+            + self.dcv.loss_meter
+            + self.dcv.loss_return
+            + self.cbv[0].loss
+            + self.cbv[1].loss
+    }
+}
+
+/// A hydraulic sub-system: its states and their rates.
+pub trait Subsystem<const N: usize> {
+    /// The cylinder.
+    fn cylinder(&self) -> &Cylinder;
+    /// Flows at pressures `p` [Pa], spool position `u` [-], stroke `x` [m]
+    /// and stroke rate `v` [m/s].
+    fn flows(&self, p: &[f64; N], u: f64, x: f64, v: f64) -> Flows<N>;
+}
+
+/// The inner jib's circuit with its supply and fluid.
+pub struct InnerCircuit<'a> {
+    /// Sub-system parameters.
+    pub sub: &'a InnerSubsystem,
+    /// Supply.
+    pub supply: &'a ConstantPressureSupply,
+    /// Fluid.
+    pub fluid: &'a Fluid,
+}
+
+impl Subsystem<3> for InnerCircuit<'_> {
+    fn cylinder(&self) -> &Cylinder {
+        &self.sub.cylinder
+    }
+
+    #[inline]
+    fn flows(&self, p: &[f64; 3], u: f64, x: f64, v: f64) -> Flows<3> {
+        let (ps, pt) = (self.supply.pressure, self.supply.tank_pressure);
+        let s = self.sub;
+        // Servo valve: the metering edges see the supply directly (paper IV §4.1).
+        let dcv = uncompensated_dcv_flows(u, ps, pt, p[2], p[0], &s.dcv);
+        // Externally vented CBV: cracking p2 + psi p_x = p_cr (paper IV eq. 13),
+        // pilot from the rod side.
+        let cbv = cbv_flow(p[0], p[1], p[2], &s.cbv);
+        let cyl = &s.cylinder;
+        let (v2, v3) = cyl.chamber_volumes(x);
+        let beta = self.fluid.bulk_modulus;
+        let line = s.mounting.line_volume;
+        let c = [line / beta, v2 / beta, (v3 + line) / beta];
+        let q_leak = cyl.leakage_flow(p[1], p[2]);
+        // Paper IV eq. 24-25 for the chambers, eq. 7-type line volume.
+        let rates = [
+            (dcv.q_b - cbv.q) / c[0],
+            (cbv.q - v * cyl.piston_area() - q_leak) / c[1],
+            (dcv.q_a + v * cyl.rod_side_area() + q_leak) / c[2],
+        ];
+        Flows {
+            rates,
+            capacitance: c,
+            dcv,
+            cbv: [cbv, CbvFlow::default()],
+            q_leak,
+        }
+    }
+}
+
+/// An intermediate or outer jib circuit with its supply and fluid.
+pub struct PcCircuit<'a> {
+    /// Sub-system parameters.
+    pub sub: &'a PcSubsystem,
+    /// Supply.
+    pub supply: &'a ConstantPressureSupply,
+    /// Fluid.
+    pub fluid: &'a Fluid,
+}
+
+impl Subsystem<4> for PcCircuit<'_> {
+    fn cylinder(&self) -> &Cylinder {
+        &self.sub.cylinder
+    }
+
+    #[inline]
+    fn flows(&self, p: &[f64; 4], u: f64, x: f64, v: f64) -> Flows<4> {
+        let (ps, pt) = (self.supply.pressure, self.supply.tank_pressure);
+        let s = self.sub;
+        // Port A -> p4, port B -> p1; LS and compensator paper IV eq. 10-11.
+        let dcv = dcv_flows(u, ps, pt, p[3], p[0], &s.dcv);
+        // CBV1 holds the piston side, piloted by the rod line p4; CBV2 the
+        // rod side, piloted by the piston line p1 (paper IV eq. 30-33).
+        let cbv1 = blackbox_cbv_flow(p[0], p[1], p[3], &s.cbv);
+        let cbv2 = blackbox_cbv_flow(p[3], p[2], p[0], &s.cbv);
+        let cyl = &s.cylinder;
+        let (v2, v3) = cyl.chamber_volumes(x);
+        let beta = self.fluid.bulk_modulus;
+        let line = s.mounting.line_volume;
+        let c = [line / beta, v2 / beta, v3 / beta, line / beta];
+        let q_leak = cyl.leakage_flow(p[1], p[2]);
+        let rates = [
+            (dcv.q_b - cbv1.q) / c[0],
+            (cbv1.q - v * cyl.piston_area() - q_leak) / c[1],
+            (cbv2.q + v * cyl.rod_side_area() + q_leak) / c[2],
+            (dcv.q_a - cbv2.q) / c[3],
+        ];
+        Flows {
+            rates,
+            capacitance: c,
+            dcv,
+            cbv: [cbv1, cbv2],
+            q_leak,
+        }
+    }
+}

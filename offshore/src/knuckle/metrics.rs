@@ -1,0 +1,355 @@
+//! Metrics of one knuckle-crane run: the energy ledger (supply = losses +
+//! stored energies, within 1 %), the outer jib's pressure oscillation (level
+//! as paper III eq. 30-31, dominant frequency), peak and minimum pressures,
+//! cavitation, settling after the extension, travel and tracking.
+//! Metric names match the boom's where they mean the same thing
+//! (`supply_energy`, `energy_balance_error`, `oscillation_p2`, ...).
+
+use super::axis::AxisEnergy;
+use super::drive::sequence_duration;
+use super::params::KnuckleParams;
+use engine::identify::spectrum::{detrend_linear, hann_amplitude_spectrum, parabolic_vertex};
+use engine::mechanics::Mechanism;
+use engine::metrics::{oscillation_level, zero_phase_lowpass, EnergyLedger, TrackingError};
+use engine::sim::Metric;
+
+/// What a run collects step by step for its metrics.
+pub struct Samples {
+    /// Outer piston and rod chamber pressures per mechanical step [Pa].
+    p2: Vec<f64>,
+    p3: Vec<f64>,
+    dt: f64,
+    /// Cylinder forces of the current step: hydraulic, friction, end stop [N].
+    pub forces: [(f64, f64, f64); 3],
+    friction: f64,
+    end_stop: f64,
+    mechanical_work: f64,
+    damping: f64,
+    potential0: f64,
+    kinetic0: f64,
+    elastic0: f64,
+    outer_range: (f64, f64),
+    tracking: TrackingError,
+    lengths0: [f64; 3],
+}
+
+impl Samples {
+    /// Starts at the initial state of `mech` with the cylinder lengths `lengths0` [m].
+    pub fn new(mech: &Mechanism, steps: usize, lengths0: [f64; 3]) -> Self {
+        Self {
+            p2: Vec::with_capacity(steps),
+            p3: Vec::with_capacity(steps),
+            dt: mech.dt(),
+            forces: [(0.0, 0.0, 0.0); 3],
+            friction: 0.0,
+            end_stop: 0.0,
+            mechanical_work: 0.0,
+            damping: 0.0,
+            potential0: mech.potential_energy(),
+            kinetic0: mech.kinetic_energy(),
+            elastic0: mech.elastic_energy(),
+            outer_range: (lengths0[2], lengths0[2]),
+            tracking: TrackingError::default(),
+            lengths0,
+        }
+    }
+
+    /// Samples the outer chambers `(p2, p3)` [Pa], the lengths [m] and the
+    /// outer reference [m] (NaN: none) once per mechanical step at `t`.
+    pub fn sample(&mut self, _t: f64, (p2, p3): (f64, f64), lengths: [f64; 3], x_ref_outer: f64) {
+        self.p2.push(p2);
+        self.p3.push(p3);
+        self.outer_range.0 = self.outer_range.0.min(lengths[2]);
+        self.outer_range.1 = self.outer_range.1.max(lengths[2]);
+        if x_ref_outer.is_finite() {
+            self.tracking.add(x_ref_outer - lengths[2], self.dt);
+        }
+    }
+
+    /// Adds one mechanical step: the cylinder forces of [`Self::forces`]
+    /// over the length changes `dx` [m], and the joint dampers'
+    /// dissipation, split into the cylinders' friction (damping
+    /// `friction_damping` [N m s/rad] on the jib joints at `jib_rates`
+    /// [rad/s]) and the structure's.
+    pub fn add_mechanics(
+        &mut self,
+        mech: &Mechanism,
+        dx: [f64; 3],
+        dt: f64,
+        friction_damping: [f64; 3],
+        jib_rates: [f64; 3],
+    ) {
+        for (i, &(fh, ff, fe)) in self.forces.iter().enumerate() {
+            self.mechanical_work += fh * dx[i];
+            self.friction -= ff * dx[i];
+            self.end_stop -= fe * dx[i];
+        }
+        let friction: f64 = (0..3)
+            .map(|i| friction_damping[i] * jib_rates[i] * jib_rates[i])
+            .sum();
+        self.friction += friction * dt;
+        self.damping += (mech.damping_power() - friction) * dt;
+    }
+}
+
+/// The energy ledger of the run (dissipation and stored-energy changes).
+pub fn ledger(s: &Samples, mech: &Mechanism, axes: &[AxisEnergy]) -> EnergyLedger {
+    let sum = |f: fn(&AxisEnergy) -> f64| axes.iter().map(f).sum::<f64>();
+    EnergyLedger {
+        supply: sum(|e| e.supply),
+        dissipated: vec![
+            ("valve_loss", sum(|e| e.valve_loss)),
+            ("leakage_loss", sum(|e| e.leakage_loss)),
+            ("friction_loss", s.friction),
+            ("end_stop_loss", s.end_stop),
+            ("structural_damping_loss", s.damping),
+        ],
+        stored: vec![
+            ("potential_energy_change", mech.potential_energy() - s.potential0),
+            ("kinetic_energy_change", mech.kinetic_energy() - s.kinetic0),
+            ("elastic_energy_change", mech.elastic_energy() - s.elastic0),
+            ("compression_energy_change", sum(|e| e.compression)),
+        ],
+    }
+}
+
+/// Dominant frequency [Hz] of the oscillation of `p` (sampled at `dt`)
+/// about its zero-phase low-pass level: the highest peak of the Hann
+/// spectrum (its highest local maximum) between twice the low-pass cut-off (where the filter passes
+/// less than a fifth of the level) and 20 Hz, refined by a parabola. NaN for a record
+/// shorter than 2 s or without oscillation.
+pub fn dominant_frequency(p: &[f64], dt: f64, cutoff_hz: f64) -> f64 {
+    if (p.len() as f64) * dt < 2.0 {
+        return f64::NAN;
+    }
+    let ss = zero_phase_lowpass(p, dt, cutoff_hz);
+    let osc: Vec<f64> = p.iter().zip(&ss).map(|(a, b)| a - b).collect();
+    let sp = hann_amplitude_spectrum(&osc, dt, 2);
+    let (lo, hi) = (
+        (2.0 * cutoff_hz / sp.df).ceil() as usize,
+        ((20.0 / sp.df) as usize).min(sp.amplitude.len() - 2),
+    );
+    // The highest local maximum: a spectrum falling from the band's lower
+    // edge (the filtered level's leakage) has no peak there.
+    let a = &sp.amplitude;
+    let Some(k) = (lo.max(1)..=hi)
+        .filter(|&k| a[k] > a[k - 1] && a[k] >= a[k + 1])
+        .max_by(|&x, &y| a[x].total_cmp(&a[y]))
+    else {
+        return f64::NAN;
+    };
+    if sp.amplitude[k].is_nan() || sp.amplitude[k] <= 0.0 {
+        return f64::NAN;
+    }
+    let (d, _) = parabolic_vertex(sp.amplitude[k - 1], sp.amplitude[k], sp.amplitude[k + 1]);
+    (k as f64 + d) * sp.df
+}
+
+/// Dominant frequency [Hz] of the ringing after the sequence's motion
+/// changes: in each window `[t0, t1]` [s] (starting once a ramp has ended,
+/// so the pressure's level no longer moves fast) the linearly detrended,
+/// Hann-windowed pressure's power spectrum on a common frequency grid,
+/// summed over the windows; its highest local maximum between 0.5 Hz
+/// (below the lowest crane frequency of paper V Fig. 7, 0.65 Hz; lower bins
+/// hold the leakage of the level's slow change in an 8 s window) and 20 Hz,
+/// refined by a parabola. NaN without a peak, or when the peak's amplitude
+/// (rms over the windows) is below [`RINGING_FLOOR`]: no ringing to speak of.
+pub fn ringdown_frequency(p: &[f64], dt: f64, windows: &[(f64, f64)]) -> f64 {
+    let longest = windows.iter().map(|w| w.1 - w.0).fold(0.0, f64::max);
+    let n_fft = engine::identify::spectrum::next_pow2(((8.0 * longest / dt) as usize).max(64));
+    let mut power = vec![0.0; n_fft / 2 + 1];
+    let mut used = 0usize;
+    for &(t0, t1) in windows {
+        let (i0, i1) = ((t0 / dt) as usize, ((t1 / dt) as usize).min(p.len()));
+        if i1 < i0 + 16 {
+            continue;
+        }
+        let y = detrend_linear(&p[i0..i1]);
+        let w = engine::identify::spectrum::hann(y.len());
+        let gain = 2.0 / w.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        let mut re = vec![0.0; n_fft];
+        let mut im = vec![0.0; n_fft];
+        for (k, (&v, &wk)) in y.iter().zip(&w).enumerate() {
+            re[k] = v * wk;
+        }
+        engine::identify::spectrum::fft(&mut re, &mut im, false);
+        for (k, pk) in power.iter_mut().enumerate() {
+            *pk += (re[k] * re[k] + im[k] * im[k]) * gain * gain;
+        }
+        used += 1;
+    }
+    let df = 1.0 / (n_fft as f64 * dt);
+    let (lo, hi) = (
+        ((0.5 / df).ceil() as usize).max(1),
+        ((20.0 / df) as usize).min(power.len() - 2),
+    );
+    let a = &power;
+    let Some(k) = (lo..=hi)
+        .filter(|&k| a[k] > a[k - 1] && a[k] >= a[k + 1])
+        .max_by(|&x, &y| a[x].total_cmp(&a[y]))
+    else {
+        return f64::NAN;
+    };
+    if (a[k] / used.max(1) as f64).sqrt() < RINGING_FLOOR {
+        return f64::NAN;
+    }
+    let (d, _) = parabolic_vertex(a[k - 1].sqrt(), a[k].sqrt(), a[k + 1].sqrt());
+    (k as f64 + d) * df
+}
+
+/// Smallest ringing amplitude [Pa] whose frequency [`ringdown_frequency`]
+/// reports: 0.1 bar (assumption: the resolution of a 250 bar transducer of
+/// 0.05 % full scale, so a real test could see it).
+pub const RINGING_FLOOR: f64 = 1.0e4;
+
+/// Time [s] after `t0` until the oscillation of `p` about its low-pass
+/// level stays below `threshold` [Pa] within the window [t0, t1].
+fn settling_time(p: &[f64], dt: f64, cutoff_hz: f64, t0: f64, t1: f64, threshold: f64) -> f64 {
+    let (i0, i1) = ((t0 / dt) as usize, ((t1 / dt) as usize).min(p.len()));
+    if i0 + 2 >= i1 {
+        return f64::NAN;
+    }
+    let w = &p[i0..i1];
+    let ss = zero_phase_lowpass(w, dt, cutoff_hz);
+    let last = w.iter().zip(&ss).rposition(|(a, b)| (a - b).abs() > threshold);
+    last.map_or(0.0, |k| k as f64 * dt)
+}
+
+/// The metrics of the run, in the order of [`declarations`].
+pub fn collect_metrics(
+    prm: &KnuckleParams,
+    s: &Samples,
+    mech: &Mechanism,
+    axes: &[(AxisEnergy, (f64, f64), f64); 3],
+    final_lengths: [f64; 3],
+    duration: f64,
+) -> Vec<Metric> {
+    let energies: Vec<AxisEnergy> = axes.iter().map(|a| a.0).collect();
+    let led = ledger(s, mech, &energies);
+    let dt = s.dt;
+    let cut = prm.metrics.lowpass_cutoff;
+    let c = &prm.cycle;
+    // Oscillation over the motion of the sequence (start to 10 s after the
+    // retraction), the whole record when replaying.
+    let seq = (duration - sequence_duration(prm)).abs() < 0.5 * dt;
+    let (w0, w1) = if seq {
+        let end = c.start_time + c.extend_time + c.hold_time + c.retract_time + c.rest_time.min(10.0);
+        (c.start_time, end)
+    } else {
+        (0.0, duration)
+    };
+    let window = |p: &[f64]| {
+        let (i0, i1) = ((w0 / dt) as usize, ((w1 / dt) as usize).min(p.len()));
+        p[i0.min(i1)..i1].to_vec()
+    };
+    let (p2w, p3w) = (window(&s.p2), window(&s.p3));
+    let t_ext = c.start_time + c.extend_time;
+    // The holding chamber after the extension: the higher of the two.
+    let mean_at = |p: &[f64]| {
+        let (i0, i1) = (
+            ((t_ext + 0.5 * c.hold_time) / dt) as usize,
+            ((t_ext + c.hold_time) / dt) as usize,
+        );
+        let w = &p[i0.min(p.len())..i1.min(p.len())];
+        w.iter().sum::<f64>() / w.len().max(1) as f64
+    };
+    let (m2, m3) = (mean_at(&s.p2), mean_at(&s.p3));
+    let holding = if m2 >= m3 { &s.p2 } else { &s.p3 };
+    let settle = if seq {
+        settling_time(
+            holding,
+            dt,
+            cut,
+            t_ext,
+            t_ext + c.hold_time,
+            (0.02 * m2.max(m3)).max(1.0e5),
+        )
+    } else {
+        f64::NAN
+    };
+    // Ring-down windows after each motion change of the sequence (8 s, or
+    // up to the next change); the whole record when replaying.
+    let r = c.ramp_time;
+    let t_ret = t_ext + c.hold_time;
+    let t_end = t_ret + c.retract_time;
+    let changes = [
+        (c.start_time + r, t_ext - r),
+        (t_ext, t_ret),
+        (t_ret + r, t_end - r),
+        (t_end, t_end + c.rest_time),
+    ];
+    let windows: Vec<(f64, f64)> = changes.iter().map(|&(a, b)| (a, b.min(a + 8.0))).collect();
+    let frequency = |p: &[f64]| {
+        if seq {
+            ringdown_frequency(p, dt, &windows)
+        } else {
+            dominant_frequency(p, dt, cut)
+        }
+    };
+    let peak = axes.iter().map(|a| a.1 .1).fold(f64::NEG_INFINITY, f64::max);
+    let low = axes.iter().map(|a| a.1 .0).fold(f64::INFINITY, f64::min);
+    let cavitation: f64 = axes.iter().map(|a| a.2).sum();
+    let tracking = if s.tracking.rms().is_finite() && prm.control.mode >= 0.5 {
+        s.tracking.rms()
+    } else {
+        f64::NAN
+    };
+    let values = [
+        led.supply,
+        led.relative_residual(),
+        led.dissipated[0].1,
+        led.dissipated[2].1,
+        led.stored[0].1,
+        oscillation_level(&p2w, dt, cut),
+        oscillation_level(&p3w, dt, cut),
+        frequency(&s.p2),
+        frequency(&s.p3),
+        peak,
+        low,
+        cavitation,
+        settle,
+        s.outer_range.1 - s.outer_range.0,
+        final_lengths[2] - prm.outer.mounting.min_length,
+        (final_lengths[0] - s.lengths0[0])
+            .abs()
+            .max((final_lengths[1] - s.lengths0[1]).abs()),
+        tracking,
+        (energies.iter().map(|e| e.piston_work).sum::<f64>() - s.mechanical_work)
+            / led.supply.abs().max(1e-30),
+    ];
+    declarations()
+        .into_iter()
+        .zip(values)
+        .map(|(m, value)| Metric { value, ..m })
+        .collect()
+}
+
+/// The metrics a run reports (values NaN).
+pub fn declarations() -> Vec<Metric> {
+    let m = |name, unit, doc| Metric {
+        name,
+        value: f64::NAN,
+        unit,
+        doc,
+    };
+    vec![
+        m("supply_energy", "J", "energy delivered by the supply to the three DCVs"),
+        m("energy_balance_error", "-", "|supply - dissipated - stored| / supply (energy ledger residual)"),
+        m("valve_loss", "J", "throttling in the DCVs and CBVs of all three jibs"),
+        m("friction_loss", "J", "cylinder friction work"),
+        m("potential_energy_change", "J", "change of the crane's potential energy"),
+        m("oscillation_p2", "Pa^2*s", "outer jib piston pressure oscillation level over the motion (paper III eq. 30-31)"),
+        m("oscillation_p3", "Pa^2*s", "outer jib rod pressure oscillation level over the motion"),
+        m("dominant_frequency_p2", "Hz", "peak of the outer piston pressure's spectrum in the 8 s after each motion change (the whole record when replaying)"),
+        m("dominant_frequency_p3", "Hz", "as dominant_frequency_p2, outer rod pressure"),
+        m("peak_pressure", "Pa", "highest pressure in any volume"),
+        m("min_pressure", "Pa", "lowest pressure in any volume"),
+        m("cavitation_time", "s", "time any volume sat at the vapour pressure, summed over volumes"),
+        m("settling_time", "s", "after the extension, until the outer holding pressure's oscillation stays within 2 % (at least 1 bar)"),
+        m("outer_travel", "m", "range of cylinder 3's length over the run"),
+        m("final_stroke_outer", "m", "cylinder 3 stroke at the end"),
+        m("hold_drift", "m", "largest change of cylinder 1 or 2 length over the run (they should hold)"),
+        m("tracking_error_rms", "m", "rms of cylinder 3's length error against its reference (closed loop; NaN in open loop)"),
+        m("mechanical_coupling_error", "-", "(piston work on the oil side - cylinder work on the multibody) / supply: the explicit coupling's share of the ledger residual"),
+    ]
+}

@@ -1,0 +1,314 @@
+//! One run of the knuckle-boom crane: rapier multibody + three hydraulic
+//! axes, stepped by the scheme of `engine::sim` (mechanics with the
+//! cylinder forces of the pressures at the step's start, then each axis's
+//! hydraulics sub-stepped along the stroke the mechanics took), optionally
+//! on a moving base (`engine::mechanics::base_motion`).
+
+use super::axis::Axis;
+use super::channels::{channel_infos, Ch};
+use super::circuit::{InnerCircuit, PcCircuit};
+use super::drive::{Commander, Drive};
+use super::mechanism::{build, KnuckleMechanism, GRAVITY};
+use super::metrics::{collect_metrics, Samples};
+use super::params::KnuckleParams;
+use engine::hydraulics::Cylinder;
+use engine::mechanics::{apply_base_motion, statics, BaseMotion, Vec3};
+use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
+
+/// Checks combinations the per-parameter ranges cannot express.
+pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
+    let bad = |m: String| Err(ModelError::Invalid(m));
+    let c = &prm.cycle;
+    for (name, cyl, x0) in [
+        ("inner", &prm.inner.cylinder, c.inner_stroke),
+        ("intermediate", &prm.intermediate.cylinder, c.intermediate_stroke),
+        ("outer", &prm.outer.cylinder, c.outer_stroke),
+    ] {
+        if cyl.rod_diameter >= cyl.piston_diameter {
+            return bad(format!(
+                "{name}.cylinder.rod_diameter must be smaller than {name}.cylinder.piston_diameter"
+            ));
+        }
+        if x0 > cyl.stroke {
+            return bad(format!(
+                "cycle.{name}_stroke = {x0} m must lie within [0, {name}.cylinder.stroke = {}] m",
+                cyl.stroke
+            ));
+        }
+    }
+    for (what, t) in [("extend_time", c.extend_time), ("retract_time", c.retract_time)] {
+        if 2.0 * c.ramp_time > t {
+            return bad(format!(
+                "cycle.ramp_time = {} s must be at most half of cycle.{what} = {t} s",
+                c.ramp_time
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Runs the paper IV test sequence on a fixed base.
+pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
+    simulate_with(prm, Drive::Sequence, None, opts)
+}
+
+/// Initial strokes [m] of cylinders 1-3.
+pub fn initial_strokes(prm: &KnuckleParams) -> [f64; 3] {
+    let c = &prm.cycle;
+    [c.inner_stroke, c.intermediate_stroke, c.outer_stroke]
+}
+
+/// Minimum lengths [m] of cylinders 1-3.
+pub fn min_lengths(prm: &KnuckleParams) -> [f64; 3] {
+    [
+        prm.inner.mounting.min_length,
+        prm.intermediate.mounting.min_length,
+        prm.outer.mounting.min_length,
+    ]
+}
+
+/// The crane at rest at the cylinder strokes `strokes` [m], its pose in
+/// static equilibrium (segments deflected) under `gravity` [m/s^2, base
+/// frame]; returns the mechanism and the cylinder forces [N] (positive
+/// pushing apart).
+pub fn at_rest(
+    prm: &KnuckleParams,
+    strokes: [f64; 3],
+    gravity: Vec3,
+) -> Result<(KnuckleMechanism, [f64; 3]), ModelError> {
+    let mut km = build(prm);
+    km.mech.set_gravity(gravity);
+    // A first guess on the working branch of each cylinder's triangle
+    // (geometry module: inner jib up, intermediate and outer folding down
+    // as their cylinders extend): 36, -8 and 33 deg at the default strokes.
+    let guess = [0.63, -0.14, 0.57];
+    km.mech
+        .set_joint_angles(&km.jib_joints.iter().copied().zip(guess).collect::<Vec<_>>());
+    let l0 = min_lengths(prm);
+    let lengths: Vec<f64> = (0..3).map(|i| l0[i] + strokes[i]).collect();
+    let forces = statics::settle(&mut km.mech, &km.cylinders, &lengths, &km.jib_joints)
+        .map_err(|e| ModelError::Invalid(format!("knuckle crane at the initial cylinder strokes: {e}")))?;
+    Ok((km, [forces[0], forces[1], forces[2]]))
+}
+
+/// Chamber pressures (piston, rod) [Pa] that hold the force `f` [N] with the
+/// other chamber at tank pressure.
+fn holding_pressures(cyl: &Cylinder, f: f64) -> (f64, f64) {
+    if f >= 0.0 {
+        (f / cyl.piston_area(), 0.0)
+    } else {
+        (0.0, -f / cyl.rod_side_area())
+    }
+}
+
+/// Runs the crane driven by `drive`, on a fixed base (`base = None`) or on
+/// one that moves.
+pub fn simulate_with(
+    prm: &KnuckleParams,
+    drive: Drive,
+    base: Option<&dyn BaseMotion>,
+    opts: &RunOptions,
+) -> Result<CycleOutput, ModelError> {
+    validate(prm)?;
+    let dt = prm.numerics.dt;
+    let substeps = prm.numerics.substeps.round().max(1.0) as usize;
+    let h = dt / substeps as f64;
+    let g_world = Vec3::new(0.0, -GRAVITY, 0.0);
+    let g0 = base.map_or(g_world, |b| b.state(0.0).to_base(g_world));
+    let strokes = initial_strokes(prm);
+    let (mut km, forces) = at_rest(prm, strokes, g0)?;
+    let l0 = min_lengths(prm);
+    let cyls = [
+        &prm.inner.cylinder,
+        &prm.intermediate.cylinder,
+        &prm.outer.cylinder,
+    ];
+    let pp: Vec<(f64, f64)> = (0..3).map(|i| holding_pressures(cyls[i], forces[i])).collect();
+    let mut inner = Axis::new([0.0, pp[0].0, pp[0].1], &prm.inner.dcv.spool, h, substeps);
+    let mut inter = Axis::new(
+        [0.0, pp[1].0, pp[1].1, 0.0],
+        &prm.intermediate.dcv.spool,
+        h,
+        substeps,
+    );
+    let mut outer = Axis::new([0.0, pp[2].0, pp[2].1, 0.0], &prm.outer.dcv.spool, h, substeps);
+    let inner_c = InnerCircuit {
+        sub: &prm.inner,
+        supply: &prm.supply,
+        fluid: &prm.fluid,
+    };
+    let inter_c = PcCircuit {
+        sub: &prm.intermediate,
+        supply: &prm.supply,
+        fluid: &prm.fluid,
+    };
+    let outer_c = PcCircuit {
+        sub: &prm.outer,
+        supply: &prm.supply,
+        fluid: &prm.fluid,
+    };
+    let (ps, pt, pv) = (
+        prm.supply.pressure,
+        prm.supply.tank_pressure,
+        prm.fluid.vapour_pressure,
+    );
+
+    let mut kin = km.cylinders.map(|c| c.kinematics(&km.mech));
+    let lengths0 = kin.map(|k| k.length);
+    let mut commander = Commander::new(prm, drive, lengths0);
+    let duration = commander.duration(prm);
+    let steps = (duration / dt).round() as usize;
+    let mut rec = Recorder::new(
+        channel_infos(),
+        opts.record_interval.unwrap_or(1.0),
+        opts.record_interval.is_some(),
+    );
+    let mut samples = Samples::new(&km.mech, steps, lengths0);
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        if n % 256 == 0 {
+            if opts.expired() {
+                return Err(ModelError::TimedOut { time: t });
+            }
+            if rec.values() > opts.max_recorded_values {
+                return Err(opts.recording_too_large(Ch::Count as usize));
+            }
+        }
+        let lengths = kin.map(|k| k.length);
+        let cmd = commander.command(t, lengths, dt);
+        if rec.due(t) {
+            let mut row = [0.0; Ch::Count as usize];
+            row[Ch::X_INNER as usize] = lengths[0];
+            row[Ch::X_INTERMEDIATE as usize] = lengths[1];
+            row[Ch::X_OUTER as usize] = lengths[2];
+            row[Ch::V_OUTER as usize] = kin[2].rate;
+            row[Ch::P1_INNER as usize] = inner.p[0];
+            row[Ch::P2_INNER as usize] = inner.p[1];
+            row[Ch::P3_INNER as usize] = inner.p[2];
+            for (k, ch) in [
+                Ch::P1_INTERMEDIATE,
+                Ch::P2_INTERMEDIATE,
+                Ch::P3_INTERMEDIATE,
+                Ch::P4_INTERMEDIATE,
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                row[ch as usize] = inter.p[k];
+            }
+            for (k, ch) in [Ch::P1_OUTER, Ch::P2_OUTER, Ch::P3_OUTER, Ch::P4_OUTER]
+                .into_iter()
+                .enumerate()
+            {
+                row[ch as usize] = outer.p[k];
+            }
+            row[Ch::U_OUTER as usize] = cmd.u[2];
+            row[Ch::U_SPOOL_OUTER as usize] = outer.spool.position;
+            row[Ch::X_REF_OUTER as usize] = cmd.x_ref_outer;
+            let x3 = lengths[2] - l0[2];
+            let f = engine_flows(&outer_c, &outer.p, outer.spool.position, x3, kin[2].rate);
+            row[Ch::Q_CBV1_OUTER as usize] = f.cbv[0].q;
+            row[Ch::Q_CBV2_OUTER as usize] = f.cbv[1].q;
+            let tip = km.mech.point(km.yoke.0, km.yoke.1);
+            row[Ch::TIP_X as usize] = tip.x;
+            row[Ch::TIP_Y as usize] = tip.y;
+            rec.push(t, &row);
+        }
+        samples.sample(t, outer.chambers(), lengths, cmd.x_ref_outer);
+
+        // Mechanics over [t, t + dt] with the cylinder forces at t.
+        km.mech.clear_forces();
+        let chambers = [inner.chambers(), inter.chambers(), outer.chambers()];
+        let mut friction_damping = [0.0; 3];
+        for i in 0..3 {
+            let (x, v) = (lengths[i] - l0[i], kin[i].rate);
+            let f_h = cyls[i].hydraulic_force(chambers[i].0, chambers[i].1);
+            let f_end = cyls[i].end_stop_force(x, v);
+            km.cylinders[i].apply(&mut km.mech, &kin[i], f_h + f_end);
+            // Friction as implicit damping of the jib joint the cylinder
+            // drives: c = F_f(v)/|v| (F_f/v0 inside the linear region of
+            // paper III eq. 8), c (dl/dq)^2 on the joint. Explicit, its
+            // 2e6 N s/m linear region destabilises the light intermediate
+            // jib (a limit cycle at 4 steps' period); implicit it is
+            // unconditionally stable and reproduces the law.
+            let speed = v.abs().max(cyls[i].friction.v0);
+            let c = cyls[i].friction_force(speed, f_h).abs() / speed;
+            let lever = kin[i].direction.dot(km.mech.joint_lever(
+                km.jib_joints[i],
+                km.cylinders[i].body_b,
+                km.cylinders[i].local_b,
+            ));
+            friction_damping[i] = c * lever * lever;
+            km.mech.set_joint_damping(km.jib_joints[i], friction_damping[i]);
+            samples.forces[i] = (f_h, 0.0, f_end);
+        }
+        if let Some(b) = base {
+            apply_base_motion(&mut km.mech, &b.state(t), g_world);
+        }
+        km.mech.step();
+        let next = km.cylinders.map(|c| c.kinematics(&km.mech));
+        for (i, k) in next.iter().enumerate() {
+            if !k.rate.is_finite() || k.rate.abs() > prm.numerics.max_velocity {
+                return Err(ModelError::Diverged {
+                    time: t + dt,
+                    reason: format!(
+                        "cylinder {} velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
+                        i + 1,
+                        k.rate,
+                        prm.numerics.max_velocity
+                    ),
+                });
+            }
+        }
+        let dx = [0, 1, 2].map(|i| next[i].length - lengths[i]);
+        let rates = km.jib_joints.map(|j| km.mech.joint_rate(j));
+        samples.add_mechanics(&km.mech, dx, dt, friction_damping, rates);
+
+        // Hydraulics over [t, t + dt] along the strokes just taken.
+        let x = [0, 1, 2].map(|i| lengths[i] - l0[i]);
+        let ok = inner.step(&inner_c, cmd.u[0], x[0], dx[0] / dt, pv, ps, pt)
+            && inter.step(&inter_c, cmd.u[1], x[1], dx[1] / dt, pv, ps, pt)
+            && outer.step(&outer_c, cmd.u[2], x[2], dx[2] / dt, pv, ps, pt);
+        if !ok {
+            return Err(ModelError::Diverged {
+                time: t,
+                reason: "singular hydraulic Jacobian".into(),
+            });
+        }
+        for (name, p) in [
+            ("inner", &inner.p[..]),
+            ("intermediate", &inter.p[..]),
+            ("outer", &outer.p[..]),
+        ] {
+            if let Some(bad) = p
+                .iter()
+                .find(|v| !v.is_finite() || v.abs() > prm.numerics.max_pressure)
+            {
+                return Err(ModelError::Diverged {
+                    time: t + dt,
+                    reason: format!(
+                        "{name} jib pressure {bad:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
+                        prm.numerics.max_pressure
+                    ),
+                });
+            }
+        }
+        kin = next;
+    }
+    let axes = [
+        (inner.energy, inner.extremes, inner.cavitation_time()),
+        (inter.energy, inter.extremes, inter.cavitation_time()),
+        (outer.energy, outer.extremes, outer.cavitation_time()),
+    ];
+    let metrics = collect_metrics(prm, &samples, &km.mech, &axes, kin.map(|k| k.length), duration);
+    Ok(CycleOutput {
+        metrics,
+        recording: rec.finish(),
+    })
+}
+
+/// The outer circuit's flows (for recording).
+fn engine_flows(c: &PcCircuit, p: &[f64; 4], u: f64, x: f64, v: f64) -> super::circuit::Flows<4> {
+    use super::circuit::Subsystem;
+    c.flows(p, u, x, v)
+}
