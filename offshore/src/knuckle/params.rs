@@ -157,9 +157,9 @@ parameters! {
     /// Time stepping (engine::sim scheme).
     pub struct Numerics {
         /// Mechanical (rapier) step
-        dt: "s" = 2.0e-3, [1.0e-5, 1.0e-2], "convergence test: halving changes the headline metrics < 2 %";
+        dt: "s" = 2.5e-3, [1.0e-5, 1.0e-2], "convergence test: halving to 1.25 ms changes oscillation_p3 by 1.3 %, the other headline metrics by < 0.2 %";
         /// Hydraulic substeps per mechanical step (linearly implicit Euler)
-        substeps: "-" = 4.0, [1.0, 1000.0], "convergence test: 0.5 ms substeps resolve the 250 rad/s servo spool and the CBVs";
+        substeps: "-" = 2.0, [1.0, 1000.0], "convergence test: 1.25 ms implicit substeps (the spools are integrated exactly); 4 instead of 2 changes the metrics < 0.1 %";
         /// Sanity bound on any pressure; beyond it the cycle is recorded as diverged
         max_pressure: "Pa" = 1.0e9, [1.0e6, 1.0e12], "assumption: 10x above any rating, only catches blow-ups";
         /// Sanity bound on any cylinder velocity

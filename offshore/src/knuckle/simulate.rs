@@ -114,7 +114,13 @@ pub fn simulate_with(
     let substeps = prm.numerics.substeps.round().max(1.0) as usize;
     let h = dt / substeps as f64;
     let g_world = Vec3::new(0.0, -GRAVITY, 0.0);
-    let g0 = base.map_or(g_world, |b| b.state(0.0).to_base(g_world));
+    // At rest on the base as it moves at t = 0: gravity less the base's
+    // acceleration, in base coordinates (the rotation terms act on bodies
+    // that move with the base and are left to the run).
+    let g0 = base.map_or(g_world, |b| {
+        let s = b.state(0.0);
+        s.to_base(g_world - s.acceleration)
+    });
     let strokes = initial_strokes(prm);
     let (mut km, forces) = at_rest(prm, strokes, g0)?;
     let l0 = min_lengths(prm);
