@@ -28,7 +28,8 @@ fn main() {
         let sim_time = sequence_duration(&prm);
         let steps = (sim_time / prm.numerics.dt).round() as usize;
         let bare = median_time(5, || {
-            let (mut km, forces) = at_rest(&prm, initial_strokes(&prm), Vec3::new(0.0, -GRAVITY, 0.0)).unwrap();
+            let (mut km, forces) =
+                at_rest(&prm, initial_strokes(&prm), Vec3::new(0.0, -GRAVITY, 0.0)).unwrap();
             for _ in 0..steps {
                 km.mech.clear_forces();
                 for (c, f) in km.cylinders.iter().zip(forces) {

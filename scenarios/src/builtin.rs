@@ -12,6 +12,18 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "harvester-compare",
         include_str!("../builtin/harvester-compare.toml"),
     ),
+    (
+        "knuckle-robustness",
+        include_str!("../builtin/knuckle-robustness.toml"),
+    ),
+    (
+        "knuckle-frequency-map",
+        include_str!("../builtin/knuckle-frequency-map.toml"),
+    ),
+    (
+        "knuckle-ramp-bandwidth",
+        include_str!("../builtin/knuckle-ramp-bandwidth.toml"),
+    ),
 ];
 
 /// The text of built-in scenario `name`.

@@ -68,7 +68,8 @@ pub struct CycleRecord {
     /// Varied parameter values, in plan order.
     pub params: Vec<f64>,
     /// Kept metric values, in plan order (empty unless simulated; NaN for a
-    /// metric the model lacks, written as null).
+    /// metric the model lacks or the run left out as not applicable,
+    /// written as null).
     pub metrics: Vec<f64>,
     /// Recorded channels, if this cycle's time series is kept.
     pub series: Option<Recording>,
@@ -179,15 +180,18 @@ fn simulate_into(
         Ok(Ok(out)) => {
             let mut values = Vec::with_capacity(plan.metrics.len());
             for ((name, _, _), &has) in plan.metrics.iter().zip(&pm.has_metric) {
-                let v = if has {
-                    out.metric(name).unwrap_or(f64::NAN)
-                } else {
-                    f64::NAN
+                // A declared metric the run leaves out does not apply to it
+                // (e.g. tracking errors in open loop): null. One that is
+                // reported but not finite means the run went wrong.
+                let v = match out.metric(name) {
+                    Some(v) if has && !v.is_finite() => {
+                        rec.status = Status::Diverged;
+                        rec.message = Some(format!("metric `{name}` is {v}"));
+                        v
+                    }
+                    Some(v) if has => v,
+                    _ => f64::NAN,
                 };
-                if has && !v.is_finite() {
-                    rec.status = Status::Diverged;
-                    rec.message = Some(format!("metric `{name}` is {v}"));
-                }
                 values.push(v);
             }
             rec.metrics = values;

@@ -232,7 +232,10 @@ pub trait Model: Sync {
     fn parameters(&self) -> Vec<ParamEntry>;
     /// The recorded channels.
     fn channels(&self) -> Vec<super::recorder::ChannelInfo>;
-    /// The metrics a cycle reports, in order (values are NaN here).
+    /// The metrics a cycle reports, in order (values are NaN here). A run
+    /// may leave out one that does not apply to it (e.g. a tracking error in
+    /// open loop); the batch writes null there. A reported non-finite value
+    /// marks the cycle as diverged.
     fn metrics(&self) -> Vec<Metric>;
     /// Model inputs and outputs that measured data can provide, for replay
     /// (issue 4); empty if the model cannot replay.

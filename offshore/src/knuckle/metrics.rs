@@ -30,12 +30,17 @@ pub struct Samples {
     elastic0: f64,
     outer_range: (f64, f64),
     tracking: TrackingError,
+    max_error: f64,
+    /// End of the first ramp [s] and the relative error there (paper V eq. 15).
+    ramp_end: f64,
+    ramp_error: Option<f64>,
     lengths0: [f64; 3],
 }
 
 impl Samples {
-    /// Starts at the initial state of `mech` with the cylinder lengths `lengths0` [m].
-    pub fn new(mech: &Mechanism, steps: usize, lengths0: [f64; 3]) -> Self {
+    /// Starts at the initial state of `mech` with the cylinder lengths
+    /// `lengths0` [m]; `ramp_end` [s] is the end of the first ramp up.
+    pub fn new(mech: &Mechanism, steps: usize, lengths0: [f64; 3], ramp_end: f64) -> Self {
         Self {
             p2: Vec::with_capacity(steps),
             p3: Vec::with_capacity(steps),
@@ -50,19 +55,29 @@ impl Samples {
             elastic0: mech.elastic_energy(),
             outer_range: (lengths0[2], lengths0[2]),
             tracking: TrackingError::default(),
+            max_error: 0.0,
+            ramp_end,
+            ramp_error: None,
             lengths0,
         }
     }
 
     /// Samples the outer chambers `(p2, p3)` [Pa], the lengths [m] and the
     /// outer reference [m] (NaN: none) once per mechanical step at `t`.
-    pub fn sample(&mut self, _t: f64, (p2, p3): (f64, f64), lengths: [f64; 3], x_ref_outer: f64) {
+    pub fn sample(&mut self, t: f64, (p2, p3): (f64, f64), lengths: [f64; 3], x_ref_outer: f64) {
         self.p2.push(p2);
         self.p3.push(p3);
         self.outer_range.0 = self.outer_range.0.min(lengths[2]);
         self.outer_range.1 = self.outer_range.1.max(lengths[2]);
         if x_ref_outer.is_finite() {
-            self.tracking.add(x_ref_outer - lengths[2], self.dt);
+            let e = x_ref_outer - lengths[2];
+            self.tracking.add(e, self.dt);
+            self.max_error = self.max_error.max(e.abs());
+            if self.ramp_error.is_none() && t >= self.ramp_end {
+                // Paper V eq. 15: the error at the end of the ramp over the
+                // reference travel during the ramp.
+                self.ramp_error = Some(e.abs() / (x_ref_outer - self.lengths0[2]).abs().max(1e-12));
+            }
         }
     }
 
@@ -215,7 +230,8 @@ fn settling_time(p: &[f64], dt: f64, cutoff_hz: f64, t0: f64, t1: f64, threshold
     last.map_or(0.0, |k| k as f64 * dt)
 }
 
-/// The metrics of the run, in the order of [`declarations`].
+/// The metrics of the run, in the order of [`declarations`], without those
+/// that do not apply to it.
 pub fn collect_metrics(
     prm: &KnuckleParams,
     s: &Samples,
@@ -289,11 +305,9 @@ pub fn collect_metrics(
     let peak = axes.iter().map(|a| a.1 .1).fold(f64::NEG_INFINITY, f64::max);
     let low = axes.iter().map(|a| a.1 .0).fold(f64::INFINITY, f64::min);
     let cavitation: f64 = axes.iter().map(|a| a.2).sum();
-    let tracking = if s.tracking.rms().is_finite() && prm.control.mode >= 0.5 {
-        s.tracking.rms()
-    } else {
-        f64::NAN
-    };
+    // Tracking metrics exist in closed loop only.
+    let closed = |v: f64| if prm.control.mode >= 0.5 { v } else { f64::NAN };
+    let tracking = closed(s.tracking.rms());
     let values = [
         led.supply,
         led.relative_residual(),
@@ -316,10 +330,15 @@ pub fn collect_metrics(
         tracking,
         (energies.iter().map(|e| e.piston_work).sum::<f64>() - s.mechanical_work)
             / led.supply.abs().max(1e-30),
+        closed(s.ramp_error.unwrap_or(f64::NAN)),
+        closed(s.max_error),
     ];
+    // A metric that does not apply to the run is left out (the batch writes
+    // null): tracking errors in open loop, a frequency without ringing.
     declarations()
         .into_iter()
         .zip(values)
+        .filter(|(_, value)| !value.is_nan())
         .map(|(m, value)| Metric { value, ..m })
         .collect()
 }
@@ -351,5 +370,7 @@ pub fn declarations() -> Vec<Metric> {
         m("hold_drift", "m", "largest change of cylinder 1 or 2 length over the run (they should hold)"),
         m("tracking_error_rms", "m", "rms of cylinder 3's length error against its reference (closed loop; NaN in open loop)"),
         m("mechanical_coupling_error", "-", "(piston work on the oil side - cylinder work on the multibody) / supply: the explicit coupling's share of the ledger residual"),
+        m("ramp_error_relative", "-", "cylinder 3's position error at the end of the first ramp over the reference travel in that ramp (paper V eq. 15, Fig. 9; closed loop)"),
+        m("max_tracking_error", "m", "largest |reference - length| of cylinder 3 over the run (paper V Fig. 10; closed loop)"),
     ]
 }

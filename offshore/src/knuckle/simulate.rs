@@ -169,7 +169,12 @@ pub fn simulate_with(
         opts.record_interval.unwrap_or(1.0),
         opts.record_interval.is_some(),
     );
-    let mut samples = Samples::new(&km.mech, steps, lengths0);
+    let mut samples = Samples::new(
+        &km.mech,
+        steps,
+        lengths0,
+        prm.cycle.start_time + prm.cycle.ramp_time,
+    );
     for n in 0..steps {
         let t = n as f64 * dt;
         if n % 256 == 0 {
