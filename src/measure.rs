@@ -186,7 +186,19 @@ pub fn run(a: MeasureArgs) -> Result<(), String> {
         seed: a.seed,
         sample_dt: a.sample_dt,
         plant_dt,
-        experiments: default_experiments(),
+        experiments: {
+            let own = model.measurement_experiments();
+            if own.is_empty() {
+                default_experiments()
+            } else {
+                own.into_iter()
+                    .map(|(name, settings)| scenarios::synth::ExperimentSpec {
+                        name: name.into(),
+                        settings: settings.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+                    })
+                    .collect()
+            }
+        },
     };
     let data = synthesize(model, &spec)?;
     let units: Vec<(String, String)> = rc

@@ -271,6 +271,12 @@ pub trait Model: Sync {
     fn causes(&self) -> Vec<crate::identify::cause::Cause> {
         Vec::new()
     }
+    /// The experiments of synthetic measured data (`cranesim measure`):
+    /// (name, settings applied on top of the overrides) each; empty: the
+    /// tool's defaults (the boom's three stroke ranges).
+    fn measurement_experiments(&self) -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
+        Vec::new()
+    }
     /// The named `[set]` tables the model ships ([`Preset`]); none by default.
     fn presets(&self) -> Vec<Preset> {
         Vec::new()

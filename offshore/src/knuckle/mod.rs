@@ -12,9 +12,11 @@
 //! * [`drive`]: open or closed loop, the paper IV sequence;
 //! * [`simulate`]: the stepping, optionally on a moving base;
 //! * [`metrics`], [`channels`], [`presets`];
+//! * [`replay`] and [`causes`]: measured data and the diagnosis;
 //! * [`outer_jib`]: the paper I check of the outer jib alone.
 
 pub mod axis;
+pub mod causes;
 pub mod channels;
 pub mod circuit;
 pub mod drive;
@@ -24,13 +26,17 @@ pub mod metrics;
 pub mod outer_jib;
 pub mod params;
 pub mod presets;
+pub mod replay;
 pub mod simulate;
 
 pub use params::KnuckleParams;
 pub use simulate::{simulate, simulate_with};
 
 use engine::params::{ParamEntry, Parameters};
-use engine::sim::{ChannelInfo, CycleOutput, Metric, Model, ModelError, Preset, RunOptions};
+use engine::sim::{
+    ChannelInfo, CycleOutput, Metric, Model, ModelError, PlausibleRange, Preset, ReplayChannels, ReplayInput,
+    RunOptions,
+};
 
 /// The knuckle-boom crane as seen by the CLI and the batch runner.
 #[derive(Clone, Copy, Debug, Default)]
@@ -85,6 +91,45 @@ impl Model for KnuckleModel {
 
     fn presets(&self) -> Vec<Preset> {
         presets::presets()
+    }
+
+    fn replay_channels(&self) -> ReplayChannels {
+        let all = channels::channel_infos();
+        let pick = |names: &[&str]| all.iter().filter(|c| names.contains(&c.name)).cloned().collect();
+        ReplayChannels {
+            inputs: pick(replay::INPUTS),
+            outputs: pick(replay::OUTPUTS),
+        }
+    }
+
+    fn plausible_range(&self, channel: &str, overrides: &[(String, f64)]) -> Option<PlausibleRange> {
+        let mut prm = KnuckleParams::default();
+        for (path, value) in overrides {
+            // Invalid overrides are reported where they are applied (replay).
+            let _ = prm.set(path, *value);
+        }
+        replay::plausible_range(&prm, channel)
+    }
+
+    fn max_sample_step(&self) -> Option<f64> {
+        Some(replay::MAX_SAMPLE_STEP)
+    }
+
+    fn replay(
+        &self,
+        overrides: &[(String, f64)],
+        input: &ReplayInput,
+        options: &RunOptions,
+    ) -> Result<CycleOutput, ModelError> {
+        replay::replay(&with_overrides(overrides)?, input, options)
+    }
+
+    fn causes(&self) -> Vec<engine::identify::cause::Cause> {
+        causes::knuckle_causes()
+    }
+
+    fn measurement_experiments(&self) -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
+        replay::experiments()
     }
 
     fn simulate(&self, overrides: &[(String, f64)], options: &RunOptions) -> Result<CycleOutput, ModelError> {
