@@ -15,6 +15,15 @@ use engine::hydraulics::Cylinder;
 use engine::mechanics::{apply_base_motion, statics, BaseMotion, Vec3};
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
 
+/// Smallest distance of a starting stroke from either end [m]. Near an end
+/// the short oil column (0.5 l dead volume) is stiff: beside the light
+/// intermediate jib (~3 t reduced mass at cylinder 3) it rings at
+/// ~1300 rad/s at zero stroke, beyond the 2/dt = 800 rad/s that the explicit
+/// hydraulic-mechanical coupling resolves at dt = 2.5 ms; 3 cm of stroke
+/// adds ~1.5 l and brings it below (assumption, measured: stroke 0 diverges
+/// within 0.05 s).
+pub const END_MARGIN: f64 = 0.03;
+
 /// Checks combinations the per-parameter ranges cannot express.
 pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
     let bad = |m: String| Err(ModelError::Invalid(m));
@@ -29,10 +38,10 @@ pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
                 "{name}.cylinder.rod_diameter must be smaller than {name}.cylinder.piston_diameter"
             ));
         }
-        if x0 > cyl.stroke {
+        if x0 < END_MARGIN || x0 > cyl.stroke - END_MARGIN {
             return bad(format!(
-                "cycle.{name}_stroke = {x0} m must lie within [0, {name}.cylinder.stroke = {}] m",
-                cyl.stroke
+                "cycle.{name}_stroke = {x0} m must lie within [{END_MARGIN}, {name}.cylinder.stroke - {END_MARGIN} = {}] m: closer to an end the oil column is too stiff for the explicit coupling at numerics.dt ~ 2.5 ms",
+                cyl.stroke - END_MARGIN
             ));
         }
     }
