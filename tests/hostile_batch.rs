@@ -481,6 +481,27 @@ fn hostile_command_lines() {
             ],
             &["diverged", "numerics.max_pressure"],
         ),
+        // Knuckle crane (issue 9): the same kind of inputs.
+        Case::error(
+            "knuckle stroke beyond the cylinder",
+            &["simulate", "knuckle", "--set", "cycle.outer_stroke=1.5"],
+            &["cycle.outer_stroke", "outer.cylinder.stroke"],
+        ),
+        Case::error(
+            "knuckle start at an end stop",
+            &["simulate", "knuckle", "--set", "cycle.inner_stroke=0"],
+            &["cycle.inner_stroke", "numerics.dt"],
+        ),
+        Case::error(
+            "knuckle ramp longer than half the retraction",
+            &["simulate", "knuckle", "--set", "cycle.ramp_time=20"],
+            &["cycle.ramp_time", "cycle.retract_time"],
+        ),
+        Case::error(
+            "knuckle unknown preset",
+            &["simulate", "knuckle", "--preset", "stiff"],
+            &["preset", "stiff", "calibrated"],
+        ),
         Case::ok("--jobs = 4 x cores is allowed", &with(&["--jobs", "2"]), ok_done),
         Case::ok("--shard 2/2 of 2 cycles", &with(&["--shard", "2/2"]), ok_done),
     ]

@@ -40,7 +40,7 @@ pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
         }
         if x0 < END_MARGIN || x0 > cyl.stroke - END_MARGIN {
             return bad(format!(
-                "cycle.{name}_stroke = {x0} m must lie within [{END_MARGIN}, {name}.cylinder.stroke - {END_MARGIN} = {}] m: closer to an end the oil column is too stiff for the explicit coupling at numerics.dt ~ 2.5 ms",
+                "cycle.{name}_stroke = {x0} m must lie within [{END_MARGIN}, {name}.cylinder.stroke - {END_MARGIN} = {:.3}] m: closer to an end the oil column is too stiff for the explicit coupling at numerics.dt ~ 2.5 ms",
                 cyl.stroke - END_MARGIN
             ));
         }
