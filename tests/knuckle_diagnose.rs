@@ -90,7 +90,10 @@ fn check(d: &serde_json::Value) {
         // the model's step, and halving the step moves the crane's frequency
         // by 0.05-0.08 % (tests/knuckle.rs), i.e. the fitted stiffnesses by
         // up to ~0.2 %. So: inside the interval, or within 0.5 % of the truth.
-        assert!(inside || (v / truth - 1.0).abs() < 5e-3, "{path}: {v} vs planted {truth}, interval [{lo}, {hi}]");
+        assert!(
+            inside || (v / truth - 1.0).abs() < 5e-3,
+            "{path}: {v} vs planted {truth}, interval [{lo}, {hi}]"
+        );
     }
 }
 

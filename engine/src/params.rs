@@ -121,6 +121,15 @@ pub trait Parameters {
             .map(|e| e.value)
     }
 
+    /// Applies the `path = value` overrides that are valid and skips the
+    /// others (for queries such as plausible ranges, where a bad override is
+    /// reported later, where it is applied for real).
+    fn set_valid(&mut self, overrides: &[(String, f64)]) {
+        for (path, value) in overrides {
+            let _ = self.set(path, *value);
+        }
+    }
+
     /// Sets `path` to `value` after checking the path exists and the value is
     /// finite and within the declared range.
     fn set(&mut self, path: &str, value: f64) -> Result<(), ParamError> {

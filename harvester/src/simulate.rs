@@ -275,14 +275,7 @@ pub fn run_cycle(
 
     for n in 0..steps {
         let t = n as f64 * dt;
-        if n % 256 == 0 {
-            if opts.expired() {
-                return Err(ModelError::TimedOut { time: t });
-            }
-            if rec.values() > opts.max_recorded_values {
-                return Err(opts.recording_too_large(n_ch));
-            }
-        }
+        opts.check_progress(n, t, rec.values(), n_ch)?;
         let r = reference.at(t);
         let mut u = [0.0; MAX_VALVES];
         let corrections = damping.corrections(&rig, &p, &x[..nc], setup.beta, dt);

@@ -78,6 +78,28 @@ impl RunOptions {
         ))
     }
 
+    /// The checks a model's step loop makes every 256 steps (`step` counts
+    /// from 0, `t` [s] its time): the wall-time deadline and the size of
+    /// the recording of `channels` channels holding `recorded` values.
+    pub fn check_progress(
+        &self,
+        step: usize,
+        t: f64,
+        recorded: usize,
+        channels: usize,
+    ) -> Result<(), ModelError> {
+        if !step.is_multiple_of(256) {
+            return Ok(());
+        }
+        if self.expired() {
+            return Err(ModelError::TimedOut { time: t });
+        }
+        if recorded > self.max_recorded_values {
+            return Err(self.recording_too_large(channels));
+        }
+        Ok(())
+    }
+
     /// Whether the deadline has passed (cheap enough to call every few hundred steps).
     pub fn expired(&self) -> bool {
         self.deadline.is_some_and(|d| std::time::Instant::now() >= d)

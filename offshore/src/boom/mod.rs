@@ -55,10 +55,8 @@ impl Model for BoomModel {
 
     fn plausible_range(&self, channel: &str, overrides: &[(String, f64)]) -> Option<PlausibleRange> {
         let mut prm = BoomParams::default();
-        for (path, value) in overrides {
-            // Invalid overrides are reported where they are applied (replay).
-            let _ = prm.set(path, *value);
-        }
+        // Invalid overrides are reported where they are applied (replay).
+        prm.set_valid(overrides);
         plausible::plausible_range(&prm, channel)
     }
 

@@ -103,14 +103,7 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     let mut kin = boom.cylinder.kinematics(&boom.mech);
     for n in 0..steps {
         let t = n as f64 * dt;
-        if n % 256 == 0 {
-            if opts.expired() {
-                return Err(ModelError::TimedOut { time: t });
-            }
-            if rec.values() > opts.max_recorded_values {
-                return Err(opts.recording_too_large(Ch::Count as usize));
-            }
-        }
+        opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
         let (x, v) = (kin.length - l_min, kin.rate);
         let Command { x_ref, v_ref, u_ref } = commander.command(t, x, dt);
         let u_valve = apply_command_deadband(u_ref, prm.dcv.command_deadband);

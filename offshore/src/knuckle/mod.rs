@@ -104,10 +104,8 @@ impl Model for KnuckleModel {
 
     fn plausible_range(&self, channel: &str, overrides: &[(String, f64)]) -> Option<PlausibleRange> {
         let mut prm = KnuckleParams::default();
-        for (path, value) in overrides {
-            // Invalid overrides are reported where they are applied (replay).
-            let _ = prm.set(path, *value);
-        }
+        // Invalid overrides are reported where they are applied (replay).
+        prm.set_valid(overrides);
         replay::plausible_range(&prm, channel)
     }
 

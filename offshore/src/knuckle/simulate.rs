@@ -186,14 +186,7 @@ pub fn simulate_with(
     );
     for n in 0..steps {
         let t = n as f64 * dt;
-        if n % 256 == 0 {
-            if opts.expired() {
-                return Err(ModelError::TimedOut { time: t });
-            }
-            if rec.values() > opts.max_recorded_values {
-                return Err(opts.recording_too_large(Ch::Count as usize));
-            }
-        }
+        opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
         let lengths = kin.map(|k| k.length);
         let cmd = commander.command(t, lengths, dt);
         if rec.due(t) {
