@@ -3,8 +3,11 @@
 //! * `cranesim list` — models and scenarios;
 //! * `cranesim params MODEL` — every dotted parameter path with unit, default, bounds, source;
 //! * `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
-//! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`.
+//! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
+//! * `cranesim summarize FILE [--json]` — a results file at a glance;
+//! * `cranesim compare A B [--json]` — two results files of the same model side by side.
 
+mod compare;
 mod diagnose;
 mod measure;
 mod models;
@@ -13,6 +16,8 @@ mod report;
 mod run;
 mod signals;
 mod simulate;
+mod summarize;
+mod text_table;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -36,6 +41,24 @@ enum Command {
     Diagnose(crate::diagnose::DiagnoseArgs),
     /// Synthesise measured data from a model with planted effects, sensor noise and offsets.
     Measure(crate::measure::MeasureArgs),
+    /// Summarise a results file: rows per status, per metric count, mean, sd, 5/50/95 % quantiles.
+    Summarize {
+        /// Results file of `cranesim run`.
+        file: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Compare two results files of the same model: distributions and differences of means with 95 % intervals.
+    Compare {
+        /// Results file A (the reference).
+        a: PathBuf,
+        /// Results file B (differences are B - A).
+        b: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -85,6 +108,8 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Show { name } => run::show(&name),
+        Command::Summarize { file, json } => summarize::run(&file, json),
+        Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Measure(args) => measure::run(args),
         Command::Simulate {

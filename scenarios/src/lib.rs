@@ -1,6 +1,8 @@
 //! Scenario files, sampling, the Monte-Carlo runner and its Parquet output
-//! (issue 3), and the model registry.
+//! (issue 3), reading results back (summarize, compare; issue 12), and the
+//! model registry.
 
+pub mod analysis;
 pub mod builtin;
 pub mod diagnose;
 pub mod distribution;

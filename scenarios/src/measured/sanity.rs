@@ -62,27 +62,7 @@ pub fn max_isolated(n: usize) -> usize {
     ((MAX_SPIKE_FRACTION * n as f64).ceil() as usize).max(SPIKE_GAP + 1)
 }
 
-/// The `q` quantile (0..=1) of `sorted` (ascending, finite), linearly
-/// interpolated; NaN for an empty slice.
-pub fn quantile(sorted: &[f64], q: f64) -> f64 {
-    match sorted.len() {
-        0 => f64::NAN,
-        1 => sorted[0],
-        n => {
-            let pos = q.clamp(0.0, 1.0) * (n - 1) as f64;
-            let k = (pos.floor() as usize).min(n - 2);
-            let w = pos - k as f64;
-            sorted[k] + (sorted[k + 1] - sorted[k]) * w
-        }
-    }
-}
-
-/// The finite values of `v`, sorted ascending.
-pub fn sorted_finite(v: &[f64]) -> Vec<f64> {
-    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    s.sort_by(f64::total_cmp);
-    s
-}
+pub use crate::analysis::stats::{quantile, sorted_finite};
 
 /// The 1st and 99th percentile of the finite values of `v` [unit of v].
 pub fn robust_bounds(v: &[f64]) -> (f64, f64) {
