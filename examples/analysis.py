@@ -136,7 +136,10 @@ def discover_columns(schema: pa.Schema, meta: dict[str, str]) -> tuple[list[str]
     key present, everything outside the fixed columns is a metric).
     """
     notes: list[str] = []
-    floats = [f.name for f in schema if pa.types.is_float64(f.type) and f.name not in FIXED_COLUMNS]
+    # Parameters fixed by [set] / --set are constant columns (cranesim.fixed): never metrics.
+    constant = _json_list(meta, "cranesim.fixed", notes) or []
+    floats = [f.name for f in schema
+              if pa.types.is_float64(f.type) and f.name not in FIXED_COLUMNS and f.name not in constant]
     listed_p = _json_list(meta, "cranesim.parameters", notes)
     listed_m = _json_list(meta, "cranesim.metrics", notes)
 

@@ -177,12 +177,12 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
             json_list(plan.varied.iter().map(|v| v.0.as_str()).collect()),
         ),
         (
+            "cranesim.fixed".to_string(),
+            json_list(plan.fixed.iter().map(|v| v.0.as_str()).collect()),
+        ),
+        (
             "cranesim.metrics".to_string(),
-            json_list(if args.sample_only {
-                vec![]
-            } else {
-                plan.metrics.iter().map(|m| m.0.as_str()).collect()
-            }),
+            json_list(plan.metrics.iter().map(|m| m.0.as_str()).collect()),
         ),
     ];
     let absolute = |p: &Path| {

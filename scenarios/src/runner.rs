@@ -273,7 +273,7 @@ pub fn run_batch(plan: &Plan, models: &[&dyn Model], cfg: &RunConfig) -> Result<
         return Err("internal error: run_batch was given other models than the plan's".into());
     }
     let rows_per_cycle = models.len() as u64;
-    let schema = table::results_schema(plan, cfg.sample_only);
+    let schema = table::results_schema(plan);
     let mut results = PartSet::open(
         &cfg.out,
         schema.clone(),
@@ -386,7 +386,7 @@ pub fn run_batch(plan: &Plan, models: &[&dyn Model], cfg: &RunConfig) -> Result<
         let rows = combine(
             &schema,
             prior,
-            Some(table::results_batch(plan, &schema, &records, cfg.sample_only)),
+            Some(table::results_batch(plan, &schema, &records)),
         )?;
         results.write(a, b, rows.as_ref(), complete)?;
         if !complete {

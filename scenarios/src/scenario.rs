@@ -168,6 +168,11 @@ pub struct Plan {
     /// Declarations of the varied parameters, in column order (with several
     /// models: the first model's, its range narrowed to what all allow).
     pub varied: Vec<(String, Distribution, ParamEntry)>,
+    /// Declarations of the fixed parameters (`[set]`, `--set`) and their
+    /// values, in path order (with several models: the first model's).
+    /// They are constant columns of the results, so runs that fix a
+    /// parameter and runs that vary it have the same columns.
+    pub fixed: Vec<(String, f64, ParamEntry)>,
     /// Grid axes in enumeration order (first slowest).
     pub grid: Vec<GridAxis>,
     /// Number of grid combinations (1 without grid).
@@ -179,6 +184,26 @@ pub struct Plan {
     pub metrics: Vec<(String, &'static str, &'static str)>,
     /// Channels kept for time series (the union over the models, in first-seen order).
     pub channels: Vec<ChannelInfo>,
+}
+
+/// Where a parameter column's values come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ColumnValue {
+    /// The cycle's draw of `Plan::varied[i]`.
+    Varied(usize),
+    /// The same value in every row (`[set]`, `--set`).
+    Fixed(f64),
+}
+
+/// One parameter column of the results table.
+#[derive(Clone, Copy, Debug)]
+pub struct ParamColumn<'a> {
+    /// Dotted path (the column name).
+    pub path: &'a str,
+    /// Its declaration (unit, description).
+    pub entry: &'a ParamEntry,
+    /// Its values.
+    pub value: ColumnValue,
 }
 
 /// One grid axis: the varied parameters (indices into `Plan::varied`) that
@@ -423,6 +448,7 @@ impl Plan {
             ));
         }
         let params: Vec<Vec<ParamEntry>> = models.iter().map(|m| m.parameters()).collect();
+        let mut fixed = Vec::new();
         for (path, value) in &scenario.set {
             let e = declaration(models, &params, "set", path)?;
             if !value.is_finite() || *value < e.info.min || *value > e.info.max {
@@ -438,6 +464,7 @@ impl Plan {
                     }
                 ));
             }
+            fixed.push((path.clone(), *value, e));
         }
         let mut varied = Vec::new();
         for (path, dist) in &scenario.vary {
@@ -521,12 +548,36 @@ impl Plan {
             models: plan_models,
             text,
             varied,
+            fixed,
             grid,
             grid_size,
             cycles,
             metrics,
             channels,
         })
+    }
+
+    /// The parameter columns of the results, in path order: every varied
+    /// and every fixed parameter (so the order does not depend on which of
+    /// them a run fixes).
+    pub fn parameter_columns(&self) -> Vec<ParamColumn<'_>> {
+        let mut cols: Vec<ParamColumn<'_>> = self
+            .varied
+            .iter()
+            .enumerate()
+            .map(|(i, (p, _, e))| ParamColumn {
+                path: p,
+                entry: e,
+                value: ColumnValue::Varied(i),
+            })
+            .chain(self.fixed.iter().map(|(p, v, e)| ParamColumn {
+                path: p,
+                entry: e,
+                value: ColumnValue::Fixed(*v),
+            }))
+            .collect();
+        cols.sort_by(|a, b| a.path.cmp(b.path));
+        cols
     }
 
     /// The wall-clock deadline of a cycle started now, if the scenario has a budget.

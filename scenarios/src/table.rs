@@ -3,9 +3,12 @@
 //! Results: one row per cycle and model — `scenario`, `cycle`, `model`
 //! (Utf8, the model's name; always present, so single- and multi-model
 //! files concatenate), `seed`, `status`, `message`, one Float64 column per
-//! varied parameter (named by its dotted path), one nullable Float64 column
-//! per metric (the union over the models, null where a model lacks the
-//! metric or the row is not ok). Time series: `cycle`, `model`, `t`, one
+//! parameter, varied or fixed (`[set]`, `--set`: a constant column, so runs
+//! that fix a parameter concatenate with runs that vary it), named by its
+//! dotted path and in path order, one nullable Float64 column per metric
+//! (the union over the models, in the model's order or the `metrics` list's;
+//! null where a model lacks the metric or the row is not ok, so
+//! `--sample-only` files keep them, all null). Time series: `cycle`, `model`, `t`, one
 //! Float64 column per kept channel (nullable when a model lacks it). Every field carries `unit` (SI; `-`
 //! dimensionless; products `*`, quotients `/`, powers `^n`) and
 //! `description` in its metadata; the file carries the scenario text,
@@ -13,7 +16,7 @@
 //! `cranesim.metrics`, JSON arrays) in its key-value metadata.
 
 use crate::runner::{CycleRecord, Status};
-use crate::scenario::Plan;
+use crate::scenario::{ColumnValue, Plan};
 use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray, UInt32Array, UInt64Array};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use engine::output::field_with_unit;
@@ -36,8 +39,8 @@ fn index_field(name: &str, doc: &str) -> Field {
     Field::new(name, DataType::UInt64, false).with_metadata(meta)
 }
 
-/// Schema of the results table.
-pub fn results_schema(plan: &Plan, sample_only: bool) -> SchemaRef {
+/// Schema of the results table (the same with and without `--sample-only`).
+pub fn results_schema(plan: &Plan) -> SchemaRef {
     let mut fields = vec![
         text_field("scenario", "scenario name", false),
         index_field("cycle", "cycle index; with the seed it determines the cycle"),
@@ -50,13 +53,19 @@ pub fn results_schema(plan: &Plan, sample_only: bool) -> SchemaRef {
         text_field("status", "ok | diverged | error | timeout | sampled", false),
         text_field("message", "why the cycle did not finish (null when ok)", true),
     ];
-    for (path, _, e) in &plan.varied {
-        fields.push(field_with_unit(path, e.info.unit, e.info.doc, false));
+    // Varied and fixed columns carry the same field metadata, so the schemas
+    // of runs that fix a parameter and runs that vary it are equal (pyarrow's
+    // concat_tables compares them); which are fixed is in `cranesim.fixed`.
+    for c in plan.parameter_columns() {
+        fields.push(field_with_unit(
+            c.path,
+            c.entry.info.unit,
+            c.entry.info.doc,
+            false,
+        ));
     }
-    if !sample_only {
-        for (name, unit, doc) in &plan.metrics {
-            fields.push(field_with_unit(name, unit, doc, true));
-        }
+    for (name, unit, doc) in &plan.metrics {
+        fields.push(field_with_unit(name, unit, doc, true));
     }
     Arc::new(Schema::new(fields))
 }
@@ -76,12 +85,7 @@ pub fn timeseries_schema(plan: &Plan) -> SchemaRef {
 }
 
 /// The rows of `records` as one batch of the results table.
-pub fn results_batch(
-    plan: &Plan,
-    schema: &SchemaRef,
-    records: &[CycleRecord],
-    sample_only: bool,
-) -> RecordBatch {
+pub fn results_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -> RecordBatch {
     let n = records.len();
     let mut cols: Vec<ArrayRef> = vec![
         Arc::new(StringArray::from(vec![plan.scenario.name.as_str(); n])),
@@ -102,25 +106,24 @@ pub fn results_batch(
             records.iter().map(|r| r.message.as_deref()).collect::<Vec<_>>(),
         )),
     ];
-    for i in 0..plan.varied.len() {
-        cols.push(Arc::new(Float64Array::from(
-            records.iter().map(|r| r.params[i]).collect::<Vec<_>>(),
-        )));
+    for c in plan.parameter_columns() {
+        cols.push(Arc::new(Float64Array::from(match c.value {
+            ColumnValue::Varied(i) => records.iter().map(|r| r.params[i]).collect::<Vec<_>>(),
+            ColumnValue::Fixed(v) => vec![v; n],
+        })));
     }
-    if !sample_only {
-        for i in 0..plan.metrics.len() {
-            let v: Vec<Option<f64>> = records
-                .iter()
-                .map(|r| {
-                    if r.status == Status::Ok && plan.models[r.model].has_metric[i] {
-                        r.metrics.get(i).copied()
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            cols.push(Arc::new(Float64Array::from(v)));
-        }
+    for i in 0..plan.metrics.len() {
+        let v: Vec<Option<f64>> = records
+            .iter()
+            .map(|r| {
+                if r.status == Status::Ok && plan.models[r.model].has_metric[i] {
+                    r.metrics.get(i).copied()
+                } else {
+                    None
+                }
+            })
+            .collect();
+        cols.push(Arc::new(Float64Array::from(v)));
     }
     RecordBatch::try_new(schema.clone(), cols).expect("columns match the schema")
 }
