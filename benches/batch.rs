@@ -23,6 +23,7 @@ fn run(cycles: u64, jobs: usize) -> Run {
             "run",
             "boom-robustness",
             "--quiet",
+            "--force",
             "--cycles",
             &cycles.to_string(),
             "--jobs",

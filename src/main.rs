@@ -2,6 +2,7 @@
 //!
 //! * `cranesim list` — models and scenarios;
 //! * `cranesim params MODEL` — every dotted parameter path with unit, default, bounds, source;
+//! * `cranesim metrics MODEL` — every metric with unit and meaning;
 //! * `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
 //! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
 //! * `cranesim summarize FILE [--json]` — a results file at a glance;
@@ -11,6 +12,7 @@ mod compare;
 mod diagnose;
 mod measure;
 mod models;
+mod outputs;
 mod plots;
 mod report;
 mod run;
@@ -72,6 +74,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// List the metrics of a model (name, unit, meaning): the metric columns of `cranesim run`.
+    Metrics {
+        /// Model name (see `cranesim list`).
+        model: String,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run one cycle of a model, print its metrics, optionally write the channels to Parquet.
     Simulate {
         /// Model name (see `cranesim list`).
@@ -85,6 +95,9 @@ enum Command {
         /// Write the recorded channels to this Parquet file.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Overwrite an existing --out file.
+        #[arg(long)]
+        force: bool,
         /// Recording interval for --out [s].
         #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
         record_interval: f64,
@@ -102,6 +115,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
+        Command::Metrics { model, json } => models::find(&model).map(|m| models::print_metrics(m, json)),
         Command::Run(args) => match run::run(args) {
             Ok(0) => Ok(()),
             Ok(code) => return ExitCode::from(code),
@@ -117,13 +131,14 @@ fn main() -> ExitCode {
             preset,
             set,
             out,
+            force,
             record_interval,
             json,
         } => simulate::run(
             &model,
             preset.as_deref(),
             &set,
-            out.as_deref(),
+            out.as_deref().map(|p| (p, force)),
             record_interval,
             json,
         ),

@@ -1,4 +1,4 @@
-//! `cranesim list` and `cranesim params`.
+//! `cranesim list`, `cranesim params` and `cranesim metrics`.
 
 use engine::sim::Model;
 use scenarios::builtin::BUILTIN;
@@ -82,4 +82,30 @@ pub fn print_params(model: &dyn Model, json: bool) {
             println!("    {path} = {value}");
         }
     }
+}
+
+/// `cranesim metrics MODEL`: every metric the model reports (name, unit,
+/// meaning), in the order of the results columns; `--json`: `{model,
+/// metrics: [{name, unit, description}]}`.
+pub fn print_metrics(model: &dyn Model, json: bool) {
+    let metrics = model.metrics();
+    if json {
+        let list: Vec<_> = metrics
+            .iter()
+            .map(|m| serde_json::json!({"name": m.name, "unit": m.unit, "description": m.doc}))
+            .collect();
+        let all = serde_json::json!({"model": model.name(), "metrics": list});
+        println!("{}", serde_json::to_string_pretty(&all).expect("serialisable"));
+        return;
+    }
+    let w = metrics.iter().map(|m| m.name.len()).max().unwrap_or(6).max(6);
+    let u = metrics.iter().map(|m| m.unit.len()).max().unwrap_or(4).max(4);
+    println!("{:<w$}  {:<u$}  meaning", "metric", "unit");
+    for m in &metrics {
+        println!("{:<w$}  {:<u$}  {}", m.name, m.unit, m.doc);
+    }
+    println!(
+        "({} metrics; keep some with `metrics = [...]` in a scenario, all by default)",
+        metrics.len()
+    );
 }

@@ -1,7 +1,9 @@
 //! `cranesim run [NAME|FILE] [--cycles N] [--seed S] [--jobs J] [--out FILE]
 //! [--timeseries FILE] [--shard K/N] [--resume] [--preset NAME]
-//! [--set path=value]...` and `cranesim show NAME`.
+//! [--set path=value]... [--force] [--max-failed F] [--checkpoint-interval S]`
+//! and `cranesim show NAME`.
 
+use crate::outputs::{check_finished_run, check_overwrite, check_parquet_name};
 use crate::simulate::parse_overrides;
 use engine::output::check_output_file;
 use scenarios::builtin::{builtin, default_name, BUILTIN};
@@ -46,6 +48,16 @@ pub struct RunArgs {
     /// Fix a parameter for all cycles: `--set cbv.psi=1` (repeatable; replaces a [vary] entry).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// Overwrite existing results and time-series files.
+    #[arg(long)]
+    pub force: bool,
+    /// Exit non-zero (3, after writing the file) when more than this fraction of the rows failed
+    /// (diverged, error, timeout); a batch in which every row failed always does.
+    #[arg(long, value_name = "FRACTION", default_value_t = DEFAULT_MAX_FAILED, allow_negative_numbers = true)]
+    pub max_failed: f64,
+    /// Save the finished cycles of a chunk at least this often [s] (besides every 256 cycles).
+    #[arg(long, value_name = "SECONDS", default_value_t = scenarios::runner::CHECKPOINT_SECONDS, allow_negative_numbers = true)]
+    pub checkpoint_interval: f64,
     /// Draw the parameters only, without simulating (to inspect a design of experiments).
     #[arg(long)]
     pub sample_only: bool,
@@ -53,6 +65,13 @@ pub struct RunArgs {
     #[arg(long)]
     pub quiet: bool,
 }
+
+/// Default of `--max-failed`: more than half of the rows failed.
+pub const DEFAULT_MAX_FAILED: f64 = 0.5;
+
+/// Exit code of a batch that finished and wrote its file, but with more
+/// failed rows than `--max-failed` allows.
+pub const TOO_MANY_FAILED_EXIT: u8 = 3;
 
 /// The scenario text and where it came from.
 pub fn load_scenario(arg: Option<&str>) -> Result<(String, String), String> {
@@ -139,12 +158,33 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.parquet", plan.scenario.name)));
-    check_output_file(&out, if args.out.is_some() { "--out" } else { "output" })?;
+    let out_flag = if args.out.is_some() { "--out" } else { "output" };
+    check_output_file(&out, out_flag)?;
+    check_parquet_name(&out, out_flag)?;
     if let Some(ts) = &args.timeseries {
         check_output_file(ts, "--timeseries")?;
+        check_parquet_name(ts, "--timeseries")?;
         if ts == &out {
             return Err("--timeseries must name a different file than --out".into());
         }
+    }
+    if !(0.0..=1.0).contains(&args.max_failed) {
+        return Err(format!(
+            "--max-failed {}: a fraction of the rows, from 0 to 1",
+            args.max_failed
+        ));
+    }
+    let checkpoint = std::time::Duration::try_from_secs_f64(args.checkpoint_interval)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| {
+            format!(
+                "--checkpoint-interval {}: a positive number of seconds",
+                args.checkpoint_interval
+            )
+        })?;
+    for w in plan.warnings() {
+        eprintln!("warning: {origin}: {w}");
     }
     let json_list = |v: Vec<&str>| serde_json::to_string(&v).expect("serialisable");
     let set_json = serde_json::to_string(&plan.scenario.set).expect("serialisable");
@@ -185,6 +225,23 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
             json_list(plan.metrics.iter().map(|m| m.0.as_str()).collect()),
         ),
     ];
+    let unfinished =
+        scenarios::parts::partial_dir(&out).exists() || scenarios::parts::manifest_path(&out).exists();
+    if args.resume && !unfinished && out.exists() {
+        check_finished_run(&out, &metadata)?;
+        println!(
+            "nothing to resume: {} is complete (the run finished; no {} left); results unchanged",
+            out.display(),
+            scenarios::parts::partial_dir(&out).display()
+        );
+        return Ok(0);
+    }
+    if !args.resume {
+        check_overwrite(&out, out_flag, args.force)?;
+        if let Some(ts) = &args.timeseries {
+            check_overwrite(ts, "--timeseries", args.force)?;
+        }
+    }
     let absolute = |p: &Path| {
         std::path::absolute(p)
             .unwrap_or_else(|_| p.to_path_buf())
@@ -223,6 +280,7 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
         quiet: args.quiet,
         metadata,
         identity,
+        checkpoint,
         stop: Some(stop),
     };
     if !args.quiet {
@@ -296,5 +354,34 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
             .map(|p| format!(", time series {}", p.display()))
             .unwrap_or_default()
     );
-    Ok(0)
+    too_many_failed(&out, args.max_failed)
+}
+
+/// Exit code after a finished batch: [`TOO_MANY_FAILED_EXIT`] (with a
+/// one-line error) when every row, or more than `max_failed` of them,
+/// failed (diverged, error, timeout), counted over the whole file.
+fn too_many_failed(out: &Path, max_failed: f64) -> Result<u8, String> {
+    let counts = scenarios::analysis::results_file::status_counts(out)?;
+    let total: u64 = counts.values().sum();
+    let failed: Vec<(&String, &u64)> = counts
+        .iter()
+        .filter(|(s, _)| !matches!(s.as_str(), "ok" | "sampled"))
+        .collect();
+    let n_failed: u64 = failed.iter().map(|(_, n)| **n).sum();
+    if total == 0 || (n_failed < total && n_failed as f64 <= max_failed * total as f64) {
+        return Ok(0);
+    }
+    let which: Vec<String> = failed.iter().map(|(s, n)| format!("{n} {s}")).collect();
+    eprintln!(
+        "error: {n_failed} of {total} rows failed ({}){}; the results are written to {} (`cranesim summarize {}` lists the reasons)",
+        which.join(", "),
+        if n_failed == total {
+            " — every row".to_string()
+        } else {
+            format!(", more than --max-failed {max_failed}")
+        },
+        out.display(),
+        out.display()
+    );
+    Ok(TOO_MANY_FAILED_EXIT)
 }

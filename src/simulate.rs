@@ -1,4 +1,4 @@
-//! `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]`.
+//! `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet [--force]] [--json]`.
 
 use engine::params::ParamError;
 use engine::sim::RunOptions;
@@ -23,12 +23,13 @@ pub fn parse_overrides(set: &[String]) -> Result<Vec<(String, f64)>, String> {
         .collect()
 }
 
-/// Runs one cycle (the model's defaults, then the preset, then `set`) and reports it.
+/// Runs one cycle (the model's defaults, then the preset, then `set`) and
+/// reports it; `out` is the channel file and whether it may be overwritten.
 pub fn run(
     model: &str,
     preset: Option<&str>,
     set: &[String],
-    out: Option<&Path>,
+    out: Option<(&Path, bool)>,
     record_interval: f64,
     json: bool,
 ) -> Result<(), String> {
@@ -38,9 +39,12 @@ pub fn run(
         None => Vec::new(),
     };
     overrides.extend(parse_overrides(set)?);
-    if let Some(path) = out {
+    if let Some((path, force)) = out {
         engine::output::check_output_file(path, "--out")?;
+        crate::outputs::check_parquet_name(path, "--out")?;
+        crate::outputs::check_overwrite(path, "--out", force)?;
     }
+    let out = out.map(|(p, _)| p);
     if !(record_interval.is_finite() && record_interval > 0.0) {
         return Err(format!(
             "--record-interval must be a positive number of seconds, got {record_interval}"
@@ -74,10 +78,15 @@ pub fn run(
         engine::output::write_recording(path, &result.recording, &meta)?;
     }
     if json {
+        // The metrics by name (the contract since issue 2), and beside them
+        // `units`: each metric's unit (SI, `-` dimensionless).
         let mut obj = serde_json::Map::new();
+        let mut units = serde_json::Map::new();
         for m in &result.metrics {
             obj.insert(m.name.to_string(), serde_json::json!(m.value));
+            units.insert(m.name.to_string(), serde_json::json!(m.unit));
         }
+        obj.insert("units".to_string(), serde_json::Value::Object(units));
         println!("{}", serde_json::Value::Object(obj));
     } else {
         println!("model {} — {:.2} s wall", model.name(), wall);

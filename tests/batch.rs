@@ -250,12 +250,15 @@ fn failing_cycles_are_recorded_and_the_batch_completes() {
     )
     .unwrap();
     let out = d.join("r.parquet");
+    // Tolerate any fraction of failed rows (the default, 0.5, might be crossed).
     run_ok(&[
         "run",
         f.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "--quiet",
+        "--max-failed",
+        "1",
     ]);
     let t = table(&out);
     let status = col_str(&t, "status");
@@ -278,13 +281,16 @@ fn failing_cycles_are_recorded_and_the_batch_completes() {
         .unwrap()
         .replace("seed = 7", "seed = 7\nwall_time_budget = 1e-9");
     std::fs::write(&g, text).unwrap();
-    run_ok(&[
+    // It exits non-zero (3) after writing its file (issue 12).
+    let out = d.join("budget.parquet");
+    let o = cranesim(&[
         "run",
         g.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "--quiet",
     ]);
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(col_str(&table(&out), "status").iter().all(|s| s == "timeout"));
 }
 

@@ -10,7 +10,7 @@ use crate::parts::{ChunkState, PartSet};
 use crate::progress::Progress;
 use crate::scenario::Plan;
 use crate::table::{self, merge_by_cycle};
-use arrow_array::{Array, RecordBatch, UInt64Array};
+use arrow_array::{Array, BooleanArray, RecordBatch, UInt64Array};
 use arrow_schema::SchemaRef;
 use engine::sim::{Model, ModelError, Recording, RunOptions};
 use rayon::prelude::*;
@@ -20,6 +20,9 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
+
+/// Default of [`RunConfig::checkpoint`] [s].
+pub const CHECKPOINT_SECONDS: f64 = 30.0;
 
 /// Cycles per part file and row group. Fixed (not tied to the thread count)
 /// so every run of a scenario lays out its table the same way, and so
@@ -96,6 +99,10 @@ pub struct RunConfig {
     /// What makes this run the same run for `--resume` (scenario hash, seed,
     /// cycles, shard, settings, version, output paths).
     pub identity: BTreeMap<String, serde_json::Value>,
+    /// Longest time between two saved parts: a chunk running longer saves
+    /// its finished cycles as a partial part this often (default 30 s), so
+    /// a killed run keeps them even before its first 256 cycles.
+    pub checkpoint: std::time::Duration,
     /// Set (to the exit code, 130 or 143) by a SIGINT/SIGTERM handler: no
     /// new cycles start, the finished ones are saved, the run returns.
     pub stop: Option<Arc<AtomicUsize>>,
@@ -249,6 +256,26 @@ fn combine(
     }
 }
 
+/// Adds the statuses of `records` to `counts`.
+fn count(counts: &mut BTreeMap<&'static str, u64>, records: &[CycleRecord]) {
+    for r in records {
+        *counts.entry(r.status.as_str()).or_default() += 1;
+    }
+}
+
+/// The rows of `batch` whose cycle is in `keep`.
+fn rows_of_cycles(batch: &RecordBatch, keep: &HashSet<u64>) -> Result<RecordBatch, String> {
+    let cycles = batch
+        .column_by_name("cycle")
+        .and_then(|c| c.as_any().downcast_ref::<UInt64Array>())
+        .ok_or("internal error: no `cycle` column")?;
+    let mask: BooleanArray = cycles
+        .iter()
+        .map(|c| Some(c.is_some_and(|c| keep.contains(&c))))
+        .collect();
+    arrow_select::filter::filter_record_batch(batch, &mask).map_err(|e| e.to_string())
+}
+
 fn with_kind(
     identity: &BTreeMap<String, serde_json::Value>,
     kind: &str,
@@ -314,8 +341,33 @@ pub fn run_batch(plan: &Plan, models: &[&dyn Model], cfg: &RunConfig) -> Result<
             .map(|s| s.load(Ordering::SeqCst))
             .filter(|&c| c != 0)
     };
-    let mut counts = std::collections::BTreeMap::<&'static str, u64>::new();
+    let mut counts = BTreeMap::<&'static str, u64>::new();
     let mut simulated = 0;
+    let mut last_save = Instant::now();
+    // Writes chunk [a, b) — the prior rows plus `records` — as a part
+    // (`complete`) or a partial part, the time series first (a chunk counts
+    // as done once its results part exists); returns what is now stored.
+    let save = |results: &mut PartSet,
+                series: Option<&mut PartSet>,
+                (a, b): (u64, u64),
+                prior: Option<RecordBatch>,
+                prior_ts: Option<RecordBatch>,
+                records: &[CycleRecord],
+                complete: bool|
+     -> Result<(Option<RecordBatch>, Option<RecordBatch>), String> {
+        let mut ts_rows = None;
+        if let Some(s) = series {
+            ts_rows = combine(
+                &ts_schema,
+                prior_ts,
+                table::timeseries_batch(plan, &ts_schema, records),
+            )?;
+            s.write(a, b, ts_rows.as_ref(), complete)?;
+        }
+        let rows = combine(&schema, prior, Some(table::results_batch(plan, &schema, records)))?;
+        results.write(a, b, rows.as_ref(), complete)?;
+        Ok((rows, ts_rows))
+    };
     let mut interrupted = None;
     let mut next = lo;
     while next < hi {
@@ -348,47 +400,72 @@ pub fn run_batch(plan: &Plan, models: &[&dyn Model], cfg: &RunConfig) -> Result<
             break;
         }
         let stored = stored_cycles(prior.as_ref());
-        let per_cycle: Vec<Vec<CycleRecord>> = pool.install(|| {
-            (a..b)
-                .into_par_iter()
-                .filter(|c| !stored.contains(c))
-                .filter_map(|c| {
-                    if stopped().is_some() {
-                        return None;
-                    }
-                    let keep = series.is_some() && c < keep_upto;
-                    let r = run_cycle(plan, models, c, cfg.sample_only, keep, max_recorded_values);
-                    progress.inc();
-                    Some(r)
-                })
-                .collect()
-        });
-        let ran = per_cycle.len();
-        simulated += ran as u64;
-        let records: Vec<CycleRecord> = per_cycle.into_iter().flatten().collect();
-        for r in &records {
-            *counts.entry(r.status.as_str()).or_default() += 1;
+        // Series rows of cycles the results part does not hold (a kill
+        // between the two writes of a checkpoint) are simulated again.
+        let mut prior_ts = match prior_ts {
+            Some(rows) => Some(rows_of_cycles(&rows, &stored)?),
+            None => None,
+        };
+        let todo: Vec<u64> = (a..b).filter(|c| !stored.contains(c)).collect();
+        let mut stored_n = stored.len() as u64;
+        // Cycles run in slices so a checkpoint can be saved between them
+        // when `cfg.checkpoint` has passed since the last part was written.
+        let slice = (cfg.jobs * 4).max(16);
+        let mut records: Vec<CycleRecord> = Vec::new();
+        let mut ran = 0;
+        for (k, piece) in todo.chunks(slice).enumerate() {
+            let per_cycle: Vec<Vec<CycleRecord>> = pool.install(|| {
+                piece
+                    .par_iter()
+                    .filter_map(|&c| {
+                        if stopped().is_some() {
+                            return None;
+                        }
+                        let keep = series.is_some() && c < keep_upto;
+                        let r = run_cycle(plan, models, c, cfg.sample_only, keep, max_recorded_values);
+                        progress.inc();
+                        Some(r)
+                    })
+                    .collect()
+            });
+            ran += per_cycle.len();
+            simulated += per_cycle.len() as u64;
+            records.extend(per_cycle.into_iter().flatten());
+            let more = (k + 1) * slice < todo.len();
+            if stopped().is_some() || !more || last_save.elapsed() < cfg.checkpoint {
+                continue;
+            }
+            // A checkpoint: the chunk's finished cycles as a partial part.
+            count(&mut counts, &records);
+            stored_n += (records.len() as u64) / rows_per_cycle;
+            (prior, prior_ts) = save(
+                &mut results,
+                series.as_mut(),
+                (a, b),
+                prior,
+                prior_ts,
+                &records,
+                false,
+            )?;
+            records.clear();
+            last_save = Instant::now();
         }
-        let complete = (stored.len() + ran) as u64 == b - a;
+        count(&mut counts, &records);
+        let complete = stored_n + (records.len() as u64) / rows_per_cycle == b - a;
         if ran == 0 && !complete {
             interrupted = stopped();
             break;
         }
-        // The time-series part first: a chunk counts as done once its results part exists.
-        if let Some(s) = series.as_mut() {
-            let rows = combine(
-                &ts_schema,
-                prior_ts,
-                table::timeseries_batch(plan, &ts_schema, &records),
-            )?;
-            s.write(a, b, rows.as_ref(), complete)?;
-        }
-        let rows = combine(
-            &schema,
+        save(
+            &mut results,
+            series.as_mut(),
+            (a, b),
             prior,
-            Some(table::results_batch(plan, &schema, &records)),
+            prior_ts,
+            &records,
+            complete,
         )?;
-        results.write(a, b, rows.as_ref(), complete)?;
+        last_save = Instant::now();
         if !complete {
             interrupted = stopped();
             break;

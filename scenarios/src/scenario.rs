@@ -580,6 +580,32 @@ impl Plan {
         cols
     }
 
+    /// What the user should know before the run: a grid with fewer points
+    /// than `cycles` repeats its points (identical rows when nothing else
+    /// is drawn).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if !self.grid.is_empty() && self.cycles > self.grid_size {
+            let random = self.varied.iter().any(|(_, d, _)| !d.is_grid());
+            w.push(format!(
+                "the grid has {} points but `cycles` = {}: every point repeats {} ({}); leave `cycles` out for one pass over the grid",
+                self.grid_size,
+                self.cycles,
+                if self.cycles.is_multiple_of(self.grid_size) {
+                    format!("{} times", self.cycles / self.grid_size)
+                } else {
+                    format!("{}-{} times", self.cycles / self.grid_size, self.cycles / self.grid_size + 1)
+                },
+                if random {
+                    "the other varied parameters are drawn anew each time"
+                } else {
+                    "nothing else is varied, so those rows are identical"
+                }
+            ));
+        }
+        w
+    }
+
     /// The wall-clock deadline of a cycle started now, if the scenario has a budget.
     pub fn deadline(&self) -> Option<Instant> {
         let budget = Duration::try_from_secs_f64(self.scenario.wall_time_budget?).ok()?;

@@ -227,6 +227,7 @@ fn batch(
         quiet: true,
         metadata: vec![],
         identity: BTreeMap::from([("range".to_string(), serde_json::json!([range.0, range.1]))]),
+        checkpoint: std::time::Duration::from_secs(30),
         stop,
     };
     run_batch(plan, models, &cfg).unwrap()

@@ -57,16 +57,7 @@ impl ResultsFile {
         let f = std::fs::File::open(path).map_err(|e| format!("{name}: cannot open: {e}"))?;
         let builder = ParquetRecordBatchReaderBuilder::try_new(f)
             .map_err(|e| format!("{name}: not a readable Parquet file: {e}"))?;
-        let metadata: BTreeMap<String, String> = builder
-            .metadata()
-            .file_metadata()
-            .key_value_metadata()
-            .map(|kv| {
-                kv.iter()
-                    .map(|e| (e.key.clone(), e.value.clone().unwrap_or_default()))
-                    .collect()
-            })
-            .unwrap_or_default();
+        let metadata = key_values(&builder);
         let schema = builder.schema().clone();
         let reader = builder
             .build()
@@ -196,4 +187,54 @@ fn strings(batch: &RecordBatch, col: &str, path: &Path) -> Result<Option<Vec<Opt
         )
     })?;
     Ok(Some(a.iter().map(|v| v.map(str::to_string)).collect()))
+}
+
+/// The key-value metadata of the Parquet file `path` (its footer only).
+pub fn file_metadata(path: &Path) -> Result<BTreeMap<String, String>, String> {
+    let name = path.display();
+    let f = std::fs::File::open(path).map_err(|e| format!("{name}: cannot open: {e}"))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(f)
+        .map_err(|e| format!("{name}: not a readable Parquet file: {e}"))?;
+    Ok(key_values(&builder))
+}
+
+/// The key-value metadata of an opened file.
+fn key_values<T>(builder: &parquet::arrow::arrow_reader::ArrowReaderBuilder<T>) -> BTreeMap<String, String> {
+    builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .map(|e| (e.key.clone(), e.value.clone().unwrap_or_default()))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Rows per value of the `status` column of `path`, reading that column
+/// only (cheap for a file of 10^8 rows).
+pub fn status_counts(path: &Path) -> Result<BTreeMap<String, u64>, String> {
+    use parquet::arrow::ProjectionMask;
+    let name = path.display();
+    let f = std::fs::File::open(path).map_err(|e| format!("{name}: cannot open: {e}"))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(f)
+        .map_err(|e| format!("{name}: not a readable Parquet file: {e}"))?;
+    let index = builder
+        .schema()
+        .index_of("status")
+        .map_err(|_| format!("{name}: no `status` column"))?;
+    let mask = ProjectionMask::roots(builder.parquet_schema(), [index]);
+    let reader = builder
+        .with_projection(mask)
+        .build()
+        .map_err(|e| format!("{name}: cannot read Parquet data: {e}"))?;
+    let mut counts = BTreeMap::new();
+    for batch in reader {
+        let batch = batch.map_err(|e| format!("{name}: cannot read Parquet data: {e}"))?;
+        for s in strings(&batch, "status", path)?.unwrap_or_default() {
+            *counts.entry(s.unwrap_or_default()).or_default() += 1;
+        }
+    }
+    Ok(counts)
 }

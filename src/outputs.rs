@@ -1,0 +1,76 @@
+//! What `run` and `simulate` do with the files they are told to write:
+//! Parquet under a Parquet name only, no overwriting without `--force`,
+//! and `--resume` of a run that already finished.
+
+use std::path::Path;
+
+/// Extensions of other formats, refused as output names: the files are
+/// always Parquet, and Parquet under a `.csv` name misleads every tool.
+const OTHER_FORMATS: [&str; 15] = [
+    "csv", "tsv", "txt", "json", "jsonl", "ndjson", "xlsx", "xls", "arrow", "feather", "ipc", "h5", "hdf5",
+    "nc", "mat",
+];
+
+/// Refuses `path` when its extension names another format.
+pub fn check_parquet_name(path: &Path, flag: &str) -> Result<(), String> {
+    let Some(ext) = path.extension().and_then(|e| e.to_str()) else {
+        return Ok(());
+    };
+    let lower = ext.to_ascii_lowercase();
+    if !OTHER_FORMATS.contains(&lower.as_str()) {
+        return Ok(());
+    }
+    Err(format!(
+        "{flag} {}: cranesim writes Parquet, not {lower}; name it {} (and convert if needed: polars `pl.read_parquet(\"x.parquet\").write_csv(\"x.csv\")`, DuckDB `COPY (FROM 'x.parquet') TO 'x.csv'`)",
+        path.display(),
+        path.with_extension("parquet").display()
+    ))
+}
+
+/// Refuses to replace an existing `path` unless `force`.
+pub fn check_overwrite(path: &Path, flag: &str, force: bool) -> Result<(), String> {
+    if force || !path.exists() {
+        return Ok(());
+    }
+    Err(format!(
+        "{flag} {}: the file exists; pass --force to overwrite it (or choose another name)",
+        path.display()
+    ))
+}
+
+/// File metadata that make two runs the same run (what `--resume` of a
+/// finished file compares).
+const SAME_RUN_KEYS: [(&str, &str); 7] = [
+    ("cranesim.scenario", "scenario text"),
+    ("cranesim.model", "model"),
+    ("cranesim.preset", "preset"),
+    ("cranesim.seed", "seed"),
+    ("cranesim.cycles", "cycles"),
+    ("cranesim.shard", "shard"),
+    ("cranesim.set", "fixed values ([set], --set)"),
+];
+
+/// `--resume` where the results file `out` exists and no parts are left:
+/// the run finished. Ok when `out` is this run (nothing to do), an error
+/// naming the first field that differs otherwise.
+pub fn check_finished_run(out: &Path, metadata: &[(String, String)]) -> Result<(), String> {
+    let file = scenarios::analysis::results_file::file_metadata(out)?;
+    for (key, what) in SAME_RUN_KEYS {
+        let now = metadata.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+        let then = file.get(key).map(String::as_str);
+        if now != then {
+            let show = |v: Option<&str>| match v {
+                Some(v) if v.len() <= 40 && !v.contains('\n') => format!("`{v}`"),
+                Some(_) => "another text".to_string(),
+                None => "none".to_string(),
+            };
+            return Err(format!(
+                "--resume: {} is a finished run of another {what} ({} there, {} now); nothing to resume — pass --force (without --resume) to overwrite it",
+                out.display(),
+                show(then),
+                show(now)
+            ));
+        }
+    }
+    Ok(())
+}
