@@ -41,12 +41,12 @@ pub fn check_overwrite(path: &Path, flag: &str, force: bool) -> Result<(), Strin
 /// File metadata that make two runs the same run (what `--resume` of a
 /// finished file compares).
 const SAME_RUN_KEYS: [(&str, &str); 7] = [
-    ("cranesim.scenario", "scenario text"),
-    ("cranesim.model", "model"),
-    ("cranesim.preset", "preset"),
-    ("cranesim.seed", "seed"),
+    ("cranesim.scenario", "scenario texts"),
+    ("cranesim.model", "models"),
+    ("cranesim.preset", "presets"),
+    ("cranesim.seed", "seeds"),
     ("cranesim.cycles", "cycles"),
-    ("cranesim.shard", "shard"),
+    ("cranesim.shard", "shards"),
     ("cranesim.set", "fixed values ([set], --set)"),
 ];
 
@@ -65,7 +65,7 @@ pub fn check_finished_run(out: &Path, metadata: &[(String, String)]) -> Result<(
                 None => "none".to_string(),
             };
             return Err(format!(
-                "--resume: {} is a finished run of another {what} ({} there, {} now); nothing to resume — pass --force (without --resume) to overwrite it",
+                "--resume: {} is a finished run whose {what} differ ({} there, {} now); nothing to resume — pass --force (without --resume) to overwrite it",
                 out.display(),
                 show(then),
                 show(now)

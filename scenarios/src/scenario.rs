@@ -588,7 +588,7 @@ impl Plan {
         if !self.grid.is_empty() && self.cycles > self.grid_size {
             let random = self.varied.iter().any(|(_, d, _)| !d.is_grid());
             w.push(format!(
-                "the grid has {} points but `cycles` = {}: every point repeats {} ({}); leave `cycles` out for one pass over the grid",
+                "the grid has {} points but `cycles` = {}: each point is run {} ({}); leave `cycles` out for one pass over the grid",
                 self.grid_size,
                 self.cycles,
                 if self.cycles.is_multiple_of(self.grid_size) {

@@ -289,7 +289,11 @@ mod tests {
         assert!((w.df - 5.882_352_9).abs() < 1e-6, "{}", w.df);
         let half = critical_value(0.95, w.df) * 2.5f64.sqrt();
         assert!((w.high - 3.0 - half).abs() < 1e-12);
-        assert!(half > 2.4 && half < 2.6 * 1.5812, "{half}");
+        // t(5.88) lies between t(6) = 2.447 and t(5) = 2.571.
+        assert!(
+            half > 2.447 * 2.5f64.sqrt() && half < 2.571 * 2.5f64.sqrt(),
+            "{half}"
+        );
         // Paired: d = b - a = 1..5: mean 3, sd sqrt(2.5), t(4) = 2.776445.
         let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| y - x).collect();
         let p = paired(&d);
