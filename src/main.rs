@@ -2,17 +2,24 @@
 //!
 //! * `cranesim list` — models and scenarios;
 //! * `cranesim params MODEL` — every dotted parameter path with unit, default, bounds, source;
+//! * `cranesim metrics MODEL` — every metric with unit and meaning;
 //! * `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
-//! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`.
+//! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
+//! * `cranesim summarize FILE [--json]` — a results file at a glance;
+//! * `cranesim compare A B [--json]` — two results files of the same model side by side.
 
+mod compare;
 mod diagnose;
 mod measure;
 mod models;
+mod outputs;
 mod plots;
 mod report;
 mod run;
 mod signals;
 mod simulate;
+mod summarize;
+mod text_table;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -36,6 +43,24 @@ enum Command {
     Diagnose(crate::diagnose::DiagnoseArgs),
     /// Synthesise measured data from a model with planted effects, sensor noise and offsets.
     Measure(crate::measure::MeasureArgs),
+    /// Summarise a results file: rows per status, per metric count, mean, sd, 5/50/95 % quantiles.
+    Summarize {
+        /// Results file of `cranesim run`.
+        file: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Compare two results files of the same model: distributions and differences of means with 95 % intervals.
+    Compare {
+        /// Results file A (the reference).
+        a: PathBuf,
+        /// Results file B (differences are B - A).
+        b: PathBuf,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -43,6 +68,14 @@ enum Command {
     },
     /// List every parameter of a model (dotted path, unit, default, bounds, source) and its presets.
     Params {
+        /// Model name (see `cranesim list`).
+        model: String,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the metrics of a model (name, unit, meaning): the metric columns of `cranesim run`.
+    Metrics {
         /// Model name (see `cranesim list`).
         model: String,
         /// Print as JSON.
@@ -62,6 +95,9 @@ enum Command {
         /// Write the recorded channels to this Parquet file.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Overwrite an existing --out file.
+        #[arg(long)]
+        force: bool,
         /// Recording interval for --out [s].
         #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
         record_interval: f64,
@@ -79,12 +115,15 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
+        Command::Metrics { model, json } => models::find(&model).map(|m| models::print_metrics(m, json)),
         Command::Run(args) => match run::run(args) {
             Ok(0) => Ok(()),
             Ok(code) => return ExitCode::from(code),
             Err(e) => Err(e),
         },
         Command::Show { name } => run::show(&name),
+        Command::Summarize { file, json } => summarize::run(&file, json),
+        Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Measure(args) => measure::run(args),
         Command::Simulate {
@@ -92,13 +131,14 @@ fn main() -> ExitCode {
             preset,
             set,
             out,
+            force,
             record_interval,
             json,
         } => simulate::run(
             &model,
             preset.as_deref(),
             &set,
-            out.as_deref(),
+            out.as_deref().map(|p| (p, force)),
             record_interval,
             json,
         ),
