@@ -9,3 +9,5 @@ pub mod metrics;
 pub mod output;
 pub mod params;
 pub mod sim;
+pub mod vessel;
+pub mod waves;

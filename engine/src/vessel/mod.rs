@@ -1,0 +1,262 @@
+//! Vessel motion (issue 10): the crane foundation's heave, roll and pitch
+//! from response amplitude operators (RAOs) under a realised sea state, as
+//! the [`BaseState`] a crane's moving base follows
+//! (`mechanics::base_motion`).
+//!
+//! Parametric RAOs: each degree of freedom is a second-order system driven
+//! by the wave, `H(w) = G(w) / (1 - (w/wn)^2 + 2 j zeta w/wn)`, with the
+//! quasi-static gain G of a small vessel that follows the surface: heave
+//! G = 1 (it rides the elevation), roll G = k sin(b), pitch G = k cos(b)
+//! (it follows the slope, k = w^2/g the wave number, b the wave's direction
+//! relative to the bow). The response to a component of amplitude a is
+//! `a |H| cos(w t + phi + arg H)`. This is the textbook single-DOF RAO
+//! (e.g. Faltinsen, "Sea loads on ships and offshore structures", ch. 7):
+//! exact for one regular wave by construction, and an assumption for a real
+//! hull, whose RAOs come from a diffraction code (RAO tables: to come).
+//!
+//! Frames: x forward (bow), y to port, z up; the sea's directions are
+//! measured in the same frame (the vessel heading is 0). The crane's base
+//! is mapped to the model's frame (y up) by [`VesselMotion::base_state`].
+
+use crate::mechanics::{BaseMotion, BaseState, Vec3};
+use crate::waves::SeaRealisation;
+use rapier3d_f64::math::Rotation;
+
+/// Standard gravity [m/s^2] (ISO 80000-3).
+const GRAVITY: f64 = 9.80665;
+
+crate::parameters! {
+    /// Parametric RAOs of an offshore vessel of about 100 m (a construction
+    /// or supply vessel of 90-110 m length, 20 m beam).
+    pub struct VesselRao {
+        /// Heave natural period
+        heave_period: "s" = 8.0, [1.0, 60.0], "assumption: 7-9 s for a 100 m monohull (heave T_n ~ 2 pi sqrt(draft-ish added-mass depth / g))";
+        /// Heave damping ratio
+        heave_damping: "-" = 0.2, [0.0, 2.0], "assumption: heave is strongly damped by wave radiation, 0.1-0.3";
+        /// Roll natural period
+        roll_period: "s" = 12.0, [1.0, 60.0], "assumption: 10-14 s for a 20 m beam (roll T_n ~ 0.8 B / sqrt(GM), GM ~ 2 m)";
+        /// Roll damping ratio
+        roll_damping: "-" = 0.05, [0.0, 2.0], "assumption: lightly damped roll without bilge keels or tanks, 0.03-0.08";
+        /// Pitch natural period
+        pitch_period: "s" = 7.0, [1.0, 60.0], "assumption: 6-8 s for 100 m length";
+        /// Pitch damping ratio
+        pitch_damping: "-" = 0.2, [0.0, 2.0], "assumption: as heave";
+        /// Crane foundation forward of the centre of motion
+        crane_x: "m" = 30.0, [-200.0, 200.0], "assumption: a crane on the aft-ship quarter, 30 m from midships";
+        /// Crane foundation to port of the centre of motion
+        crane_y: "m" = 8.0, [-100.0, 100.0], "assumption: near the side, 8 m off the centre line";
+        /// Crane foundation above the centre of motion
+        crane_z: "m" = 5.0, [-50.0, 100.0], "assumption: main deck 5 m above the centre of motion";
+    }
+}
+
+/// A second-order RAO `gain / (1 - r^2 + 2 j zeta r)`, r = w / wn: (|H|, arg H [rad]).
+pub fn second_order(w: f64, period: f64, zeta: f64, gain: f64) -> (f64, f64) {
+    let r = w * period / (2.0 * std::f64::consts::PI);
+    let (re, im) = (1.0 - r * r, 2.0 * zeta * r);
+    let den = re.hypot(im);
+    (gain / den, -im.atan2(re))
+}
+
+/// Motions of the centre of motion at one instant: heave [m], roll and pitch
+/// [rad], and their first and second time derivatives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion {
+    /// (heave, roll, pitch).
+    pub position: [f64; 3],
+    /// Their rates.
+    pub velocity: [f64; 3],
+    /// Their accelerations.
+    pub acceleration: [f64; 3],
+}
+
+/// One component's response per DOF: amplitude and phase.
+#[derive(Clone, Copy, Debug)]
+struct Response {
+    omega: f64,
+    amp: [f64; 3],
+    phase: [f64; 3],
+}
+
+/// The vessel's motion under a realised sea.
+#[derive(Clone, Debug)]
+pub struct VesselMotion {
+    responses: Vec<Response>,
+    /// Where the crane stands, vessel frame [m].
+    crane: [f64; 3],
+}
+
+impl VesselMotion {
+    /// The response of a vessel with RAOs `rao` to `sea`.
+    pub fn new(rao: &VesselRao, sea: &SeaRealisation) -> Self {
+        let responses = sea
+            .components
+            .iter()
+            .map(|c| {
+                let k = c.wavenumber;
+                let gains = [1.0, k * c.direction.sin(), k * c.direction.cos()];
+                let dof = [
+                    (rao.heave_period, rao.heave_damping),
+                    (rao.roll_period, rao.roll_damping),
+                    (rao.pitch_period, rao.pitch_damping),
+                ];
+                let mut amp = [0.0; 3];
+                let mut phase = [0.0; 3];
+                for i in 0..3 {
+                    let (h, arg) = second_order(c.omega, dof[i].0, dof[i].1, gains[i]);
+                    amp[i] = c.amplitude * h;
+                    phase[i] = c.phase + arg;
+                }
+                Response {
+                    omega: c.omega,
+                    amp,
+                    phase,
+                }
+            })
+            .collect();
+        Self {
+            responses,
+            crane: [rao.crane_x, rao.crane_y, rao.crane_z],
+        }
+    }
+
+    /// Heave, roll, pitch and their derivatives at `t` [s] (at the origin of
+    /// the sea; the vessel's centre of motion).
+    pub fn motion(&self, t: f64) -> Motion {
+        let mut m = Motion::default();
+        for r in &self.responses {
+            let w = r.omega;
+            for i in 0..3 {
+                let (s, c) = (w * t + r.phase[i]).sin_cos();
+                m.position[i] += r.amp[i] * c;
+                m.velocity[i] -= r.amp[i] * w * s;
+                m.acceleration[i] -= r.amp[i] * w * w * c;
+            }
+        }
+        m
+    }
+
+    /// The crane base's state at `t` [s] in the crane model's frame (x
+    /// outwards along the vessel's x, y up, z = -vessel y): the centre of
+    /// motion's heave, roll about x and pitch about the model's z (bow
+    /// down positive in the vessel frame), carried to the crane's position
+    /// on deck (rigid-body kinematics, exact for the given angles).
+    pub fn base_state(&self, t: f64) -> BaseState {
+        let m = self.motion(t);
+        // Vessel frame (x fwd, y port, z up) -> model frame (x fwd, y up, z starboard).
+        let to_model = |v: [f64; 3]| Vec3::new(v[0], v[2], -v[1]);
+        let [_, roll, pitch] = m.position;
+        // Roll about vessel x = model x; pitch about vessel y = model -z.
+        let rotation = Rotation::from_rotation_x(roll) * Rotation::from_rotation_z(-pitch);
+        // R = Rx(roll) Rz(-pitch): w = roll' e_x + Rx(roll) (-pitch' e_z),
+        // and its derivative.
+        let (rd, pd) = (m.velocity[1], m.velocity[2]);
+        let (rdd, pdd) = (m.acceleration[1], m.acceleration[2]);
+        let rx = Rotation::from_rotation_x(roll);
+        let pitch_axis = rx.mul_vec3(Vec3::new(0.0, 0.0, -1.0));
+        let omega = Vec3::X * rd + pitch_axis * pd;
+        let alpha = Vec3::X * rdd + pitch_axis * pdd + (Vec3::X * rd).cross(pitch_axis * pd);
+        let r = rotation.mul_vec3(to_model(self.crane));
+        let heave = Vec3::new(0.0, m.position[0], 0.0);
+        let v0 = Vec3::new(0.0, m.velocity[0], 0.0);
+        let a0 = Vec3::new(0.0, m.acceleration[0], 0.0);
+        BaseState {
+            position: heave + r,
+            rotation,
+            velocity: v0 + omega.cross(r),
+            angular_velocity: omega,
+            acceleration: a0 + alpha.cross(r) + omega.cross(omega.cross(r)),
+            angular_acceleration: alpha,
+        }
+    }
+}
+
+impl BaseMotion for VesselMotion {
+    fn state(&self, t: f64) -> BaseState {
+        self.base_state(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::waves::{SeaRealisation, WaveComponent};
+
+    fn regular(omega: f64, amplitude: f64, direction: f64) -> SeaRealisation {
+        SeaRealisation {
+            components: vec![WaveComponent {
+                omega,
+                amplitude,
+                phase: 0.3,
+                direction,
+                wavenumber: omega * omega / GRAVITY,
+            }],
+            bin_width: 0.0,
+        }
+    }
+
+    /// One regular wave: each DOF moves with the RAO's amplitude and phase
+    /// (the issue's check), read off a sampled record by least squares on
+    /// cos and sin at the wave frequency, to 1e-9.
+    #[test]
+    fn regular_wave_moves_the_vessel_with_the_rao() {
+        let rao = VesselRao::default();
+        let (w, a, b) = (0.7, 1.5, 0.6);
+        let v = VesselMotion::new(&rao, &regular(w, a, b));
+        let k = w * w / GRAVITY;
+        let expected = [
+            second_order(w, rao.heave_period, rao.heave_damping, 1.0),
+            second_order(w, rao.roll_period, rao.roll_damping, k * b.sin()),
+            second_order(w, rao.pitch_period, rao.pitch_damping, k * b.cos()),
+        ];
+        let period = 2.0 * std::f64::consts::PI / w;
+        let n = 1000;
+        for (i, &(h, arg)) in expected.iter().enumerate() {
+            let (mut c, mut s) = (0.0, 0.0);
+            for j in 0..n {
+                let t = period * j as f64 / n as f64;
+                let x = v.motion(t).position[i];
+                c += x * (w * t).cos() * 2.0 / n as f64;
+                s += x * (w * t).sin() * 2.0 / n as f64;
+            }
+            let amp = c.hypot(s);
+            let phase = (-s).atan2(c);
+            assert!((amp / (a * h) - 1.0).abs() < 1e-9, "dof {i}: {amp} vs {}", a * h);
+            let dphi = (phase - (0.3 + arg)).rem_euclid(2.0 * std::f64::consts::PI);
+            assert!(
+                dphi.min(2.0 * std::f64::consts::PI - dphi) < 1e-9,
+                "dof {i}: phase {phase}"
+            );
+        }
+    }
+
+    /// At resonance the lightly damped roll amplifies by 1/(2 zeta).
+    #[test]
+    fn resonance_and_quasi_static_limits() {
+        let (h, arg) = second_order(2.0 * std::f64::consts::PI / 12.0, 12.0, 0.05, 1.0);
+        assert!((h - 10.0).abs() < 1e-9 && (arg + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        let (h0, a0) = second_order(1e-6, 8.0, 0.2, 1.0);
+        assert!((h0 - 1.0).abs() < 1e-9 && a0.abs() < 1e-6);
+    }
+
+    /// The base's velocity and acceleration are the time derivatives of its
+    /// position (central differences, to 1e-6 relative).
+    #[test]
+    fn base_state_is_consistent() {
+        let v = VesselMotion::new(&VesselRao::default(), &regular(0.6, 2.0, 1.0));
+        let (t, h) = (3.7, 1e-4);
+        let (a, b, c) = (v.base_state(t - h), v.base_state(t), v.base_state(t + h));
+        let vel = (c.position - a.position) / (2.0 * h);
+        let acc = (c.position - 2.0 * b.position + a.position) / (h * h);
+        assert!(
+            (vel - b.velocity).length() < 1e-6 * b.velocity.length().max(1e-3),
+            "{vel:?} vs {:?}",
+            b.velocity
+        );
+        assert!(
+            (acc - b.acceleration).length() < 1e-4 * b.acceleration.length().max(1e-3),
+            "{acc:?} vs {:?}",
+            b.acceleration
+        );
+    }
+}
