@@ -22,9 +22,6 @@ use crate::mechanics::{BaseMotion, BaseState, Vec3};
 use crate::waves::SeaRealisation;
 use rapier3d_f64::math::Rotation;
 
-/// Standard gravity [m/s^2] (ISO 80000-3).
-const GRAVITY: f64 = 9.80665;
-
 crate::parameters! {
     /// Parametric RAOs of an offshore vessel of about 100 m (a construction
     /// or supply vessel of 90-110 m length, 20 m beam).
@@ -181,6 +178,9 @@ impl BaseMotion for VesselMotion {
 mod tests {
     use super::*;
     use crate::waves::{SeaRealisation, WaveComponent};
+
+    /// Standard gravity [m/s^2] (ISO 80000-3).
+    const GRAVITY: f64 = 9.80665;
 
     fn regular(omega: f64, amplitude: f64, direction: f64) -> SeaRealisation {
         SeaRealisation {
