@@ -1,7 +1,9 @@
 //! Benchmark of the knuckle crane's paper IV sequence (issue 9, "Speed"):
 //! real-time factor on one core, flexible and rigid, next to rapier's bare
 //! step for the same bodies (held by their static cylinder forces, no
-//! hydraulics), and the ratio of the coupled step to the bare one.
+//! hydraulics), and the ratio of the coupled step to the bare one; and the
+//! flexible crane on a vessel in a sea (Hs 2 m, Tp 8 s; the bare step there
+//! is the fixed crane's).
 //!
 //! Run: `cargo bench --bench knuckle_cycle` (prints a table).
 
@@ -18,8 +20,13 @@ use common::median_time;
 fn main() {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     println!("machine: {cores} cores; all numbers single-threaded");
-    for (label, preset) in [("flexible (nominal)", "nominal"), ("rigid", "rigid")] {
-        let ov = engine::sim::preset_overrides(&KnuckleModel, preset).unwrap();
+    for (label, preset, sea) in [
+        ("flexible (nominal)", "nominal", 0.0),
+        ("rigid", "rigid", 0.0),
+        ("flexible, vessel Hs 2 m", "nominal", 2.0),
+    ] {
+        let mut ov = engine::sim::preset_overrides(&KnuckleModel, preset).unwrap();
+        ov.push(("sea.hs".into(), sea));
         let prm = with_overrides(&ov).unwrap();
         let opts = RunOptions::recording(None);
         let wall = median_time(5, || {

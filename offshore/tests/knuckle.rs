@@ -257,3 +257,44 @@ fn every_changed_default_names_its_source() {
         with_overrides(&preset(p)).unwrap();
     }
 }
+
+/// On a vessel in a sea (issue 10's first step, `sea.hs` > 0): the ledger
+/// still closes (the base's loads' work counted as supply), the sea depends
+/// on (seed, cycle) only, and the payload's heave, a rigid-body transport by
+/// the vessel's linear RAOs, scales with Hs (to 2 %: the angles' small
+/// non-linearity and the crane's own response).
+#[test]
+fn on_a_vessel_in_a_sea() {
+    let run_sea = |hs: f64, stream: (u64, u64)| {
+        let ov = vec![("sea.hs".to_string(), hs), ("sea.tp".to_string(), 8.0)];
+        let opts = RunOptions {
+            random_stream: Some(stream),
+            ..RunOptions::recording(None)
+        };
+        KnuckleModel.simulate(&ov, &opts).unwrap()
+    };
+    let a = run_sea(2.0, (1, 5));
+    let b = run_sea(2.0, (1, 5));
+    let c = run_sea(2.0, (1, 6));
+    let half = run_sea(1.0, (1, 5));
+    let e = metric(&a, "energy_balance_error");
+    let (h2, h1) = (
+        metric(&a, "payload_heave_rms"),
+        metric(&half, "payload_heave_rms"),
+    );
+    println!(
+        "Hs 2 m, Tp 8 s: payload heave rms {h2:.3} m (peak {:.3} m), Hs 1 m: {h1:.3} m, ratio {:.4}; energy balance error {e:.2e}; base work {:.0} J",
+        metric(&a, "payload_heave_peak"),
+        h2 / h1,
+        metric(&a, "base_work")
+    );
+    assert!(e < 0.01, "ledger residual {e}");
+    assert_eq!(
+        metric(&a, "payload_heave_rms").to_bits(),
+        metric(&b, "payload_heave_rms").to_bits()
+    );
+    assert_ne!(metric(&a, "payload_heave_rms"), metric(&c, "payload_heave_rms"));
+    assert!((h2 / h1 / 2.0 - 1.0).abs() < 0.02, "ratio {}", h2 / h1);
+    // In calm water the heave metrics do not apply.
+    assert!(run(&[], None).metric("payload_heave_rms").is_none());
+}

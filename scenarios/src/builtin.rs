@@ -24,6 +24,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "knuckle-ramp-bandwidth",
         include_str!("../builtin/knuckle-ramp-bandwidth.toml"),
     ),
+    (
+        "knuckle-sea-states",
+        include_str!("../builtin/knuckle-sea-states.toml"),
+    ),
 ];
 
 /// The text of built-in scenario `name`.

@@ -182,6 +182,7 @@ fn simulate_into(
         record_interval: keep_series.then_some(interval),
         deadline: plan.deadline(),
         max_recorded_values,
+        random_stream: Some((plan.scenario.seed, rec.cycle)),
     };
     match catch_unwind(AssertUnwindSafe(|| model.simulate(&overrides, &opts))) {
         Ok(Ok(out)) => {

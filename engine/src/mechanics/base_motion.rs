@@ -76,11 +76,44 @@ pub trait BaseMotion: Sync {
     fn state(&self, t: f64) -> BaseState;
 }
 
+/// The loads the base motion puts on one body for a step, base frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseLoad {
+    /// Inertial force at the centre of gravity, gravity included [N].
+    pub force: Vec3,
+    /// Inertial torque [N m].
+    pub torque: Vec3,
+}
+
+/// Work [J] done by `loads` (from [`apply_base_motion`], body 1 first) over
+/// a step from the body motions `before` to `after` (index 0 the ground):
+/// force times the centre of gravity's displacement plus torque times the
+/// mean angular velocity times `dt`. The energy a moving base feeds into
+/// (or takes out of) the crane, for its energy ledger.
+pub fn base_work(
+    loads: &[BaseLoad],
+    before: &[super::BodyMotion],
+    after: &[super::BodyMotion],
+    dt: f64,
+) -> f64 {
+    loads
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let (a, b) = (&before[i + 1], &after[i + 1]);
+            l.force.dot(b.com - a.com) + l.torque.dot(0.5 * (a.angular_velocity + b.angular_velocity)) * dt
+        })
+        .sum()
+}
+
 /// Sets the tilted gravity and adds the inertial loads of the base motion
 /// `base` to every body of `mech`, for the next step. `gravity` is the
-/// world's gravity [m/s^2]. Call after [`Mechanism::clear_forces`].
-pub fn apply_base_motion(mech: &mut Mechanism, base: &BaseState, gravity: Vec3) {
-    mech.set_gravity(base.to_base(gravity));
+/// world's gravity [m/s^2]. Call after [`Mechanism::clear_forces`]. Returns
+/// each body's load (gravity included), body 1 first, for [`base_work`].
+pub fn apply_base_motion(mech: &mut Mechanism, base: &BaseState, gravity: Vec3) -> Vec<BaseLoad> {
+    let g = base.to_base(gravity);
+    mech.set_gravity(g);
+    let mut loads = Vec::with_capacity(mech.num_bodies().saturating_sub(1));
     let a0 = base.to_base(base.acceleration);
     let w = base.to_base(base.angular_velocity);
     let al = base.to_base(base.angular_acceleration);
@@ -101,7 +134,12 @@ pub fn apply_base_motion(mech: &mut Mechanism, base: &BaseState, gravity: Vec3) 
             + wr.cross(inertia(w)));
         mech.add_force_at(id, com_local, force);
         mech.add_torque(id, torque);
+        loads.push(BaseLoad {
+            force: force + g * mass,
+            torque,
+        });
     }
+    loads
 }
 
 #[cfg(test)]

@@ -15,7 +15,7 @@ pub mod mechanism;
 pub mod statics;
 pub mod two_point;
 
-pub use base_motion::{apply_base_motion, BaseMotion, BaseState};
+pub use base_motion::{apply_base_motion, base_work, BaseLoad, BaseMotion, BaseState};
 pub use flexible::{FlexibleMember, Segment, SegmentChain, SegmentedMember};
 pub use mechanism::{
     BodyId, BodyMotion, BodySpec, JointId, JointKind, JointSpec, Mechanism, MechanismBuilder, Vec3,

@@ -20,6 +20,7 @@
 pub mod implicit;
 pub mod model;
 pub mod recorder;
+pub mod stream;
 
 pub use implicit::LinearlyImplicitEuler;
 pub use model::{
@@ -27,3 +28,4 @@ pub use model::{
     ReplayInput, RunOptions, DEFAULT_MAX_RECORDED_VALUES,
 };
 pub use recorder::{ChannelInfo, Recorder, Recording};
+pub use stream::ModelStream;

@@ -44,6 +44,10 @@ pub struct RunOptions {
     /// Most recorded values (samples x channels) before the cycle fails
     /// with [`ModelError::Invalid`]: bounds the memory of a recording.
     pub max_recorded_values: usize,
+    /// (seed, cycle) of the cycle's own random stream for the model's
+    /// stochastic inputs, e.g. a sea state ([`super::ModelStream`]); the
+    /// batch sets it, `None` (a single simulation) means (0, 0).
+    pub random_stream: Option<(u64, u64)>,
 }
 
 /// Default of [`RunOptions::max_recorded_values`]: 5e7 values, 400 MB.
@@ -55,6 +59,7 @@ impl Default for RunOptions {
             record_interval: Some(0.01),
             deadline: None,
             max_recorded_values: DEFAULT_MAX_RECORDED_VALUES,
+            random_stream: None,
         }
     }
 }
@@ -66,6 +71,7 @@ impl RunOptions {
             record_interval: interval,
             deadline: None,
             max_recorded_values: DEFAULT_MAX_RECORDED_VALUES,
+            random_stream: None,
         }
     }
 

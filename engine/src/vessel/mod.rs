@@ -4,17 +4,29 @@
 //! (`mechanics::base_motion`).
 //!
 //! Parametric RAOs: each degree of freedom is a second-order system driven
-//! by the wave, `H(w) = G(w) / (1 - (w/wn)^2 + 2 j zeta w/wn)`, with the
-//! quasi-static gain G of a small vessel that follows the surface: heave
-//! G = 1 (it rides the elevation), roll G = k sin(b), pitch G = k cos(b)
-//! (it follows the slope, k = w^2/g the wave number, b the wave's direction
-//! relative to the bow). The response to a component of amplitude a is
-//! `a |H| cos(w t + phi + arg H)`. This is the textbook single-DOF RAO
-//! (e.g. Faltinsen, "Sea loads on ships and offshore structures", ch. 7):
-//! exact for one regular wave by construction, and an assumption for a real
-//! hull, whose RAOs come from a diffraction code (RAO tables: to come).
+//! by the wave, `H(w) = G(w) / (1 - (w/wn)^2 + 2 j zeta w/wn)` (the
+//! single-DOF RAO of seakeeping texts, e.g. Faltinsen, "Sea loads on ships
+//! and offshore structures", ch. 7), with G the quasi-static response of a
+//! box-shaped waterplane of length L and beam B to the wave's hydrostatic
+//! pressure: heave is the mean elevation over the waterplane, roll and pitch
+//! the hydrostatic moments of the elevation over the restoring moments.
+//! For a wave a cos(kx x + ky y) (k = w^2/g, kx = k cos b, ky = k sin b, b
+//! the wave's direction relative to the bow), with sx = kx L/2, sy = ky B/2:
+//! * heave G = S(sx) S(sy), S(s) = sin(s)/s (the mean of cos over the hull);
+//! * pitch G = kx P(sx) S(sy), roll G = ky P(sy) S(sx), with
+//!   P(s) = 3 (sin s - s cos s)/s^3 = (12/L^3) int x sin(kx x) dx / kx: the
+//!   wave's moment about midships over the waterplane's (L^3/12).
 //!
-//! Frames: x forward (bow), y to port, z up; the sea's directions are
+//! Long waves give G -> 1, k cos b, k sin b (the vessel follows the surface
+//! and its slope); waves as long as the hull give pitch 0.30 k (a wave
+//! crest and trough on the hull cancel), the right order for a 100 m
+//! vessel. The response to a component of amplitude a is
+//! `a |H| cos(w t + phi + arg H)`: exact for one regular wave by
+//! construction, an assumption for a real hull, whose RAOs come from a
+//! diffraction code (RAO tables: to come).
+//!
+//! Signs: heave up, roll port side up, pitch bow down. Frames: x forward
+//! (bow), y to port, z up; the sea's directions are
 //! measured in the same frame (the vessel heading is 0). The crane's base
 //! is mapped to the model's frame (y up) by [`VesselMotion::base_state`].
 
@@ -38,6 +50,10 @@ crate::parameters! {
         pitch_period: "s" = 7.0, [1.0, 60.0], "assumption: 6-8 s for 100 m length";
         /// Pitch damping ratio
         pitch_damping: "-" = 0.2, [0.0, 2.0], "assumption: as heave";
+        /// Waterplane length (between perpendiculars)
+        length: "m" = 100.0, [1.0, 500.0], "assumption: the 100 m vessel of these defaults";
+        /// Waterplane beam
+        beam: "m" = 20.0, [1.0, 100.0], "assumption: the 100 m vessel of these defaults";
         /// Crane foundation forward of the centre of motion
         crane_x: "m" = 30.0, [-200.0, 200.0], "assumption: a crane on the aft-ship quarter, 30 m from midships";
         /// Crane foundation to port of the centre of motion
@@ -45,6 +61,44 @@ crate::parameters! {
         /// Crane foundation above the centre of motion
         crane_z: "m" = 5.0, [-50.0, 100.0], "assumption: main deck 5 m above the centre of motion";
     }
+}
+
+/// Phase of the quasi-static response relative to the elevation at the
+/// centre of motion [rad]: heave 0; roll -pi/2 and pitch +pi/2 (for
+/// `eta = a cos(w t - k.x + phi)` the waterplane's moments are in sin(w t +
+/// phi): roll (port up positive) = ky P a cos(w t + phi - pi/2), pitch (bow
+/// down positive) = kx P a cos(w t + phi + pi/2)).
+pub const QUASI_STATIC_PHASE: [f64; 3] = [0.0, -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2];
+
+/// sin(s)/s, 1 at s = 0.
+fn sinc(s: f64) -> f64 {
+    if s.abs() < 1e-4 {
+        1.0 - s * s / 6.0
+    } else {
+        s.sin() / s
+    }
+}
+
+/// 3 (sin s - s cos s) / s^3, 1 at s = 0 (the waterplane's moment factor).
+fn moment_factor(s: f64) -> f64 {
+    if s.abs() < 1e-3 {
+        1.0 - s * s / 10.0
+    } else {
+        3.0 * (s.sin() - s * s.cos()) / s.powi(3)
+    }
+}
+
+/// Quasi-static gains (heave [m/m], roll and pitch [rad/m]) of a box
+/// waterplane `length` x `beam` [m] to a wave of number `k` [rad/m] travelling
+/// at `direction` [rad] from the bow (module doc).
+pub fn quasi_static_gains(k: f64, direction: f64, length: f64, beam: f64) -> [f64; 3] {
+    let (kx, ky) = (k * direction.cos(), k * direction.sin());
+    let (sx, sy) = (0.5 * kx * length, 0.5 * ky * beam);
+    [
+        sinc(sx) * sinc(sy),
+        ky * moment_factor(sy) * sinc(sx),
+        kx * moment_factor(sx) * sinc(sy),
+    ]
 }
 
 /// A second-order RAO `gain / (1 - r^2 + 2 j zeta r)`, r = w / wn: (|H|, arg H [rad]).
@@ -90,8 +144,7 @@ impl VesselMotion {
             .components
             .iter()
             .map(|c| {
-                let k = c.wavenumber;
-                let gains = [1.0, k * c.direction.sin(), k * c.direction.cos()];
+                let gains = quasi_static_gains(c.wavenumber, c.direction, rao.length, rao.beam);
                 let dof = [
                     (rao.heave_period, rao.heave_damping),
                     (rao.roll_period, rao.roll_damping),
@@ -102,7 +155,7 @@ impl VesselMotion {
                 for i in 0..3 {
                     let (h, arg) = second_order(c.omega, dof[i].0, dof[i].1, gains[i]);
                     amp[i] = c.amplitude * h;
-                    phase[i] = c.phase + arg;
+                    phase[i] = c.phase + arg + QUASI_STATIC_PHASE[i];
                 }
                 Response {
                     omega: c.omega,
@@ -203,11 +256,11 @@ mod tests {
         let rao = VesselRao::default();
         let (w, a, b) = (0.7, 1.5, 0.6);
         let v = VesselMotion::new(&rao, &regular(w, a, b));
-        let k = w * w / GRAVITY;
+        let g = quasi_static_gains(w * w / GRAVITY, b, rao.length, rao.beam);
         let expected = [
-            second_order(w, rao.heave_period, rao.heave_damping, 1.0),
-            second_order(w, rao.roll_period, rao.roll_damping, k * b.sin()),
-            second_order(w, rao.pitch_period, rao.pitch_damping, k * b.cos()),
+            second_order(w, rao.heave_period, rao.heave_damping, g[0]),
+            second_order(w, rao.roll_period, rao.roll_damping, g[1]),
+            second_order(w, rao.pitch_period, rao.pitch_damping, g[2]),
         ];
         let period = 2.0 * std::f64::consts::PI / w;
         let n = 1000;
@@ -222,12 +275,53 @@ mod tests {
             let amp = c.hypot(s);
             let phase = (-s).atan2(c);
             assert!((amp / (a * h) - 1.0).abs() < 1e-9, "dof {i}: {amp} vs {}", a * h);
-            let dphi = (phase - (0.3 + arg)).rem_euclid(2.0 * std::f64::consts::PI);
+            let dphi = (phase - (0.3 + arg + QUASI_STATIC_PHASE[i])).rem_euclid(2.0 * std::f64::consts::PI);
             assert!(
                 dphi.min(2.0 * std::f64::consts::PI - dphi) < 1e-9,
                 "dof {i}: phase {phase}"
             );
         }
+    }
+
+    /// The waterplane factors against their integrals (midpoint rule over
+    /// the hull) and their long-wave limits.
+    #[test]
+    fn waterplane_gains_are_the_hull_averages() {
+        let (l, bm) = (100.0, 20.0);
+        for (k, dir) in [(0.01, 0.3), (0.0628, 0.0), (0.0628, 1.2), (0.2, 2.5)] {
+            let g = quasi_static_gains(k, dir, l, bm);
+            let (kx, ky) = (k * f64::cos(dir), k * f64::sin(dir));
+            let n = 400;
+            let (mut mean, mut mx, mut my) = (0.0, 0.0, 0.0);
+            for i in 0..n {
+                for j in 0..n {
+                    let x = -l / 2.0 + (i as f64 + 0.5) * l / n as f64;
+                    let y = -bm / 2.0 + (j as f64 + 0.5) * bm / n as f64;
+                    let eta = (kx * x + ky * y).cos();
+                    let da = (l / n as f64) * (bm / n as f64);
+                    mean += eta * da / (l * bm);
+                    // Moments of the elevation's slope-equivalent: d(eta)/dx
+                    // integrated by parts gives the moment x eta; pitch is
+                    // -int x eta / (L^3 B / 12) for a surface sin(kx x).
+                    let s = (kx * x + ky * y).sin();
+                    mx += x * s * da / (l.powi(3) * bm / 12.0);
+                    my += y * s * da / (bm.powi(3) * l / 12.0);
+                }
+            }
+            assert!((g[0] - mean).abs() < 1e-4, "heave {} vs {mean}", g[0]);
+            assert!(
+                (g[2] - mx).abs() < 1e-4 * k.max(1e-3) + 1e-6,
+                "pitch {} vs {mx}",
+                g[2]
+            );
+            assert!(
+                (g[1] - my).abs() < 1e-4 * k.max(1e-3) + 1e-6,
+                "roll {} vs {my}",
+                g[1]
+            );
+        }
+        let g = quasi_static_gains(1e-6, 0.5, 100.0, 20.0);
+        assert!((g[0] - 1.0).abs() < 1e-9);
     }
 
     /// At resonance the lightly damped roll amplifies by 1/(2 zeta).

@@ -26,4 +26,7 @@ engine::channels! {
     Q_CBV2_OUTER = "q_cbv2_outer", "m^3/s", "outer jib: net flow p4 -> rod chamber through CBV2 and its check valve";
     TIP_X = "tip_x", "m", "yoke centre of gravity, horizontal, base frame";
     TIP_Y = "tip_y", "m", "yoke centre of gravity, vertical, base frame";
+    WAVE_ELEVATION = "wave_elevation", "m", "sea surface elevation at the vessel's centre of motion (0 in calm water)";
+    VESSEL_HEAVE = "vessel_heave", "m", "the vessel's heave at its centre of motion (0 in calm water)";
+    PAYLOAD_HEAVE = "payload_heave", "m", "vertical displacement of the yoke (and payload) in the world due to the base's motion (0 on a fixed base)";
 }

@@ -35,6 +35,10 @@ pub struct Samples {
     ramp_end: f64,
     ramp_error: Option<f64>,
     lengths0: [f64; 3],
+    /// The yoke's vertical displacement due to the base's motion, per step [m].
+    payload_heave: Vec<f64>,
+    /// Work of the moving base's loads on the crane, gravity included [J].
+    base_work: Option<f64>,
 }
 
 impl Samples {
@@ -59,6 +63,8 @@ impl Samples {
             ramp_end,
             ramp_error: None,
             lengths0,
+            payload_heave: Vec::new(),
+            base_work: None,
         }
     }
 
@@ -79,6 +85,17 @@ impl Samples {
                 self.ramp_error = Some(e.abs() / (x_ref_outer - self.lengths0[2]).abs().max(1e-12));
             }
         }
+    }
+
+    /// Samples the yoke's vertical displacement due to the base's motion [m]
+    /// (once per mechanical step, only on a moving base).
+    pub fn sample_payload_heave(&mut self, z: f64) {
+        self.payload_heave.push(z);
+    }
+
+    /// Adds the work [J] of the moving base's loads over one step.
+    pub fn add_base_work(&mut self, w: f64) {
+        *self.base_work.get_or_insert(0.0) += w;
     }
 
     /// Adds one mechanical step: the cylinder forces of [`Self::forces`]
@@ -111,7 +128,7 @@ impl Samples {
 pub fn ledger(s: &Samples, mech: &Mechanism, axes: &[AxisEnergy]) -> EnergyLedger {
     let sum = |f: fn(&AxisEnergy) -> f64| axes.iter().map(f).sum::<f64>();
     EnergyLedger {
-        supply: sum(|e| e.supply),
+        supply: sum(|e| e.supply) + s.base_work.unwrap_or(0.0),
         dissipated: vec![
             ("valve_loss", sum(|e| e.valve_loss)),
             ("leakage_loss", sum(|e| e.leakage_loss)),
@@ -120,7 +137,16 @@ pub fn ledger(s: &Samples, mech: &Mechanism, axes: &[AxisEnergy]) -> EnergyLedge
             ("structural_damping_loss", s.damping),
         ],
         stored: vec![
-            ("potential_energy_change", mech.potential_energy() - s.potential0),
+            // On a moving base gravity (tilted) is among the base's loads,
+            // whose work enters as supply below.
+            (
+                "potential_energy_change",
+                if s.base_work.is_some() {
+                    0.0
+                } else {
+                    mech.potential_energy() - s.potential0
+                },
+            ),
             ("kinetic_energy_change", mech.kinetic_energy() - s.kinetic0),
             ("elastic_energy_change", mech.elastic_energy() - s.elastic0),
             ("compression_energy_change", sum(|e| e.compression)),
@@ -313,7 +339,12 @@ pub fn collect_metrics(
         led.relative_residual(),
         led.dissipated[0].1,
         led.dissipated[2].1,
-        led.stored[0].1,
+        // On a moving base gravity's work is part of base_work.
+        if s.base_work.is_some() {
+            f64::NAN
+        } else {
+            led.stored[0].1
+        },
         oscillation_level(&p2w, dt, cut),
         oscillation_level(&p3w, dt, cut),
         frequency(&s.p2),
@@ -332,6 +363,9 @@ pub fn collect_metrics(
             / led.supply.abs().max(1e-30),
         closed(s.ramp_error.unwrap_or(f64::NAN)),
         closed(s.max_error),
+        heave_rms(&s.payload_heave),
+        heave_peak(&s.payload_heave),
+        s.base_work.unwrap_or(f64::NAN),
     ];
     // A metric that does not apply to the run is left out (the batch writes
     // null): tracking errors in open loop, a frequency without ringing.
@@ -341,6 +375,23 @@ pub fn collect_metrics(
         .filter(|(_, value)| !value.is_nan())
         .map(|(m, value)| Metric { value, ..m })
         .collect()
+}
+
+/// Mean of a record; NaN when empty.
+fn mean_of(z: &[f64]) -> f64 {
+    z.iter().sum::<f64>() / z.len() as f64
+}
+
+/// Rms [m] of a displacement record about its mean; NaN when empty (a fixed base).
+fn heave_rms(z: &[f64]) -> f64 {
+    let m = mean_of(z);
+    (z.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / z.len() as f64).sqrt()
+}
+
+/// Largest |deviation| [m] of a displacement record from its mean; NaN when empty.
+fn heave_peak(z: &[f64]) -> f64 {
+    let m = mean_of(z);
+    z.iter().fold(f64::NAN, |p, v| p.max((v - m).abs()))
 }
 
 /// The metrics a run reports (values NaN).
@@ -372,5 +423,8 @@ pub fn declarations() -> Vec<Metric> {
         m("mechanical_coupling_error", "-", "(piston work on the oil side - cylinder work on the multibody) / supply: the explicit coupling's share of the ledger residual"),
         m("ramp_error_relative", "-", "cylinder 3's position error at the end of the first ramp over the reference travel in that ramp (paper V eq. 15, Fig. 9; closed loop)"),
         m("max_tracking_error", "m", "largest |reference - length| of cylinder 3 over the run (paper V Fig. 10; closed loop)"),
+        m("payload_heave_rms", "m", "rms about its mean of the yoke's vertical displacement due to the vessel's motion (moving base only)"),
+        m("payload_heave_peak", "m", "largest deviation from its mean of that displacement (moving base only)"),
+        m("base_work", "J", "work of the moving base's inertial loads and gravity on the crane, counted as supply in the ledger (moving base only)"),
     ]
 }

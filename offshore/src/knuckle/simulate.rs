@@ -7,13 +7,19 @@
 use super::axis::Axis;
 use super::channels::{channel_infos, Ch};
 use super::circuit::{InnerCircuit, PcCircuit};
+use super::drive::sequence_duration;
 use super::drive::{Commander, Drive};
 use super::mechanism::{build, KnuckleMechanism, GRAVITY};
 use super::metrics::{collect_metrics, Samples};
 use super::params::KnuckleParams;
 use engine::hydraulics::Cylinder;
-use engine::mechanics::{apply_base_motion, statics, BaseMotion, Vec3};
+use engine::mechanics::{
+    apply_base_motion, base_work, statics, BaseMotion, BodyId, BodyMotion, Mechanism, Vec3,
+};
+use engine::sim::ModelStream;
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
+use engine::vessel::VesselMotion;
+use engine::waves::{SeaRealisation, SpectrumKind, Spreading, WaveSpectrum};
 
 /// Smallest distance of a starting stroke from either end [m]. Near an end
 /// the short oil column (0.5 l dead volume) is stiff: beside the light
@@ -58,7 +64,47 @@ pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
 
 /// Runs the paper IV test sequence on a fixed base.
 pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
-    simulate_with(prm, Drive::Sequence, None, opts)
+    match sea_and_vessel(prm, sequence_duration(prm), opts) {
+        None => simulate_with(prm, Drive::Sequence, None, opts),
+        Some((sea, vessel)) => run(prm, Drive::Sequence, Some(&vessel), Some((&sea, &vessel)), opts),
+    }
+}
+
+/// The sea state of `prm.sea` realised for a record of `duration` [s] from
+/// the cycle's own stream (`opts.random_stream`, (0, 0) outside a batch),
+/// and the vessel's response; `None` in calm water (`sea.hs` = 0).
+pub fn sea_and_vessel(
+    prm: &KnuckleParams,
+    duration: f64,
+    opts: &RunOptions,
+) -> Option<(SeaRealisation, VesselMotion)> {
+    let s = &prm.sea;
+    if s.hs <= 0.0 {
+        return None;
+    }
+    let kind = if s.spectrum >= 0.5 {
+        SpectrumKind::PiersonMoskowitz
+    } else {
+        SpectrumKind::Jonswap { gamma: s.gamma }
+    };
+    let spreading = if s.spreading > 0.0 {
+        Spreading::Cos2s {
+            heading: s.heading,
+            s: s.spreading,
+        }
+    } else {
+        Spreading::LongCrested { heading: s.heading }
+    };
+    let (seed, cycle) = opts.random_stream.unwrap_or((0, 0));
+    let mut stream = ModelStream::new(seed, cycle);
+    let sea = SeaRealisation::new(
+        &WaveSpectrum::new(s.hs, s.tp, kind),
+        spreading,
+        duration,
+        &mut || stream.uniform(),
+    );
+    let vessel = VesselMotion::new(&prm.vessel, &sea);
+    Some((sea, vessel))
 }
 
 /// Initial strokes [m] of cylinders 1-3.
@@ -116,6 +162,18 @@ pub fn simulate_with(
     prm: &KnuckleParams,
     drive: Drive,
     base: Option<&dyn BaseMotion>,
+    opts: &RunOptions,
+) -> Result<CycleOutput, ModelError> {
+    run(prm, drive, base, None, opts)
+}
+
+/// [`simulate_with`], recording the wave elevation and the vessel's heave
+/// when the base is a vessel in a sea (`vessel`).
+fn run(
+    prm: &KnuckleParams,
+    drive: Drive,
+    base: Option<&dyn BaseMotion>,
+    vessel: Option<(&SeaRealisation, &VesselMotion)>,
     opts: &RunOptions,
 ) -> Result<CycleOutput, ModelError> {
     validate(prm)?;
@@ -178,6 +236,12 @@ pub fn simulate_with(
         opts.record_interval.unwrap_or(1.0),
         opts.record_interval.is_some(),
     );
+    // The yoke's world height less its height in the base frame, at t = 0
+    // (the deck's own height): the payload heave channel starts at zero.
+    let heave0 = base.map_or(0.0, |b| {
+        let tip = km.mech.point(km.yoke.0, km.yoke.1);
+        b.state(0.0).point_to_world(tip).y - tip.y
+    });
     let mut samples = Samples::new(
         &km.mech,
         steps,
@@ -225,9 +289,20 @@ pub fn simulate_with(
             let tip = km.mech.point(km.yoke.0, km.yoke.1);
             row[Ch::TIP_X as usize] = tip.x;
             row[Ch::TIP_Y as usize] = tip.y;
+            if let Some((sea, v)) = vessel {
+                row[Ch::WAVE_ELEVATION as usize] = sea.elevation(t);
+                row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
+            }
+            if let Some(b) = base {
+                row[Ch::PAYLOAD_HEAVE as usize] = b.state(t).point_to_world(tip).y - tip.y - heave0;
+            }
             rec.push(t, &row);
         }
         samples.sample(t, outer.chambers(), lengths, cmd.x_ref_outer);
+        if let Some(b) = base {
+            let tip = km.mech.point(km.yoke.0, km.yoke.1);
+            samples.sample_payload_heave(b.state(t).point_to_world(tip).y - tip.y);
+        }
 
         // Mechanics over [t, t + dt] with the cylinder forces at t.
         km.mech.clear_forces();
@@ -255,10 +330,14 @@ pub fn simulate_with(
             km.mech.set_joint_damping(km.jib_joints[i], friction_damping[i]);
             samples.forces[i] = (f_h, 0.0, f_end);
         }
-        if let Some(b) = base {
-            apply_base_motion(&mut km.mech, &b.state(t), g_world);
-        }
+        let base_loads = base.map(|b| {
+            let loads = apply_base_motion(&mut km.mech, &b.state(t), g_world);
+            (loads, body_motions(&km.mech))
+        });
         km.mech.step();
+        if let Some((loads, before)) = base_loads {
+            samples.add_base_work(base_work(&loads, &before, &body_motions(&km.mech), dt));
+        }
         let next = km.cylinders.map(|c| c.kinematics(&km.mech));
         for (i, k) in next.iter().enumerate() {
             if !k.rate.is_finite() || k.rate.abs() > prm.numerics.max_velocity {
@@ -318,6 +397,13 @@ pub fn simulate_with(
         metrics,
         recording: rec.finish(),
     })
+}
+
+/// Every body's motion (index 0 the ground).
+fn body_motions(mech: &Mechanism) -> Vec<BodyMotion> {
+    (0..mech.num_bodies())
+        .map(|b| mech.body_motion(BodyId(b)))
+        .collect()
 }
 
 /// The outer circuit's flows (for recording).
