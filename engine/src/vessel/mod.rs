@@ -23,12 +23,16 @@
 //! vessel. The response to a component of amplitude a is
 //! `a |H| cos(w t + phi + arg H)`: exact for one regular wave by
 //! construction, an assumption for a real hull, whose RAOs come from a
-//! diffraction code (RAO tables: to come).
+//! diffraction code: [`RaoTable`] reads those from CSV.
 //!
 //! Signs: heave up, roll port side up, pitch bow down. Frames: x forward
 //! (bow), y to port, z up; the sea's directions are
 //! measured in the same frame (the vessel heading is 0). The crane's base
 //! is mapped to the model's frame (y up) by [`VesselMotion::base_state`].
+
+pub mod table;
+
+pub use table::RaoTable;
 
 use crate::mechanics::{BaseMotion, BaseState, Vec3};
 use crate::waves::SeaRealisation;
@@ -138,6 +142,27 @@ pub struct VesselMotion {
 }
 
 impl VesselMotion {
+    /// The response of a vessel with the tabulated RAOs `table` to `sea`,
+    /// the crane at `rao.crane_*` (the other fields of `rao` unused).
+    pub fn from_table(table: &RaoTable, rao: &VesselRao, sea: &SeaRealisation) -> Self {
+        let responses = sea
+            .components
+            .iter()
+            .map(|c| {
+                let r = table.at(c.omega, c.direction);
+                Response {
+                    omega: c.omega,
+                    amp: r.map(|(a, _)| c.amplitude * a),
+                    phase: r.map(|(_, p)| c.phase + p),
+                }
+            })
+            .collect();
+        Self {
+            responses,
+            crane: [rao.crane_x, rao.crane_y, rao.crane_z],
+        }
+    }
+
     /// The response of a vessel with RAOs `rao` to `sea`.
     pub fn new(rao: &VesselRao, sea: &SeaRealisation) -> Self {
         let responses = sea
@@ -322,6 +347,48 @@ mod tests {
         }
         let g = quasi_static_gains(1e-6, 0.5, 100.0, 20.0);
         assert!((g[0] - 1.0).abs() < 1e-9);
+    }
+
+    /// A table written from the parametric RAOs on a fine grid reproduces
+    /// the parametric vessel's motion (to the interpolation's 1e-3).
+    #[test]
+    fn a_table_of_the_parametric_raos_moves_the_vessel_alike() {
+        let rao = VesselRao::default();
+        let mut csv = table::COLUMNS.join(",") + "\n";
+        for i in 0..400 {
+            let w = 0.05 + i as f64 * 0.005;
+            for h in 0..36 {
+                let b = (h as f64 * 10.0).to_radians();
+                let g = quasi_static_gains(w * w / GRAVITY, b, rao.length, rao.beam);
+                let dof = [
+                    (rao.heave_period, rao.heave_damping, 1.0),
+                    (rao.roll_period, rao.roll_damping, 1f64.to_radians()),
+                    (rao.pitch_period, rao.pitch_damping, 1f64.to_radians()),
+                ];
+                csv += &format!("{w},{}", h * 10);
+                for k in 0..3 {
+                    let (amp, arg) = second_order(w, dof[k].0, dof[k].1, g[k]);
+                    // A table's amplitudes are >= 0: a negative gain is a half turn of phase.
+                    let flip = if amp < 0.0 { std::f64::consts::PI } else { 0.0 };
+                    let phase = arg + QUASI_STATIC_PHASE[k] + flip;
+                    csv += &format!(",{},{}", amp.abs() / dof[k].2, phase.to_degrees());
+                }
+                csv += "\n";
+            }
+        }
+        let t = RaoTable::parse("param.csv", &csv).unwrap();
+        let sea = regular(0.7, 1.0, 0.35);
+        let (a, b) = (
+            VesselMotion::new(&rao, &sea),
+            VesselMotion::from_table(&t, &rao, &sea),
+        );
+        for k in 0..3 {
+            let (x, y) = (a.motion(2.0).position[k], b.motion(2.0).position[k]);
+            assert!(
+                (x - y).abs() < 2e-3 * a.responses[0].amp[k].max(1e-6),
+                "dof {k}: {x} vs {y}"
+            );
+        }
     }
 
     /// At resonance the lightly damped roll amplifies by 1/(2 zeta).
