@@ -6,7 +6,8 @@
 //! * `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
 //! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
 //! * `cranesim summarize FILE [--json]` — a results file at a glance;
-//! * `cranesim compare A B [--json]` — two results files of the same model side by side.
+//! * `cranesim compare A B [--json]` — two results files of the same model side by side;
+//! * `cranesim merge OUT SHARD... [--force]` — the shards of one run joined into one table.
 
 mod compare;
 mod diagnose;
@@ -61,6 +62,17 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Join the shard files of one run (`run --shard K/N`) into the table the unsharded run writes.
+    Merge {
+        /// The merged results file.
+        out: PathBuf,
+        /// The shard files, or directories holding them (`*.parquet`).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Overwrite an existing OUT.
+        #[arg(long)]
+        force: bool,
+    },
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -107,6 +119,30 @@ enum Command {
     },
 }
 
+/// `cranesim merge OUT SHARD... [--force]`.
+fn merge_shards(out: &std::path::Path, shards: &[PathBuf], force: bool) -> Result<(), String> {
+    if out.extension().is_none_or(|e| e != "parquet") {
+        return Err(format!(
+            "{}: the merged file must be a .parquet file",
+            out.display()
+        ));
+    }
+    if out.exists() && !force {
+        return Err(format!(
+            "{}: the file exists; pass --force to overwrite it",
+            out.display()
+        ));
+    }
+    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let rows = scenarios::merge::merge(out, shards, &command)?;
+    println!(
+        "merged {} shard file(s), {rows} rows, into {}",
+        shards.len(),
+        out.display()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -122,6 +158,7 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Show { name } => run::show(&name),
+        Command::Merge { out, shards, force } => merge_shards(&out, &shards, force),
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Diagnose(args) => diagnose::run(args),

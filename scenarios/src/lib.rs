@@ -8,6 +8,7 @@ pub mod diagnose;
 pub mod distribution;
 pub mod limits;
 pub mod measured;
+pub mod merge;
 pub mod models;
 pub mod parts;
 pub mod progress;

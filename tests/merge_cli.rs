@@ -1,0 +1,111 @@
+//! `cranesim merge` (issue 14 item 1) through the real binary: three shards
+//! of a run merge into the unsharded run's table; a missing, duplicated or
+//! foreign shard is a one-line error naming it.
+
+mod common;
+
+use common::{cranesim, table};
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cranesim-merge-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "run",
+        "boom-robustness",
+        "--cycles",
+        "9",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let o = cranesim(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn merge(args: &[&Path]) -> std::process::Output {
+    let mut a = vec!["merge"];
+    a.extend(args.iter().map(|p| p.to_str().unwrap()));
+    cranesim(&a)
+}
+
+fn err(o: &std::process::Output) -> String {
+    assert!(!o.status.success(), "expected a failure");
+    let e = String::from_utf8_lossy(&o.stderr).trim().to_string();
+    assert_eq!(e.lines().count(), 1, "one line: {e}");
+    e
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_table() {
+    let d = scratch("equal");
+    let whole = d.join("whole.parquet");
+    run(&whole, &[]);
+    let shards: Vec<PathBuf> = (1..=3).map(|k| d.join(format!("s{k}.parquet"))).collect();
+    // Run them out of order: the merge sorts by cycle range.
+    for k in [3, 1, 2] {
+        run(&shards[k - 1], &["--shard", &format!("{k}/3")]);
+    }
+    let merged = d.join("merged.parquet");
+    let o = merge(&[&merged, &shards[2], &shards[0], &shards[1]]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (table(&whole), table(&merged));
+    assert_eq!(a.schema().fields(), b.schema().fields());
+    assert_eq!(a.num_rows(), 9);
+    for (i, f) in a.schema().fields().iter().enumerate() {
+        assert_eq!(
+            a.column(i).to_data(),
+            b.column(i).to_data(),
+            "column {}",
+            f.name()
+        );
+    }
+    assert_eq!(
+        common::file_metadata(&merged, "cranesim.shard").as_deref(),
+        Some("0..9")
+    );
+    // A directory of shards works too; an existing output needs --force.
+    let sd = d.join("shards");
+    std::fs::create_dir_all(&sd).unwrap();
+    for s in &shards {
+        std::fs::copy(s, sd.join(s.file_name().unwrap())).unwrap();
+    }
+    assert!(err(&merge(&[&merged, &sd])).contains("--force"));
+    let o = cranesim(&["merge", merged.to_str().unwrap(), sd.to_str().unwrap(), "--force"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn missing_duplicated_and_foreign_shards_are_refused() {
+    let d = scratch("bad");
+    let shards: Vec<PathBuf> = (1..=3).map(|k| d.join(format!("s{k}.parquet"))).collect();
+    for k in 1..=3 {
+        run(&shards[k - 1], &["--shard", &format!("{k}/3")]);
+    }
+    let other_seed = d.join("seed9.parquet");
+    run(&other_seed, &["--shard", "2/3", "--seed", "9"]);
+    let out = d.join("m.parquet");
+    let e = err(&merge(&[&out, &shards[0], &shards[2]]));
+    assert!(e.contains("cycles 3..6 are missing"), "{e}");
+    let e = err(&merge(&[&out, &shards[0], &shards[1], &shards[1], &shards[2]]));
+    assert!(
+        e.contains("both hold cycles 3..6") && e.contains("s2.parquet"),
+        "{e}"
+    );
+    let e = err(&merge(&[&out, &shards[0], &other_seed, &shards[2]]));
+    assert!(e.contains("seed9.parquet") && e.contains("seed differs"), "{e}");
+    let e = err(&merge(&[&out, &shards[0], &shards[1]]));
+    assert!(e.contains("cycles 6..9 are missing"), "{e}");
+    let e = err(&merge(&[&shards[0], &shards[0], &shards[1], &shards[2]]));
+    assert!(
+        e.contains("output is also one of the shards") || e.contains("--force"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing written on error");
+}
