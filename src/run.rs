@@ -36,7 +36,8 @@ pub struct RunArgs {
     /// Also write the kept channels of the cycles to this Parquet file.
     #[arg(long)]
     pub timeseries: Option<PathBuf>,
-    /// Run only the K-th of N disjoint slices of the cycles, e.g. 2/4.
+    /// Run only the K-th of N disjoint slices of the cycles, e.g. 2/4; `auto`: K and N of the Slurm
+    /// job array task (SLURM_ARRAY_TASK_ID/_MIN/_COUNT), the output named OUT.shard-K-of-N.parquet.
     #[arg(long, value_name = "K/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Continue an interrupted run with the same arguments.
@@ -125,8 +126,68 @@ pub fn show(name: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// The shard `K/N` of a Slurm job array task, from the variables Slurm sets
+/// in each task (`SLURM_ARRAY_TASK_ID`, `_MIN`, `_COUNT`, and `_STEP` for
+/// `--array=a-b:s`); `env` reads one (e.g. `std::env::var`).
+pub fn slurm_shard(env: impl Fn(&str) -> Option<String>) -> Result<(u64, u64), String> {
+    let names = [
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_MIN",
+        "SLURM_ARRAY_TASK_COUNT",
+    ];
+    let missing: Vec<&str> = names.iter().copied().filter(|n| env(n).is_none()).collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "--shard auto: {} not set: not inside a Slurm job array (sbatch --array=...); give --shard K/N instead",
+            missing.join(", ")
+        ));
+    }
+    let num = |n: &str| -> Result<u64, String> {
+        let v = env(n).unwrap_or_default();
+        v.trim()
+            .parse()
+            .map_err(|_| format!("--shard auto: {n} = `{v}` is not a non-negative integer"))
+    };
+    let (id, min, count) = (num(names[0])?, num(names[1])?, num(names[2])?);
+    let step = match env("SLURM_ARRAY_TASK_STEP") {
+        Some(_) => num("SLURM_ARRAY_TASK_STEP")?.max(1),
+        None => 1,
+    };
+    if id < min || (id - min) % step != 0 {
+        return Err(format!(
+            "--shard auto: SLURM_ARRAY_TASK_ID = {id} is not on the array's grid (min {min}, step {step})"
+        ));
+    }
+    let k = (id - min) / step + 1;
+    if count == 0 || k > count {
+        return Err(format!(
+            "--shard auto: task {k} of SLURM_ARRAY_TASK_COUNT = {count}: an array with gaps (e.g. --array=0,3) is not a K/N split; use --array=a-b"
+        ));
+    }
+    Ok((k, count))
+}
+
+/// `path` with `.shard-K-of-N` before its extension (`r.parquet` ->
+/// `r.shard-2-of-8.parquet`): array tasks never write the same file.
+pub fn shard_file_name(path: &std::path::Path, k: u64, n: u64) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}.shard-{k}-of-{n}{ext}"))
+}
+
 /// `cranesim run`; returns the exit code (0, or 130/143 when interrupted).
-pub fn run(args: RunArgs) -> Result<u8, String> {
+pub fn run(mut args: RunArgs) -> Result<u8, String> {
+    let auto_shard = args.shard.as_deref() == Some("auto");
+    if auto_shard {
+        let (k, n) = slurm_shard(|v| std::env::var(v).ok())?;
+        args.shard = Some(format!("{k}/{n}"));
+    }
     let (text, origin) = load_scenario(args.scenario.as_deref())?;
     let mut scenario = parse(&text, &origin)?;
     let names = scenario.model_names().map_err(|e| format!("{origin}: {e}"))?;
@@ -154,10 +215,20 @@ pub fn run(args: RunArgs) -> Result<u8, String> {
         Some(j) => limits::check_jobs(j)?,
         None => limits::cores(),
     };
-    let out = args
+    let mut out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.parquet", plan.scenario.name)));
+    if auto_shard {
+        // Each array task writes its own file; a re-queued task (the same K)
+        // finds its parts and resumes them (or, finished, leaves the file).
+        let (k, n) = slurm_shard(|v| std::env::var(v).ok())?;
+        out = shard_file_name(&out, k, n);
+        args.timeseries = args.timeseries.as_ref().map(|t| shard_file_name(t, k, n));
+        if scenarios::parts::partial_dir(&out).exists() || out.exists() {
+            args.resume = true;
+        }
+    }
     let out_flag = if args.out.is_some() { "--out" } else { "output" };
     check_output_file(&out, out_flag)?;
     check_parquet_name(&out, out_flag)?;

@@ -184,17 +184,38 @@ fn moving_base() {
     let opts = RunOptions::recording(Some(0.01));
     let fixed = simulate_with(&prm, Drive::Sequence, None, &opts).unwrap();
     let still = simulate_with(&prm, Drive::Sequence, Some(&Lift(0.0)), &opts).unwrap();
-    // Bit for bit (NaN channels, e.g. x_ref_outer in open loop, compare by bits).
-    let bits = |o: &CycleOutput| -> Vec<u64> {
-        let m = o.metrics.iter().map(|m| m.value.to_bits());
-        let r = o.recording.columns.iter().flatten().map(|v| v.to_bits());
-        m.chain(r).collect()
+    // Bit for bit: every channel (NaN ones, e.g. x_ref_outer in open loop,
+    // compare by bits) and every metric both report, except the ledger's
+    // bookkeeping, which on a base counts gravity's work as the base's
+    // (supply_energy, energy_balance_error, mechanical_coupling_error;
+    // potential_energy_change is left out and base_work, payload_heave_*
+    // added).
+    let channels = |o: &CycleOutput| -> Vec<u64> {
+        o.recording
+            .columns
+            .iter()
+            .flatten()
+            .map(|v| v.to_bits())
+            .collect()
     };
     assert_eq!(
-        bits(&fixed),
-        bits(&still),
-        "a base at rest must give the fixed base's run bit for bit"
+        channels(&fixed),
+        channels(&still),
+        "a base at rest must give the fixed base's channels bit for bit"
     );
+    let bookkeeping = [
+        "supply_energy",
+        "energy_balance_error",
+        "mechanical_coupling_error",
+        "potential_energy_change",
+    ];
+    for m in fixed.metrics.iter().filter(|m| !bookkeeping.contains(&m.name)) {
+        let v = still
+            .metric(m.name)
+            .unwrap_or_else(|| panic!("{} missing on the base", m.name));
+        assert_eq!(m.value.to_bits(), v.to_bits(), "{}: {} vs {v}", m.name, m.value);
+    }
+    assert!(metric(&still, "energy_balance_error") < 1e-3);
     let a = 1.5;
     let lifted = simulate_with(&prm, Drive::Sequence, Some(&Lift(a)), &opts).unwrap();
     let g = offshore::knuckle::mechanism::GRAVITY;
