@@ -21,6 +21,8 @@ pub struct Accumulators {
     compression: f64,
     hydraulic_work: f64,
     mechanical_work: f64,
+    /// The previous step's stroke change [m] (0 before the first: at rest).
+    last_dx: f64,
     friction: f64,
     end_stop: f64,
     potential0: f64,
@@ -48,6 +50,7 @@ impl Accumulators {
             compression: 0.0,
             hydraulic_work: 0.0,
             mechanical_work: 0.0,
+            last_dx: 0.0,
             friction: 0.0,
             end_stop: 0.0,
             potential0: mech.potential_energy(),
@@ -99,12 +102,22 @@ impl Accumulators {
     }
 
     /// Adds one mechanical step: hydraulic, friction and end-stop forces [N]
-    /// over the stroke change `dx` [m].
+    /// of the kick at t_n over the stroke change `dx` = x_{n+1} - x_n [m].
+    ///
+    /// The work of a kick is counted over the centred displacement
+    /// (x_{n+1} - x_{n-1})/2, the staggering of the scheme (forces at integer
+    /// times, velocities at half steps): so counted, the mechanical work of
+    /// the pressures p_n and the oil's work with p over [t_n, t_{n+1}] differ
+    /// by a telescoping sum, and `mechanical_coupling_error` measures the
+    /// coupling's real energy error instead of the O(dt) offset between two
+    /// quadratures of the same integral (issue 12 item 6).
     #[inline]
     pub fn add_mechanics(&mut self, f_hydraulic: f64, f_friction: f64, f_end_stop: f64, dx: f64) {
-        self.mechanical_work += f_hydraulic * dx;
-        self.friction -= f_friction * dx;
-        self.end_stop -= f_end_stop * dx;
+        let centred = 0.5 * (dx + self.last_dx);
+        self.last_dx = dx;
+        self.mechanical_work += f_hydraulic * centred;
+        self.friction -= f_friction * centred;
+        self.end_stop -= f_end_stop * centred;
     }
 }
 

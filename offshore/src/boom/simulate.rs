@@ -185,7 +185,7 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
                 prm,
                 full_comp,
                 beta,
-                v_half * (p[P2] * ap - p[P3] * aa),
+                v_half * (0.5 * (p[P2] + before[P2]) * ap - 0.5 * (p[P3] + before[P3]) * aa),
             );
         }
         for (i, &pi_) in p.iter().enumerate() {

@@ -106,7 +106,12 @@ impl<const N: usize> Axis<N> {
             for ((b, a), c) in before.iter().zip(&self.p).zip(&f.capacitance) {
                 e.compression += 0.5 * (b + a) * c * (a - b);
             }
-            e.piston_work += v_half * (self.p[P2] * ap - self.p[P3] * ar) * h;
+            // The oil's work on the piston with p linear over the substep
+            // (trapezoid): with the mechanics' centred kick work
+            // (metrics::Samples::add_mechanics) the two differ by a
+            // telescoping sum only.
+            let (p2, p3) = (0.5 * (before[P2] + self.p[P2]), 0.5 * (before[P3] + self.p[P3]));
+            e.piston_work += v_half * (p2 * ap - p3 * ar) * h;
             for &pi in &self.p {
                 self.extremes.0 = self.extremes.0.min(pi);
                 self.extremes.1 = self.extremes.1.max(pi);

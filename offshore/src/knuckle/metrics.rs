@@ -24,6 +24,8 @@ pub struct Samples {
     friction: f64,
     end_stop: f64,
     mechanical_work: f64,
+    /// The previous step's length changes [m] (0 before the first: at rest).
+    last_dx: [f64; 3],
     damping: f64,
     potential0: f64,
     kinetic0: f64,
@@ -53,6 +55,7 @@ impl Samples {
             friction: 0.0,
             end_stop: 0.0,
             mechanical_work: 0.0,
+            last_dx: [0.0; 3],
             damping: 0.0,
             potential0: mech.potential_energy(),
             kinetic0: mech.kinetic_energy(),
@@ -111,11 +114,15 @@ impl Samples {
         friction_damping: [f64; 3],
         jib_rates: [f64; 3],
     ) {
+        // A kick's work over the centred displacement (x_{n+1} - x_{n-1})/2,
+        // the scheme's staggering (see the boom's Accumulators::add_mechanics).
         for (i, &(fh, ff, fe)) in self.forces.iter().enumerate() {
-            self.mechanical_work += fh * dx[i];
-            self.friction -= ff * dx[i];
-            self.end_stop -= fe * dx[i];
+            let centred = 0.5 * (dx[i] + self.last_dx[i]);
+            self.mechanical_work += fh * centred;
+            self.friction -= ff * centred;
+            self.end_stop -= fe * centred;
         }
+        self.last_dx = dx;
         let friction: f64 = (0..3)
             .map(|i| friction_damping[i] * jib_rates[i] * jib_rates[i])
             .sum();
