@@ -364,30 +364,38 @@ def duckdb_queries(res: Results) -> dict[str, object] | None:
 def plot_unit(unit: str | None) -> tuple[str, float]:
     """Display unit and factor for plotting: Pa -> bar, J -> kJ, also in products.
 
-    Handles units built from ``*``, ``/`` and ``^N``, e.g. ``Pa^2*s`` ->
-    (``bar^2*s``, 1e-10). Anything else is kept as it is (factor 1).
+    Handles units built from ``*``, ``/``, ``^N`` and parentheses, e.g.
+    ``Pa^2*s`` -> (``bar^2*s``, 1e-10) and ``m^3/(s*Pa^0.5)`` ->
+    (``m^3/(s*bar^0.5)``, 10^2.5): a factor inside ``/( ... )`` is in the
+    denominator. Anything else is kept as it is (factor 1).
     """
     if not unit:
         return "", 1.0
     factor = 1.0
-    parts = re.split(r"([*/])", unit)
-    sign = 1
     out = []
-    for part in parts:
-        if part in ("*", "/"):
-            sign = 1 if part == "*" else -1
-            out.append(part)
-            continue
-        base, _, exp = part.partition("^")
-        try:
-            power = float(exp) if exp else 1.0
-        except ValueError:
-            power = 1.0
-        if base in PLOT_UNITS:
-            new, f = PLOT_UNITS[base]
-            factor *= f ** (sign * power)
-            part = new + (f"^{exp}" if exp else "")
-        out.append(part)
+    group = [1]  # sign of the exponent of the enclosing parenthesised group
+    sign = 1     # sign of the next factor within its group
+    for tok in re.findall(r"[^*/()]+|[*/()]", unit):
+        if tok == "(":
+            group.append(group[-1] * sign)
+            sign = 1
+        elif tok == ")":
+            if len(group) > 1:
+                group.pop()
+            sign = 1
+        elif tok in "*/":
+            sign = 1 if tok == "*" else -1
+        else:
+            base, _, exp = tok.partition("^")
+            try:
+                power = float(exp) if exp else 1.0
+            except ValueError:
+                power = 1.0
+            if base in PLOT_UNITS:
+                new, f = PLOT_UNITS[base]
+                factor *= f ** (group[-1] * sign * power)
+                tok = new + (f"^{exp}" if exp else "")
+        out.append(tok)
     return "".join(out), factor
 
 
@@ -397,8 +405,10 @@ def axis_label(name: str, units: dict[str, str]) -> tuple[str, float]:
     return (f"{name} [{unit}]" if unit else name), factor
 
 
-def plot_metric_vs_parameters(res: Results, metric: str, outdir: Path) -> Path | None:
-    """Scatter ``metric`` against each sampled parameter, coloured by status.
+def plot_metric_vs_parameters(res: Results, metric: str, outdir: Path,
+                              colour_by: str | None = None) -> Path | None:
+    """Scatter ``metric`` against each sampled parameter; ok cycles coloured
+    by the parameter ``colour_by`` (a colour bar), or blue without one.
 
     Failed cycles have no metric value; they are drawn as crosses along the
     bottom of each panel at their parameter value.
@@ -417,7 +427,13 @@ def plot_metric_vs_parameters(res: Results, metric: str, outdir: Path) -> Path |
             status = status[0]
             colour = STATUS_COLOURS.get(status, "tab:gray")
             x = (sub[p] * xf).to_numpy()
-            if status == "ok":
+            if status == "ok" and colour_by in sub.columns:
+                cf = axis_label(colour_by, res.units)[1]
+                sc = ax.scatter(x, (sub[metric] * yf).to_numpy(), s=14, alpha=0.8,
+                                c=(sub[colour_by] * cf).to_numpy(), cmap="viridis",
+                                label=f"ok ({sub.height})")
+                fig.colorbar(sc, ax=ax, label=axis_label(colour_by, res.units)[0])
+            elif status == "ok":
                 ax.scatter(x, (sub[metric] * yf).to_numpy(), s=14, alpha=0.7, c=colour,
                            label=f"ok ({sub.height})")
             else:
@@ -429,7 +445,8 @@ def plot_metric_vs_parameters(res: Results, metric: str, outdir: Path) -> Path |
         ax.legend(fontsize=8, loc="upper right")
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
-    fig.suptitle(f"{metric} against the sampled parameters  ({res.path.name})")
+    colour = f", colour: {colour_by}" if colour_by in res.df.columns else ""
+    fig.suptitle(f"{metric} against the sampled parameters{colour}  ({res.path.name})")
     fig.tight_layout()
     return save(fig, outdir / f"{metric}_vs_parameters.png")
 
@@ -473,9 +490,24 @@ def plot_spearman(spearman: pl.DataFrame, parameters: list[str], outdir: Path) -
     return save(fig, outdir / "spearman.png")
 
 
+def cycle_title(res: Results | None, cycle: int) -> str:
+    """``cycle 3: cbv.psi = 1.5, geometry.mass = 4200 kg`` (the sampled values)."""
+    if res is None or not res.parameters or "cycle" not in res.df.columns:
+        return f"cycle {cycle}"
+    row = res.df.filter(pl.col("cycle") == cycle)
+    if row.height == 0:
+        return f"cycle {cycle}"
+    parts = []
+    for p in res.parameters:
+        unit, f = plot_unit(res.units.get(p))
+        parts.append(f"{p} = {row[p][0] * f:.4g}{(' ' + unit) if unit and unit != '-' else ''}")
+    return f"cycle {cycle}: " + ", ".join(parts)
+
+
 def plot_pressures(ts: Timeseries, outdir: Path, cycles: int = TIMESERIES_CYCLES,
-                   channels: tuple[str, ...] = ("p2", "p3")) -> Path | None:
-    """p2 and p3 (bar) against time, one panel per cycle, for the first cycles."""
+                   channels: tuple[str, ...] = ("p2", "p3"), res: Results | None = None) -> Path | None:
+    """p2 and p3 (bar) against time, one panel per cycle, for the first
+    cycles, each titled with its sampled parameter values."""
     present = [c for c in channels if c in ts.df.columns]
     if not present:
         return None
@@ -490,7 +522,7 @@ def plot_pressures(ts: Timeseries, outdir: Path, cycles: int = TIMESERIES_CYCLES
             ax.plot((sub["t"] * tf).to_numpy(), (sub[ch] * f).to_numpy(), lw=1.1, label=lab)
         unit = plot_unit(ts.units.get(present[0]))[0]
         ax.set_ylabel(f"pressure [{unit}]" if unit else "pressure")
-        ax.set_title(f"cycle {c}", fontsize=10, loc="left")
+        ax.set_title(cycle_title(res, c), fontsize=9, loc="left")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel(tlab if tlab != "t" else "t [s]")
@@ -507,15 +539,38 @@ def save(fig, path: Path) -> Path:
     return path
 
 
+def most_influential(spearman: pl.DataFrame, parameters: list[str], metric: str) -> str | None:
+    """The parameter with the largest |Spearman rho| on ``metric``."""
+    if not parameters or spearman.height == 0:
+        return None
+    rows = spearman.filter(pl.col("metric").str.starts_with(metric + " [") | (pl.col("metric") == metric))
+    if rows.height == 0:
+        return None
+    rhos = {p: abs(rows[p][0]) for p in parameters if rows[p][0] is not None and rows[p][0] == rows[p][0]}
+    return max(rhos, key=rhos.get) if rhos else None
+
+
 def make_plots(res: Results, spearman: pl.DataFrame, outdir: Path,
-               ts: Timeseries | None = None) -> list[Path]:
-    """Draw every plot that the data allows; return the files written."""
-    made = [
-        plot_metric_vs_parameters(res, "oscillation_p2", outdir),
-        plot_histogram(res, "supply_energy", outdir),
-        plot_spearman(spearman, res.parameters, outdir),
-        plot_pressures(ts, outdir) if ts is not None else None,
-    ]
+               ts: Timeseries | None = None, metrics: list[str] | None = None,
+               colour_by: str | None = None) -> list[Path]:
+    """Draw every plot that the data allows; return the files written.
+
+    ``metrics`` (default: ``oscillation_p2`` against the parameters and a
+    histogram of ``supply_energy``, those the file has): each gets both
+    plots. ``colour_by`` colours the scatter (default: the parameter most
+    correlated with the metric).
+    """
+    if metrics:
+        scatter, hist = list(metrics), list(metrics)
+    else:
+        scatter, hist = ["oscillation_p2"], ["supply_energy"]
+    made = []
+    for m in scatter:
+        made.append(plot_metric_vs_parameters(res, m, outdir, colour_by or most_influential(spearman, res.parameters, m)))
+    for m in hist:
+        made.append(plot_histogram(res, m, outdir))
+    made.append(plot_spearman(spearman, res.parameters, outdir))
+    made.append(plot_pressures(ts, outdir, res=res) if ts is not None else None)
     return [p for p in made if p is not None]
 
 
@@ -529,14 +584,15 @@ def print_table(title: str, df: pl.DataFrame) -> None:
         print(df)
 
 
-def print_header(res: Results) -> None:
-    """Print what pyarrow read: file metadata, scenario and column roles."""
+def print_header(res: Results, details: bool = True) -> None:
+    """Print what pyarrow read: file metadata, (with ``details``) the
+    scenario, and the column roles."""
     meta = res.file_metadata
     print(f"results: {res.path}  ({res.df.height} cycles, {len(res.schema)} columns)")
     for key in ("cranesim.version", "cranesim.command", "cranesim.seed"):
         print(f"  {key}: {meta.get(key, '(missing)')}")
     scenario = meta.get("cranesim.scenario")
-    if scenario:
+    if scenario and details:
         print("  cranesim.scenario:")
         for line in scenario.rstrip().splitlines():
             print(f"    | {line}")
@@ -547,37 +603,52 @@ def print_header(res: Results) -> None:
 
 
 def run(results: str | Path, timeseries: str | Path | None = None,
-        outdir: str | Path | None = None) -> list[Path]:
-    """The whole analysis, printed to stdout; returns the PNG files written."""
+        outdir: str | Path | None = None, metrics: list[str] | None = None,
+        colour_by: str | None = None, details: bool = False) -> list[Path]:
+    """The analysis, printed to stdout (a summary; every table with
+    ``details``); returns the PNG files written."""
     res = load_results(results)
     ts = load_timeseries(timeseries) if timeseries else None
-    print_header(res)
-    print_table("columns (units from the Parquet field metadata, via pyarrow)", describe_columns(res))
+    for m in metrics or []:
+        if m not in res.metrics:
+            raise AnalysisError(f"--metric {m}: not a metric of {res.path.name}; its metrics: {', '.join(res.metrics)}")
+    if colour_by is not None and colour_by not in res.parameters:
+        raise AnalysisError(f"--colour-by {colour_by}: not a sampled parameter of {res.path.name}; "
+                            f"its parameters: {', '.join(res.parameters) or '-'}")
+    print_header(res, details)
+    if details:
+        print_table("columns (units from the Parquet field metadata, via pyarrow)", describe_columns(res))
     print_table("cycles by status", status_counts(res.df))
     if res.ok.height < res.df.height:
         print_table("failure messages", failure_messages(res.df))
     require_ok_cycles(res)
 
-    for p in res.parameters:
-        table, kind = summary_by_parameter(res, p)
-        how = "by value" if kind == "value" else f"by {N_QUANTILE_BINS} quantile bins"
-        print_table(f"metrics by {label(p, res.units)}, {how} (mean/std/count over ok cycles)", table)
+    if details:
+        for p in res.parameters:
+            table, kind = summary_by_parameter(res, p)
+            how = "by value" if kind == "value" else f"by {N_QUANTILE_BINS} quantile bins"
+            print_table(f"metrics by {label(p, res.units)}, {how} (mean/std/count over ok cycles)", table)
 
     spearman = spearman_table(res)
     if res.parameters:
-        print_table("sensitivity: Spearman rank correlation, ok cycles (rows metric, columns parameter)",
-                    spearman)
-        print_table("strongest sensitivities", strongest_sensitivities(spearman, res.parameters))
+        if details:
+            print_table("sensitivity: Spearman rank correlation, ok cycles (rows metric, columns parameter)",
+                        spearman)
+        print_table("strongest sensitivities (Spearman rank correlation, ok cycles)",
+                    strongest_sensitivities(spearman, res.parameters))
 
-    queries = duckdb_queries(res)
-    if queries is None:
-        print("\n== DuckDB: module not installed, skipped (pip install duckdb)")
+    if details:
+        queries = duckdb_queries(res)
+        if queries is None:
+            print("\n== DuckDB: module not installed, skipped (pip install duckdb)")
+        else:
+            for title, df in queries.items():
+                print_table(title, df)
     else:
-        for title, df in queries.items():
-            print_table(title, df)
+        print("\n(--details: every column, per-parameter summaries, the full Spearman table, DuckDB queries)")
 
     out = Path(outdir) if outdir else res.path.resolve().parent
-    files = make_plots(res, spearman, out, ts)
+    files = make_plots(res, spearman, out, ts, metrics, colour_by)
     print("\n== plots")
     for f in files:
         print(f"  {f}")
@@ -591,9 +662,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("results", help="results.parquet written by `cranesim run ... --out`")
     ap.add_argument("--timeseries", help="ts.parquet written by `cranesim run ... --timeseries`")
     ap.add_argument("--outdir", help="where to write the PNG plots (default: next to RESULTS)")
+    ap.add_argument("--metric", action="append", help="a metric to plot against the parameters and as a "
+                    "histogram (repeatable; default: oscillation_p2 and supply_energy)")
+    ap.add_argument("--colour-by", help="colour the scatter plots by this sampled parameter "
+                    "(default: the one most correlated with the metric)")
+    ap.add_argument("--details", action="store_true", help="print every table, not only the summary")
     args = ap.parse_args(argv)
     try:
-        run(args.results, args.timeseries, args.outdir)
+        run(args.results, args.timeseries, args.outdir, args.metric, args.colour_by, args.details)
     except AnalysisError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

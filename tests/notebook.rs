@@ -140,3 +140,74 @@ print(a, b, c)
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `examples/analysis.py`'s plot units handle compound units (issue 12 item
+/// 5: `dcv.cv_at` in m^3/(s*Pa^0.5) was drawn 1e5 too small), and its
+/// options: `--metric`, `--colour-by` (unknown names refused in one line),
+/// a short console summary by default and every table with `--details`.
+#[test]
+fn analysis_script_units_and_options() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let units = format!(
+        r#"
+import sys; sys.path.insert(0, "{root}/examples")
+import analysis as a
+u, f = a.plot_unit("m^3/(s*Pa^0.5)")
+assert u == "m^3/(s*bar^0.5)" and abs(f / 10**2.5 - 1) < 1e-12, (u, f)
+u, f = a.plot_unit("Pa^2*s")
+assert u == "bar^2*s" and abs(f / 1e-10 - 1) < 1e-12, (u, f)
+u, f = a.plot_unit("J/(Pa*s)/J")
+assert u == "kJ/(bar*s)/kJ" and abs(f / 1e5 - 1) < 1e-9, (u, f)
+print("units ok")
+"#
+    );
+    let o = Command::new(python()).args(["-c", &units]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let d = std::env::temp_dir().join(format!("cranesim-analysis-opts-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let res = d.join("r.parquet");
+    let o = Command::new(env!("CARGO_BIN_EXE_cranesim"))
+        .args(["run", "boom-robustness", "--cycles", "24", "--quiet", "--out"])
+        .arg(&res)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = format!("{root}/examples/analysis.py");
+    let run = |extra: &[&str]| {
+        Command::new(python())
+            .arg(&script)
+            .arg(&res)
+            .args(["--outdir", d.join("plots").to_str().unwrap()])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let short = run(&["--metric", "supply_energy", "--colour-by", "cbv.psi"]);
+    assert!(
+        short.status.success(),
+        "{}",
+        String::from_utf8_lossy(&short.stderr)
+    );
+    let text = String::from_utf8_lossy(&short.stdout);
+    assert!(
+        text.contains("strongest sensitivities") && !text.contains("(SQL)"),
+        "{text}"
+    );
+    assert!(d.join("plots/supply_energy_vs_parameters.png").is_file());
+    let long = run(&["--details"]);
+    let text = String::from_utf8_lossy(&long.stdout);
+    assert!(
+        long.status.success() && text.contains("(SQL)") && text.contains("quantile bins"),
+        "{text}"
+    );
+    for (flag, value) in [("--metric", "nosuch"), ("--colour-by", "nosuch.path")] {
+        let o = run(&[flag, value]);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && e.contains(value) && e.trim().lines().count() == 1,
+            "{e}"
+        );
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
