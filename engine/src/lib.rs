@@ -6,6 +6,7 @@ pub mod hydraulics;
 pub mod identify;
 pub mod mechanics;
 pub mod metrics;
+pub mod optimize;
 pub mod output;
 pub mod params;
 pub mod sim;
