@@ -481,6 +481,24 @@ fn hostile_command_lines() {
             ],
             &["diverged", "numerics.max_pressure"],
         ),
+        // cranesim merge (issue 14): inputs that are not shards of one run.
+        Case::error(
+            "merge a shard that does not exist",
+            &["merge", "m.parquet", "nosuch.parquet"],
+            &["nosuch.parquet", "cannot open"],
+        ),
+        Case::error(
+            "merge a file that is not Parquet",
+            &["merge", "m.parquet", "s.toml"],
+            &["s.toml", "not a readable Parquet file"],
+        ),
+        Case::error("merge into a CSV name", &["merge", "m.csv", "s.toml"], &["m.csv", ".parquet"]),
+        Case::error("merge without shards", &["merge", "m.parquet"], &["SHARDS"]),
+        Case::error(
+            "--shard auto outside a Slurm array",
+            &with(&["--shard", "auto"]),
+            &["--shard auto", "SLURM_ARRAY_TASK_ID"],
+        ),
         // Knuckle crane (issue 9): the same kind of inputs.
         Case::error(
             "knuckle stroke beyond the cylinder",
