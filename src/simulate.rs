@@ -80,11 +80,22 @@ pub fn run(
     if json {
         // The metrics by name (the contract since issue 2), and beside them
         // `units`: each metric's unit (SI, `-` dimensionless).
+        // Every declared metric is a key; one the run left out as not
+        // applicable (e.g. a tracking error in open loop) is null.
         let mut obj = serde_json::Map::new();
         let mut units = serde_json::Map::new();
+        for d in model.metrics() {
+            let value = result
+                .metric(d.name)
+                .map_or(serde_json::Value::Null, |v| serde_json::json!(v));
+            obj.insert(d.name.to_string(), value);
+            units.insert(d.name.to_string(), serde_json::json!(d.unit));
+        }
         for m in &result.metrics {
-            obj.insert(m.name.to_string(), serde_json::json!(m.value));
-            units.insert(m.name.to_string(), serde_json::json!(m.unit));
+            if !obj.contains_key(m.name) {
+                obj.insert(m.name.to_string(), serde_json::json!(m.value));
+                units.insert(m.name.to_string(), serde_json::json!(m.unit));
+            }
         }
         obj.insert("units".to_string(), serde_json::Value::Object(units));
         println!("{}", serde_json::Value::Object(obj));

@@ -492,7 +492,11 @@ fn hostile_command_lines() {
             &["merge", "m.parquet", "s.toml"],
             &["s.toml", "not a readable Parquet file"],
         ),
-        Case::error("merge into a CSV name", &["merge", "m.csv", "s.toml"], &["m.csv", ".parquet"]),
+        Case::error(
+            "merge into a CSV name",
+            &["merge", "m.csv", "s.toml"],
+            &["m.csv", ".parquet"],
+        ),
         Case::error("merge without shards", &["merge", "m.parquet"], &["SHARDS"]),
         Case::error(
             "--shard auto outside a Slurm array",
