@@ -4,14 +4,11 @@
 
 mod common;
 
-use common::{cranesim, table};
+use common::cranesim;
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cranesim-merge-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("merge", name)
 }
 
 fn run(out: &Path, extra: &[&str]) {
@@ -55,17 +52,8 @@ fn shards_merge_into_the_unsharded_table() {
     let merged = d.join("merged.parquet");
     let o = merge(&[&merged, &shards[2], &shards[0], &shards[1]]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (a, b) = (table(&whole), table(&merged));
-    assert_eq!(a.schema().fields(), b.schema().fields());
-    assert_eq!(a.num_rows(), 9);
-    for (i, f) in a.schema().fields().iter().enumerate() {
-        assert_eq!(
-            a.column(i).to_data(),
-            b.column(i).to_data(),
-            "column {}",
-            f.name()
-        );
-    }
+    let rows = common::assert_same_table(&whole, &merged);
+    assert_eq!(rows, 9);
     assert_eq!(
         common::file_metadata(&merged, "cranesim.shard").as_deref(),
         Some("0..9")

@@ -8,15 +8,12 @@
 
 mod common;
 
-use common::{cranesim, table};
+use common::cranesim;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cranesim-slurm-scripts-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("slurm-scripts", name)
 }
 
 fn script(name: &str) -> PathBuf {
@@ -69,15 +66,8 @@ fn array_tasks_and_the_merge_job_give_the_unsharded_table() {
         whole.to_str().unwrap(),
     ]);
     assert!(o.status.success());
-    let (a, b) = (table(&whole), table(&outdir.join("results.parquet")));
-    for (i, f) in a.schema().fields().iter().enumerate() {
-        assert_eq!(
-            a.column(i).to_data(),
-            b.column(i).to_data(),
-            "column {}",
-            f.name()
-        );
-    }
+    let rows = common::assert_same_table(&whole, &outdir.join("results.parquet"));
+    assert!(rows > 0);
 }
 
 #[test]

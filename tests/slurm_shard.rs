@@ -11,15 +11,12 @@
 
 mod common;
 
-use common::{cranesim, table};
+use common::cranesim;
 use std::path::PathBuf;
 use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cranesim-slurm-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("slurm", name)
 }
 
 fn task(out: &std::path::Path, id: u64, min: u64, count: u64, step: Option<u64>) -> std::process::Output {
@@ -79,15 +76,8 @@ fn array_tasks_run_their_shards_and_merge_into_the_whole() {
         whole.to_str().unwrap(),
     ]);
     assert!(o.status.success());
-    let (a, b) = (table(&whole), table(&merged));
-    for (i, f) in a.schema().fields().iter().enumerate() {
-        assert_eq!(
-            a.column(i).to_data(),
-            b.column(i).to_data(),
-            "column {}",
-            f.name()
-        );
-    }
+    let rows = common::assert_same_table(&whole, &merged);
+    assert!(rows > 0);
 }
 
 #[test]

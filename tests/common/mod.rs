@@ -53,6 +53,38 @@ pub fn table(path: &Path) -> RecordBatch {
     arrow_select::concat::concat_batches(&schema, &batches).unwrap()
 }
 
+/// Asserts that two results files hold the same table: the same fields and,
+/// column by column, the same values (file metadata aside); returns the rows.
+#[allow(dead_code)]
+pub fn assert_same_table(a: &Path, b: &Path) -> usize {
+    let (ta, tb) = (table(a), table(b));
+    assert_eq!(
+        ta.schema().fields(),
+        tb.schema().fields(),
+        "{} vs {}",
+        a.display(),
+        b.display()
+    );
+    for (i, f) in ta.schema().fields().iter().enumerate() {
+        assert_eq!(
+            ta.column(i).to_data(),
+            tb.column(i).to_data(),
+            "column {}",
+            f.name()
+        );
+    }
+    ta.num_rows()
+}
+
+/// A fresh scratch directory for test `name` of `group`.
+#[allow(dead_code)]
+pub fn scratch_dir(group: &str, name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("cranesim-{group}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
 /// The key-value metadata entry `key` of a Parquet file.
 pub fn file_metadata(path: &Path, key: &str) -> Option<String> {
     let b = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(path).unwrap()).unwrap();
