@@ -10,6 +10,7 @@ pub mod limits;
 pub mod measured;
 pub mod merge;
 pub mod models;
+pub mod optimize;
 pub mod parts;
 pub mod progress;
 pub mod rng;

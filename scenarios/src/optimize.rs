@@ -1,0 +1,433 @@
+//! `cranesim optimize FILE` (issue 13, work in progress): design
+//! optimisation of a model with the Complex-RF method
+//! (`engine::optimize::complex_rf`) on the batch machinery (models by name,
+//! dotted parameter paths, rayon for the initial complex, deterministic
+//! streams, Parquet).
+//!
+//! An optimisation file (TOML, unknown keys rejected):
+//!
+//! ```toml
+//! name = "psi-for-oscillation"
+//! model = "boom"
+//! seed = 1
+//! max_evaluations = 120
+//! [set]                                   # fixed for every evaluation
+//! "cycle.move_time" = 8.0
+//! [[variable]]                            # continuous: min, max
+//! path = "dcv.cv_at"
+//! min = 0.5e-6
+//! max = 2.0e-6
+//! [[variable]]                            # discrete: values
+//! path = "cbv.psi"
+//! values = [1.0, 1.5, 2.25, 3.0, 4.0, 5.0]
+//! [[objective]]                           # sum of weight x metric (/ nominal)
+//! metric = "oscillation_p2"
+//! normalise = true                        # paper III eq. 32
+//! [[constraint]]                          # implicit, by penalty
+//! metric = "p_max"
+//! max = 250e5
+//! [[load_case]]                           # several load cases summed (eq. 34)
+//! name = "full"
+//! set = { "geometry.mass" = 5000.0 }
+//! ```
+//!
+//! The objective of a design x is, summed over the load cases,
+//! `sum_terms weight m(x) / m(nominal)` (`normalise`) or `weight m(x)`, plus
+//! for each violated constraint `penalty ((m - limit)/|limit|)^2`. The
+//! nominal design is the model's values of the variables after `[set]`.
+//! Discrete variables are optimised as a continuous index rounded to the
+//! nearest listed value. A design whose run fails is the worst (+inf).
+
+use engine::optimize::{minimize, ComplexRf, Evaluation};
+use engine::params::Parameters;
+use engine::sim::{Model, ModelStream, RunOptions};
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A design variable.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Variable {
+    /// Dotted parameter path.
+    pub path: String,
+    /// Lower bound (continuous).
+    pub min: Option<f64>,
+    /// Upper bound (continuous).
+    pub max: Option<f64>,
+    /// The allowed values (discrete).
+    pub values: Option<Vec<f64>>,
+}
+
+/// One term of the objective.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Term {
+    /// Metric name.
+    pub metric: String,
+    /// Weight (default 1).
+    #[serde(default = "one")]
+    pub weight: f64,
+    /// Divide by the nominal design's value (paper III eq. 32).
+    #[serde(default)]
+    pub normalise: bool,
+}
+
+/// A constraint on a metric, by penalty.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Constraint {
+    /// Metric name.
+    pub metric: String,
+    /// Upper limit.
+    pub max: Option<f64>,
+    /// Lower limit.
+    pub min: Option<f64>,
+    /// Penalty weight (default 100).
+    #[serde(default = "hundred")]
+    pub penalty: f64,
+}
+
+/// A load case: settings applied on top of `[set]`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LoadCase {
+    /// Name (for the output columns).
+    pub name: String,
+    /// Its settings.
+    #[serde(default)]
+    pub set: BTreeMap<String, f64>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn hundred() -> f64 {
+    100.0
+}
+fn default_evaluations() -> usize {
+    200
+}
+fn default_seed() -> u64 {
+    1
+}
+
+/// An optimisation file.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizationFile {
+    /// Name.
+    pub name: String,
+    /// Model name.
+    pub model: String,
+    /// One line of description.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Seed of the method's stream.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Most evaluations (each runs every load case).
+    #[serde(default = "default_evaluations")]
+    pub max_evaluations: usize,
+    /// Points of the complex (default 2 n, at least 4).
+    #[serde(default)]
+    pub points: Option<usize>,
+    /// Fixed settings.
+    #[serde(default)]
+    pub set: BTreeMap<String, f64>,
+    /// Design variables.
+    #[serde(default)]
+    pub variable: Vec<Variable>,
+    /// Objective terms.
+    #[serde(default)]
+    pub objective: Vec<Term>,
+    /// Constraints.
+    #[serde(default)]
+    pub constraint: Vec<Constraint>,
+    /// Load cases (default: one, with no settings).
+    #[serde(default)]
+    pub load_case: Vec<LoadCase>,
+}
+
+/// Parses and checks an optimisation file against `model`.
+pub fn parse(text: &str, origin: &str, model: &dyn Model) -> Result<OptimizationFile, String> {
+    let mut f: OptimizationFile =
+        toml::from_str(text).map_err(|e| format!("{origin}: {}", e.to_string().replace('\n', " ")))?;
+    if f.model != model.name() {
+        return Err(format!("{origin}: model `{}` is not `{}`", f.model, model.name()));
+    }
+    if f.variable.is_empty() {
+        return Err(format!("{origin}: no [[variable]]"));
+    }
+    if f.objective.is_empty() {
+        return Err(format!("{origin}: no [[objective]]"));
+    }
+    let params = model.parameters();
+    let known = |p: &str| params.iter().find(|e| e.path == p);
+    for v in &f.variable {
+        let e = known(&v.path).ok_or_else(|| {
+            format!(
+                "{origin}: variable `{}` is not a parameter of `{}`",
+                v.path, f.model
+            )
+        })?;
+        match (&v.values, v.min, v.max) {
+            (Some(vals), None, None) if !vals.is_empty() => {
+                if let Some(bad) = vals
+                    .iter()
+                    .find(|x| !(x.is_finite() && **x >= e.info.min && **x <= e.info.max))
+                {
+                    return Err(format!(
+                        "{origin}: variable `{}`: value {bad} outside [{}, {}]",
+                        v.path, e.info.min, e.info.max
+                    ));
+                }
+            }
+            (None, Some(lo), Some(hi)) if lo < hi && lo >= e.info.min && hi <= e.info.max => {}
+            _ => {
+                return Err(format!(
+                    "{origin}: variable `{}` needs either `values` or `min` < `max` within [{}, {}]",
+                    v.path, e.info.min, e.info.max
+                ))
+            }
+        }
+    }
+    let metrics: Vec<&str> = model.metrics().iter().map(|m| m.name).collect();
+    for m in f
+        .objective
+        .iter()
+        .map(|t| &t.metric)
+        .chain(f.constraint.iter().map(|c| &c.metric))
+    {
+        if !metrics.contains(&m.as_str()) {
+            return Err(format!(
+                "{origin}: `{m}` is not a metric of `{}` (`cranesim metrics {}`)",
+                f.model, f.model
+            ));
+        }
+    }
+    if f.load_case.is_empty() {
+        f.load_case.push(LoadCase {
+            name: "case".into(),
+            set: BTreeMap::new(),
+        });
+    }
+    Ok(f)
+}
+
+/// The result of an optimisation.
+pub struct OptimizationResult {
+    /// Every evaluation (design values in the variables' units).
+    pub history: Vec<(Evaluation, Vec<f64>)>,
+    /// Best design (path, value).
+    pub best: Vec<(String, f64)>,
+    /// Best objective.
+    pub best_objective: f64,
+    /// Whether the method converged.
+    pub converged: bool,
+}
+
+impl OptimizationFile {
+    /// Design values of the internal coordinates `u` (discrete: index rounded).
+    fn design(&self, u: &[f64]) -> Vec<f64> {
+        self.variable
+            .iter()
+            .zip(u)
+            .map(|(v, &x)| match &v.values {
+                Some(vals) => vals[(x.round().max(0.0) as usize).min(vals.len() - 1)],
+                None => x,
+            })
+            .collect()
+    }
+
+    /// Bounds of the internal coordinates.
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.variable
+            .iter()
+            .map(|v| match &v.values {
+                Some(vals) => (-0.49, vals.len() as f64 - 0.51),
+                None => (v.min.unwrap_or(0.0), v.max.unwrap_or(1.0)),
+            })
+            .unzip()
+    }
+
+    /// Metric values per load case of a design (NaN on a failed run).
+    fn evaluate(&self, model: &dyn Model, design: &[f64]) -> Vec<BTreeMap<String, f64>> {
+        self.load_case
+            .iter()
+            .map(|case| {
+                let mut ov: Vec<(String, f64)> = self.set.iter().map(|(k, v)| (k.clone(), *v)).collect();
+                ov.extend(case.set.iter().map(|(k, v)| (k.clone(), *v)));
+                ov.extend(
+                    self.variable
+                        .iter()
+                        .zip(design)
+                        .map(|(v, &x)| (v.path.clone(), x)),
+                );
+                match model.simulate(&ov, &RunOptions::recording(None)) {
+                    Ok(out) => out
+                        .metrics
+                        .iter()
+                        .map(|m| (m.name.to_string(), m.value))
+                        .collect(),
+                    Err(_) => BTreeMap::new(),
+                }
+            })
+            .collect()
+    }
+
+    /// The objective of metric values `m` against the nominal `nominal`.
+    fn objective(&self, m: &[BTreeMap<String, f64>], nominal: &[BTreeMap<String, f64>]) -> f64 {
+        let mut total = 0.0;
+        for (case, nom) in m.iter().zip(nominal) {
+            for t in &self.objective {
+                let v = *case.get(&t.metric).unwrap_or(&f64::NAN);
+                let scale = if t.normalise {
+                    *nom.get(&t.metric).unwrap_or(&f64::NAN)
+                } else {
+                    1.0
+                };
+                total += t.weight * v / scale;
+            }
+            for c in &self.constraint {
+                let v = *case.get(&c.metric).unwrap_or(&f64::NAN);
+                for (limit, over) in [
+                    (c.max, v - c.max.unwrap_or(0.0)),
+                    (c.min, c.min.unwrap_or(0.0) - v),
+                ] {
+                    if let Some(l) = limit {
+                        if over > 0.0 {
+                            total += c.penalty * (over / l.abs().max(f64::MIN_POSITIVE)).powi(2);
+                        }
+                    }
+                }
+            }
+        }
+        total
+    }
+
+    /// Runs the optimisation of `model`.
+    pub fn run(&self, model: &dyn Model) -> OptimizationResult {
+        // The nominal design: the model's values of the variables after [set].
+        let mut defaults = model.parameters();
+        let mut prm_values: BTreeMap<String, f64> = defaults.drain(..).map(|e| (e.path, e.value)).collect();
+        prm_values.extend(self.set.clone());
+        let nominal_design: Vec<f64> = self.variable.iter().map(|v| prm_values[&v.path]).collect();
+        let nominal = self.evaluate(model, &nominal_design);
+        let (lo, hi) = self.bounds();
+        let opts = ComplexRf {
+            points: self.points,
+            max_evaluations: self.max_evaluations,
+            ..ComplexRf::default()
+        };
+        let mut stream = ModelStream::new(self.seed, 0);
+        let objective_of = |u: &[f64]| self.objective(&self.evaluate(model, &self.design(u)), &nominal);
+        let outcome = minimize(
+            &opts,
+            &lo,
+            &hi,
+            |us| us.par_iter().map(|u| objective_of(u)).collect(),
+            objective_of,
+            || stream.uniform(),
+        );
+        let best = self
+            .variable
+            .iter()
+            .map(|v| v.path.clone())
+            .zip(self.design(&outcome.best))
+            .collect();
+        let history = outcome
+            .history
+            .iter()
+            .map(|e| (e.clone(), self.design(&e.x)))
+            .collect();
+        OptimizationResult {
+            history,
+            best,
+            best_objective: outcome.best_f,
+            converged: outcome.converged,
+        }
+    }
+}
+
+/// The best design as a `[set]` table.
+pub fn best_as_toml(r: &OptimizationResult, f: &OptimizationFile) -> String {
+    let mut s = format!(
+        "# Best design of `{}` (model {}): objective {:.6e}, {} evaluations{}\n[set]\n",
+        f.name,
+        f.model,
+        r.best_objective,
+        r.history.len(),
+        if r.converged {
+            ", converged"
+        } else {
+            ", not converged"
+        }
+    );
+    for (p, v) in &r.best {
+        s += &format!("\"{p}\" = {v:e}\n");
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FILE: &str = r#"
+name = "psi"
+model = "boom"
+max_evaluations = 40
+[[variable]]
+path = "cbv.psi"
+values = [1.0, 1.5, 2.25, 3.0, 4.0, 5.0]
+[[objective]]
+metric = "oscillation_p2"
+normalise = true
+"#;
+
+    /// The lowering oscillation grows with the pilot ratio (paper III §4.4,
+    /// tested in the boom): minimising it picks the smallest ratio, 1.
+    #[test]
+    fn picks_the_pilot_ratio_with_the_least_oscillation() {
+        let model = crate::models::find("boom").unwrap();
+        let f = parse(FILE, "t.toml", model).unwrap();
+        let r = f.run(model);
+        assert_eq!(
+            r.best,
+            vec![("cbv.psi".to_string(), 1.0)],
+            "{}",
+            best_as_toml(&r, &f)
+        );
+        assert!(
+            r.best_objective < 0.5,
+            "normalised by psi = 3: {}",
+            r.best_objective
+        );
+        // Deterministic for the seed.
+        let again = f.run(model);
+        assert_eq!(again.best, r.best);
+        assert_eq!(again.history.len(), r.history.len());
+    }
+
+    #[test]
+    fn bad_files_are_refused_in_one_line() {
+        let model = crate::models::find("boom").unwrap();
+        for (text, want) in [
+            (FILE.replace("cbv.psi", "cbv.pzi"), "not a parameter"),
+            (FILE.replace("oscillation_p2", "nosuch"), "not a metric"),
+            (
+                FILE.replace("values = [1.0, 1.5, 2.25, 3.0, 4.0, 5.0]", "min = 3.0\nmax = 2.0"),
+                "needs either",
+            ),
+            (format!("{FILE}\nbogus = 1\n"), "bogus"),
+            (
+                FILE.replace("model = \"boom\"", "model = \"c2\""),
+                "is not `boom`",
+            ),
+        ] {
+            let e = parse(&text, "t.toml", model).unwrap_err();
+            assert!(e.contains(want) && !e.contains('\n'), "{e}");
+        }
+    }
+}
