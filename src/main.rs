@@ -7,7 +7,8 @@
 //! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
 //! * `cranesim summarize FILE [--json]` — a results file at a glance;
 //! * `cranesim compare A B [--json]` — two results files of the same model side by side;
-//! * `cranesim merge OUT SHARD... [--force]` — the shards of one run joined into one table.
+//! * `cranesim merge OUT SHARD... [--force]` — the shards of one run joined into one table;
+//! * `cranesim optimize FILE` — a design optimised with the Complex-RF method.
 
 mod compare;
 mod diagnose;
@@ -73,6 +74,20 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Optimise a design with the Complex-RF method (paper III §5.2): an optimisation file (TOML).
+    Optimize {
+        /// The optimisation file.
+        file: PathBuf,
+        /// Every evaluation as Parquet (default: <name>.evaluations.parquet).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The best design as a [set] TOML (default: <name>.best.toml).
+        #[arg(long)]
+        best: Option<PathBuf>,
+        /// Overwrite existing outputs.
+        #[arg(long)]
+        force: bool,
+    },
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -119,6 +134,41 @@ enum Command {
     },
 }
 
+/// `cranesim optimize FILE [--out F] [--best F] [--force]`.
+fn optimize(
+    file: &std::path::Path,
+    out: Option<PathBuf>,
+    best: Option<PathBuf>,
+    force: bool,
+) -> Result<(), String> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let origin = file.display().to_string();
+    let model_name = scenarios::optimize::model_name(&text, &origin)?;
+    let model = models::find(&model_name).map_err(|e| format!("{origin}: {e}"))?;
+    let f = scenarios::optimize::parse(&text, &origin, model)?;
+    let out = out.unwrap_or_else(|| PathBuf::from(format!("{}.evaluations.parquet", f.name)));
+    let best = best.unwrap_or_else(|| PathBuf::from(format!("{}.best.toml", f.name)));
+    for p in [&out, &best] {
+        if p.exists() && !force {
+            return Err(format!(
+                "{}: the file exists; pass --force to overwrite it",
+                p.display()
+            ));
+        }
+    }
+    let r = f.run(model);
+    scenarios::optimize::write_evaluations(&out, &r, &f, model, &text)?;
+    let toml_text = scenarios::optimize::best_as_toml(&r, &f);
+    std::fs::write(&best, &toml_text).map_err(|e| format!("{}: {e}", best.display()))?;
+    print!("{toml_text}");
+    println!(
+        "evaluations written to {}, best design to {}",
+        out.display(),
+        best.display()
+    );
+    Ok(())
+}
+
 /// `cranesim merge OUT SHARD... [--force]`.
 fn merge_shards(out: &std::path::Path, shards: &[PathBuf], force: bool) -> Result<(), String> {
     if out.extension().is_none_or(|e| e != "parquet") {
@@ -159,6 +209,12 @@ fn main() -> ExitCode {
         },
         Command::Show { name } => run::show(&name),
         Command::Merge { out, shards, force } => merge_shards(&out, &shards, force),
+        Command::Optimize {
+            file,
+            out,
+            best,
+            force,
+        } => optimize(&file, out, best, force),
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Diagnose(args) => diagnose::run(args),

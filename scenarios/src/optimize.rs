@@ -39,7 +39,6 @@
 //! nearest listed value. A design whose run fails is the worst (+inf).
 
 use engine::optimize::{minimize, ComplexRf, Evaluation};
-use engine::params::Parameters;
 use engine::sim::{Model, ModelStream, RunOptions};
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -147,6 +146,15 @@ pub struct OptimizationFile {
     /// Load cases (default: one, with no settings).
     #[serde(default)]
     pub load_case: Vec<LoadCase>,
+}
+
+/// The `model` key of an optimisation file's text.
+pub fn model_name(text: &str, origin: &str) -> Result<String, String> {
+    text.parse::<toml::Table>()
+        .map_err(|e| format!("{origin}: {}", e.to_string().replace('\n', " ")))?
+        .get("model")
+        .and_then(|m| m.as_str().map(String::from))
+        .ok_or_else(|| format!("{origin}: no `model = \"NAME\"`"))
 }
 
 /// Parses and checks an optimisation file against `model`.
@@ -348,6 +356,71 @@ impl OptimizationFile {
             converged: outcome.converged,
         }
     }
+}
+
+/// Writes every evaluation to `path` (Parquet): `evaluation`, `iteration`,
+/// each variable (its unit from the model) and `objective`; the file text in
+/// the metadata `cranesim.optimization`.
+pub fn write_evaluations(
+    path: &std::path::Path,
+    r: &OptimizationResult,
+    f: &OptimizationFile,
+    model: &dyn Model,
+    text: &str,
+) -> Result<(), String> {
+    use arrow_array::{ArrayRef, Float64Array, RecordBatch, UInt64Array};
+    use arrow_schema::{DataType, Field, Schema};
+    use std::sync::Arc;
+    let params = model.parameters();
+    let mut fields = vec![
+        Field::new("evaluation", DataType::UInt64, false),
+        Field::new("iteration", DataType::UInt64, false),
+    ];
+    for v in &f.variable {
+        let unit = params
+            .iter()
+            .find(|e| e.path == v.path)
+            .map_or("", |e| e.info.unit);
+        fields.push(engine::output::field_with_unit(
+            &v.path,
+            unit,
+            "design variable",
+            false,
+        ));
+    }
+    fields.push(engine::output::field_with_unit(
+        "objective",
+        "-",
+        "objective (+inf: the run failed)",
+        false,
+    ));
+    let schema = Arc::new(Schema::new(fields));
+    let mut cols: Vec<ArrayRef> = vec![
+        Arc::new(UInt64Array::from_iter_values(0..r.history.len() as u64)),
+        Arc::new(UInt64Array::from_iter_values(
+            r.history.iter().map(|(e, _)| e.iteration as u64),
+        )),
+    ];
+    for i in 0..f.variable.len() {
+        cols.push(Arc::new(Float64Array::from_iter_values(
+            r.history.iter().map(|(_, d)| d[i]),
+        )));
+    }
+    cols.push(Arc::new(Float64Array::from_iter_values(
+        r.history.iter().map(|(e, _)| e.f),
+    )));
+    let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?;
+    let meta = vec![
+        (
+            "cranesim.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        ("cranesim.optimization".to_string(), text.to_string()),
+        ("cranesim.model".to_string(), f.model.clone()),
+    ];
+    let mut out = engine::output::ParquetFile::create(path, &schema, &meta)?;
+    out.write(&batch)?;
+    out.finish()
 }
 
 /// The best design as a `[set]` table.
