@@ -183,9 +183,11 @@ pub fn shard_file_name(path: &std::path::Path, k: u64, n: u64) -> PathBuf {
 
 /// `cranesim run`; returns the exit code (0, or 130/143 when interrupted).
 pub fn run(mut args: RunArgs) -> Result<u8, String> {
-    let auto_shard = args.shard.as_deref() == Some("auto");
-    if auto_shard {
-        let (k, n) = slurm_shard(|v| std::env::var(v).ok())?;
+    let auto_shard = match args.shard.as_deref() {
+        Some("auto") => Some(slurm_shard(|v| std::env::var(v).ok())?),
+        _ => None,
+    };
+    if let Some((k, n)) = auto_shard {
         args.shard = Some(format!("{k}/{n}"));
     }
     let (text, origin) = load_scenario(args.scenario.as_deref())?;
@@ -219,10 +221,9 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.parquet", plan.scenario.name)));
-    if auto_shard {
+    if let Some((k, n)) = auto_shard {
         // Each array task writes its own file; a re-queued task (the same K)
         // finds its parts and resumes them (or, finished, leaves the file).
-        let (k, n) = slurm_shard(|v| std::env::var(v).ok())?;
         out = shard_file_name(&out, k, n);
         args.timeseries = args.timeseries.as_ref().map(|t| shard_file_name(t, k, n));
         if scenarios::parts::partial_dir(&out).exists() || out.exists() {

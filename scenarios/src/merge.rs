@@ -39,6 +39,8 @@ pub struct Shard {
     pub rows: u64,
     /// Its key-value metadata.
     pub metadata: BTreeMap<String, String>,
+    /// Its Arrow schema.
+    pub schema: arrow_schema::SchemaRef,
 }
 
 fn open(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<std::fs::File>, String> {
@@ -82,6 +84,7 @@ pub fn read_shard(path: &Path) -> Result<Shard, String> {
         range,
         rows,
         metadata,
+        schema: b.schema().clone(),
     })
 }
 
@@ -192,9 +195,9 @@ pub fn merge(out: &Path, inputs: &[PathBuf], command: &str) -> Result<u64, Strin
             .map(|f| read_shard(f))
             .collect::<Result<Vec<_>, _>>()?,
     )?;
-    let schema = open(&shards[0].path)?.schema().clone();
+    let schema = shards[0].schema.clone();
     for s in &shards[1..] {
-        if open(&s.path)?.schema().fields() != schema.fields() {
+        if s.schema.fields() != schema.fields() {
             return Err(format!(
                 "{} and {} have different columns: not shards of the same run",
                 shards[0].path.display(),

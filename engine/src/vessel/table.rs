@@ -125,7 +125,6 @@ impl RaoTable {
             }
         }
         let mut omegas: Vec<f64> = grid.keys().map(|k| f64::from_bits(k.0)).collect();
-        omegas.dedup();
         omegas.sort_by(f64::total_cmp);
         omegas.dedup();
         let mut headings: Vec<f64> = grid.keys().map(|k| f64::from_bits(k.1)).collect();

@@ -6,7 +6,7 @@
 
 use super::axis::Axis;
 use super::channels::{channel_infos, Ch};
-use super::circuit::{InnerCircuit, PcCircuit};
+use super::circuit::{InnerCircuit, PcCircuit, Subsystem};
 use super::drive::sequence_duration;
 use super::drive::{Commander, Drive};
 use super::mechanism::{build, KnuckleMechanism, GRAVITY};
@@ -253,6 +253,10 @@ fn run(
         opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
         let lengths = kin.map(|k| k.length);
         let cmd = commander.command(t, lengths, dt);
+        // The base's state and the yoke's position at t, once per step (the
+        // vessel's state sums every wave component).
+        let base_now = base.map(|b| b.state(t));
+        let tip = km.mech.point(km.yoke.0, km.yoke.1);
         if rec.due(t) {
             let mut row = [0.0; Ch::Count as usize];
             row[Ch::X_INNER as usize] = lengths[0];
@@ -283,25 +287,23 @@ fn run(
             row[Ch::U_SPOOL_OUTER as usize] = outer.spool.position;
             row[Ch::X_REF_OUTER as usize] = cmd.x_ref_outer;
             let x3 = lengths[2] - l0[2];
-            let f = engine_flows(&outer_c, &outer.p, outer.spool.position, x3, kin[2].rate);
+            let f = outer_c.flows(&outer.p, outer.spool.position, x3, kin[2].rate);
             row[Ch::Q_CBV1_OUTER as usize] = f.cbv[0].q;
             row[Ch::Q_CBV2_OUTER as usize] = f.cbv[1].q;
-            let tip = km.mech.point(km.yoke.0, km.yoke.1);
             row[Ch::TIP_X as usize] = tip.x;
             row[Ch::TIP_Y as usize] = tip.y;
             if let Some((sea, v)) = vessel {
                 row[Ch::WAVE_ELEVATION as usize] = sea.elevation(t);
                 row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
             }
-            if let Some(b) = base {
-                row[Ch::PAYLOAD_HEAVE as usize] = b.state(t).point_to_world(tip).y - tip.y - heave0;
+            if let Some(b) = &base_now {
+                row[Ch::PAYLOAD_HEAVE as usize] = b.point_to_world(tip).y - tip.y - heave0;
             }
             rec.push(t, &row);
         }
         samples.sample(t, outer.chambers(), lengths, cmd.x_ref_outer);
-        if let Some(b) = base {
-            let tip = km.mech.point(km.yoke.0, km.yoke.1);
-            samples.sample_payload_heave(b.state(t).point_to_world(tip).y - tip.y);
+        if let Some(b) = &base_now {
+            samples.sample_payload_heave(b.point_to_world(tip).y - tip.y);
         }
 
         // Mechanics over [t, t + dt] with the cylinder forces at t.
@@ -330,8 +332,8 @@ fn run(
             km.mech.set_joint_damping(km.jib_joints[i], friction_damping[i]);
             samples.forces[i] = (f_h, 0.0, f_end);
         }
-        let base_loads = base.map(|b| {
-            let loads = apply_base_motion(&mut km.mech, &b.state(t), g_world);
+        let base_loads = base_now.map(|b| {
+            let loads = apply_base_motion(&mut km.mech, &b, g_world);
             (loads, body_motions(&km.mech))
         });
         km.mech.step();
@@ -404,10 +406,4 @@ fn body_motions(mech: &Mechanism) -> Vec<BodyMotion> {
     (0..mech.num_bodies())
         .map(|b| mech.body_motion(BodyId(b)))
         .collect()
-}
-
-/// The outer circuit's flows (for recording).
-fn engine_flows(c: &PcCircuit, p: &[f64; 4], u: f64, x: f64, v: f64) -> super::circuit::Flows<4> {
-    use super::circuit::Subsystem;
-    c.flows(p, u, x, v)
 }
