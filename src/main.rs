@@ -6,10 +6,12 @@
 //! * `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
 //! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
 //! * `cranesim summarize FILE [--json]` — a results file at a glance;
+//! * `cranesim report FILE [--out F] [--by COLUMN] [--timeseries TS]` — one self-contained HTML report;
 //! * `cranesim compare A B [--json]` — two results files of the same model side by side;
 //! * `cranesim merge OUT SHARD... [--force]` — the shards of one run joined into one table;
 //! * `cranesim optimize FILE` — a design optimised with the Complex-RF method.
 
+mod batch_report;
 mod compare;
 mod diagnose;
 mod measure;
@@ -53,6 +55,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write one self-contained HTML report of a results file: provenance, outcomes, distributions, sensitivity, time series.
+    Report(crate::batch_report::ReportArgs),
     /// Compare two results files of the same model: distributions and differences of means with 95 % intervals.
     Compare {
         /// Results file A (the reference).
@@ -217,6 +221,7 @@ fn main() -> ExitCode {
         } => optimize(&file, out, best, force),
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
+        Command::Report(args) => batch_report::run(args),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Measure(args) => measure::run(args),
         Command::Simulate {

@@ -19,6 +19,10 @@ fn ci_runs_scripts_test_which_installs_then_tests_everything() {
         .find("cargo test --workspace --release")
         .expect("scripts/test runs every test");
     assert!(pip < cargo, "installs before testing");
+    let chromium = script
+        .find("apt-get install -y -qq --no-install-recommends chromium")
+        .expect("scripts/test installs headless Chromium for the report tests");
+    assert!(chromium < cargo, "installs Chromium before testing");
     let ci = read(".ci/run");
     let commands: Vec<&str> = ci
         .lines()

@@ -7,10 +7,15 @@
 //! [`stats`] holds the descriptive statistics, [`student_t`] the Student-t
 //! quantile the intervals need, [`summary`] and [`compare`] build what the
 //! commands print (as data, so the CLI renders text or JSON from the same
-//! values).
+//! values); [`rank`] the Spearman sensitivity ranking and [`groups`] the
+//! `--by` split of `cranesim report`, [`timeseries_file`] the time series
+//! it plots.
 
 pub mod compare;
+pub mod groups;
+pub mod rank;
 pub mod results_file;
 pub mod stats;
 pub mod student_t;
 pub mod summary;
+pub mod timeseries_file;

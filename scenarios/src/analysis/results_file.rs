@@ -41,6 +41,9 @@ pub struct ResultsFile {
     pub message: Vec<Option<String>>,
     /// The varied parameters (`cranesim.parameters`), in column order.
     pub parameters: Vec<NumericColumn>,
+    /// The parameters fixed by `[set]` or `--set` (`cranesim.fixed`):
+    /// constant columns.
+    pub fixed: Vec<NumericColumn>,
     /// The metrics (`cranesim.metrics`), in column order.
     pub metrics: Vec<NumericColumn>,
 }
@@ -137,6 +140,7 @@ impl ResultsFile {
             status: status.into_iter().map(Option::unwrap_or_default).collect(),
             message: strings(&all, "message", path)?.unwrap_or_else(|| vec![None; n]),
             parameters: numeric(&param_names)?,
+            fixed: numeric(&fixed_names)?,
             metrics: numeric(&metric_names)?,
             metadata,
         })

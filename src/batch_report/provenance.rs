@@ -1,0 +1,150 @@
+//! What was run: file, scenario, models, seed, cycles, version, command;
+//! the sampled parameters with their distributions and the range drawn;
+//! the fixed ones; the scenario text.
+
+use super::html::{fmt, table, Cell, Page};
+use super::svg::escape;
+use super::Context;
+use scenarios::distribution::Distribution;
+use scenarios::scenario::Scenario;
+
+/// `d` in words, e.g. `uniform on [1500, 5000]`.
+fn describe(d: &Distribution) -> String {
+    let bounds = |min: &Option<f64>, max: &Option<f64>| match (min, max) {
+        (None, None) => String::new(),
+        (lo, hi) => format!(
+            ", truncated to [{}, {}]",
+            lo.map_or("-inf".into(), fmt),
+            hi.map_or("inf".into(), fmt)
+        ),
+    };
+    let list = |v: &[f64]| v.iter().map(|x| fmt(*x)).collect::<Vec<_>>().join(", ");
+    match d {
+        Distribution::Fixed { value } => format!("fixed {}", fmt(*value)),
+        Distribution::Uniform { min, max } => format!("uniform on [{}, {}]", fmt(*min), fmt(*max)),
+        Distribution::Normal { mean, sd, min, max } => {
+            format!("normal, mean {}, sd {}{}", fmt(*mean), fmt(*sd), bounds(min, max))
+        }
+        Distribution::Lognormal {
+            median,
+            sigma,
+            min,
+            max,
+        } => format!(
+            "lognormal, median {}, log-sd {}{}",
+            fmt(*median),
+            fmt(*sigma),
+            bounds(min, max)
+        ),
+        Distribution::Triangular { min, mode, max } => {
+            format!(
+                "triangular on [{}, {}], mode {}",
+                fmt(*min),
+                fmt(*max),
+                fmt(*mode)
+            )
+        }
+        Distribution::Choice { values, weights } => match weights {
+            Some(w) => format!("choice of {{{}}}, weights {{{}}}", list(values), list(w)),
+            None => format!("choice of {{{}}}, equally likely", list(values)),
+        },
+        Distribution::Grid {
+            values,
+            min,
+            max,
+            steps,
+            axis,
+        } => {
+            let points = match (values, min, max, steps) {
+                (Some(v), ..) => format!("{{{}}}", list(v)),
+                (None, Some(a), Some(b), Some(n)) => format!("{n} points on [{}, {}]", fmt(*a), fmt(*b)),
+                _ => "-".into(),
+            };
+            let axis = axis
+                .as_ref()
+                .map(|a| format!(" (axis `{a}`)"))
+                .unwrap_or_default();
+            format!("grid {points}{axis}")
+        }
+    }
+}
+
+/// Appends the section.
+pub fn section(page: &mut Page, cx: &Context, scenario: Option<&Scenario>) {
+    let f = cx.file;
+    page.section("run", "What was run");
+    let meta = |k: &str| f.meta(&format!("cranesim.{k}")).unwrap_or("-").to_string();
+    let mut facts = vec![
+        ("results file", f.path.display().to_string()),
+        ("scenario", scenario.map_or("-".into(), |s| s.name.clone())),
+        ("from", meta("scenario_origin")),
+        (
+            "description",
+            scenario.map_or("-".into(), |s| s.description.clone()),
+        ),
+        ("model(s)", f.model_label()),
+        ("preset", meta("preset")),
+        ("seed", meta("seed")),
+        ("cycles", meta("cycles")),
+        ("cycles in this file", meta("shard")),
+        ("rows", f.status.len().to_string()),
+        ("cranesim version", meta("version")),
+        ("command", meta("command")),
+    ];
+    if let Some(c) = &cx.split.column {
+        facts.push(("split by", c.clone()));
+    }
+    let rows = facts
+        .into_iter()
+        .map(|(k, v)| vec![Cell::text(k), Cell::text(&v)])
+        .collect();
+    page.push(&table(&["", ""], rows));
+
+    page.push("<h3>Sampled parameters</h3>\n");
+    if f.parameters.is_empty() {
+        page.note("No parameter was sampled: every cycle ran the same parameters.");
+    } else {
+        let rows = f
+            .parameters
+            .iter()
+            .map(|p| {
+                let d = scenario
+                    .and_then(|s| s.vary.get(&p.name))
+                    .map_or("- (the file's scenario text is unreadable)".into(), describe);
+                let drawn = scenarios::analysis::stats::sorted_finite(&p.values);
+                let range = match (drawn.first(), drawn.last()) {
+                    (Some(a), Some(b)) => format!("[{}, {}]", fmt(*a), fmt(*b)),
+                    _ => "-".into(),
+                };
+                vec![
+                    Cell::text(&p.name),
+                    Cell::text(&p.unit),
+                    Cell::text(&d),
+                    Cell::num(range),
+                ]
+            })
+            .collect();
+        page.push(&table(
+            &["parameter", "unit", "distribution", "drawn range"],
+            rows,
+        ));
+    }
+    if !f.fixed.is_empty() {
+        page.push("<h3>Fixed parameters ([set], --set)</h3>\n");
+        let rows = f
+            .fixed
+            .iter()
+            .map(|p| {
+                let v = p.values.first().copied().unwrap_or(f64::NAN);
+                vec![Cell::text(&p.name), Cell::text(&p.unit), Cell::num(fmt(v))]
+            })
+            .collect();
+        page.push(&table(&["parameter", "unit", "value"], rows));
+    }
+    if let Some(text) = f.meta("cranesim.scenario") {
+        page.push(&format!(
+            "<details><summary>Scenario file</summary><pre>{}</pre></details>\n",
+            escape(text)
+        ));
+    }
+}
