@@ -9,7 +9,8 @@
 //! * `cranesim report FILE [--out F] [--by COLUMN] [--timeseries TS]` — one self-contained HTML report;
 //! * `cranesim compare A B [--json]` — two results files of the same model side by side;
 //! * `cranesim merge OUT SHARD... [--force]` — the shards of one run joined into one table;
-//! * `cranesim optimize FILE` — a design optimised with the Complex-RF method.
+//! * `cranesim optimize FILE` — a design optimised with the Complex-RF method;
+//! * `cranesim sensitivity [SCENARIO] [--base-samples N]` — Sobol' indices of every metric.
 
 mod batch_report;
 mod compare;
@@ -20,6 +21,7 @@ mod outputs;
 mod plots;
 mod report;
 mod run;
+mod sensitivity;
 mod signals;
 mod simulate;
 mod summarize;
@@ -92,6 +94,8 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// First-order and total Sobol' indices of every metric to the scenario's varied parameters (Saltelli design).
+    Sensitivity(crate::sensitivity::SensitivityArgs),
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -222,6 +226,7 @@ fn main() -> ExitCode {
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Report(args) => batch_report::run(args),
+        Command::Sensitivity(args) => sensitivity::run(args),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Measure(args) => measure::run(args),
         Command::Simulate {

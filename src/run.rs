@@ -258,45 +258,8 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
     for w in plan.warnings() {
         eprintln!("warning: {origin}: {w}");
     }
-    let json_list = |v: Vec<&str>| serde_json::to_string(&v).expect("serialisable");
     let set_json = serde_json::to_string(&plan.scenario.set).expect("serialisable");
-    let metadata = vec![
-        (
-            "cranesim.version".to_string(),
-            env!("CARGO_PKG_VERSION").to_string(),
-        ),
-        (
-            "cranesim.command".to_string(),
-            std::env::args().collect::<Vec<_>>().join(" "),
-        ),
-        ("cranesim.scenario".to_string(), text.clone()),
-        ("cranesim.scenario_origin".to_string(), origin.clone()),
-        ("cranesim.model".to_string(), joined.clone()),
-        (
-            "cranesim.models".to_string(),
-            json_list(names.iter().map(String::as_str).collect()),
-        ),
-        (
-            "cranesim.preset".to_string(),
-            plan.scenario.preset.clone().unwrap_or_default(),
-        ),
-        ("cranesim.seed".to_string(), plan.scenario.seed.to_string()),
-        ("cranesim.cycles".to_string(), plan.cycles.to_string()),
-        ("cranesim.shard".to_string(), format!("{}..{}", range.0, range.1)),
-        ("cranesim.set".to_string(), set_json.clone()),
-        (
-            "cranesim.parameters".to_string(),
-            json_list(plan.varied.iter().map(|v| v.0.as_str()).collect()),
-        ),
-        (
-            "cranesim.fixed".to_string(),
-            json_list(plan.fixed.iter().map(|v| v.0.as_str()).collect()),
-        ),
-        (
-            "cranesim.metrics".to_string(),
-            json_list(plan.metrics.iter().map(|m| m.0.as_str()).collect()),
-        ),
-    ];
+    let metadata = run_metadata(&plan, &text, &origin, &names, range);
     let unfinished =
         scenarios::parts::partial_dir(&out).exists() || scenarios::parts::manifest_path(&out).exists();
     if args.resume && !unfinished && out.exists() {
@@ -427,6 +390,59 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
             .unwrap_or_default()
     );
     too_many_failed(&out, args.max_failed)
+}
+
+/// The key-value metadata of a run's files: version, command, scenario
+/// text and origin, models, preset, seed, cycles, shard, fixed values and
+/// the parameter and metric column lists.
+pub fn run_metadata(
+    plan: &Plan,
+    text: &str,
+    origin: &str,
+    names: &[String],
+    range: (u64, u64),
+) -> Vec<(String, String)> {
+    let json_list = |v: Vec<&str>| serde_json::to_string(&v).expect("serialisable");
+    vec![
+        (
+            "cranesim.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        (
+            "cranesim.command".to_string(),
+            std::env::args().collect::<Vec<_>>().join(" "),
+        ),
+        ("cranesim.scenario".to_string(), text.to_string()),
+        ("cranesim.scenario_origin".to_string(), origin.to_string()),
+        ("cranesim.model".to_string(), names.join(", ")),
+        (
+            "cranesim.models".to_string(),
+            json_list(names.iter().map(String::as_str).collect()),
+        ),
+        (
+            "cranesim.preset".to_string(),
+            plan.scenario.preset.clone().unwrap_or_default(),
+        ),
+        ("cranesim.seed".to_string(), plan.scenario.seed.to_string()),
+        ("cranesim.cycles".to_string(), plan.cycles.to_string()),
+        ("cranesim.shard".to_string(), format!("{}..{}", range.0, range.1)),
+        (
+            "cranesim.set".to_string(),
+            serde_json::to_string(&plan.scenario.set).expect("serialisable"),
+        ),
+        (
+            "cranesim.parameters".to_string(),
+            json_list(plan.varied.iter().map(|v| v.0.as_str()).collect()),
+        ),
+        (
+            "cranesim.fixed".to_string(),
+            json_list(plan.fixed.iter().map(|v| v.0.as_str()).collect()),
+        ),
+        (
+            "cranesim.metrics".to_string(),
+            json_list(plan.metrics.iter().map(|m| m.0.as_str()).collect()),
+        ),
+    ]
 }
 
 /// Exit code after a finished batch: [`TOO_MANY_FAILED_EXIT`] (with a

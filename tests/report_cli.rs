@@ -181,6 +181,37 @@ fn split_by_pilot_ratio_opens_in_chromium() {
     assert!(!html.contains("paired t interval"));
 }
 
+/// `--sobol`: the indices of `cranesim sensitivity` as bar charts and the
+/// ranking against Spearman's, rendered in Chromium; the leader of p2_hold
+/// by total index is the payload, as the Spearman ranking says.
+#[test]
+fn sobol_section_opens_in_chromium() {
+    let d = scratch_dir("report", "sobol");
+    let (ix, ev, out) = (d.join("ix.parquet"), d.join("ev.parquet"), d.join("sobol.html"));
+    let sc = format!("{}/tests/data/short.toml", env!("CARGO_MANIFEST_DIR"));
+    ok(&[
+        "sensitivity",
+        &sc,
+        "--base-samples",
+        "32",
+        "--out",
+        s(&ix),
+        "--evaluations",
+        s(&ev),
+        "--quiet",
+    ]);
+    ok(&["report", s(&ev), "--sobol", s(&ix), "--out", s(&out)]);
+    let html = assert_renders(&out, &d, 2000);
+    assert_self_contained(&html);
+    assert!(html.contains("id=\"sobol\""));
+    let row = html
+        .lines()
+        .find(|l| l.starts_with("<tr><td class=\"l\">p2_hold (boom)</td>"))
+        .expect("a ranking row of p2_hold");
+    assert!(row.contains("<td class=\"l\">geometry.mass "), "{row}");
+    assert!(row.contains("<td class=\"l\">yes</td>"), "{row}");
+}
+
 /// t quantiles t_{0.975, df} (standard tables) for the paired interval.
 fn t975(df: usize) -> f64 {
     [
@@ -330,6 +361,14 @@ fn report_refuses_bad_requests_and_writes_nothing() {
             &["not a readable Parquet file"],
         ),
         (vec!["--max-points", "0"], &["--max-points"]),
+        (
+            vec!["--sobol", s(&not_parquet)],
+            &["--sobol", "not a readable Parquet file"],
+        ),
+        (
+            vec!["--sobol", s(&res)],
+            &["--sobol", "no `metric` column", "cranesim sensitivity"],
+        ),
     ];
     for (extra, words) in cases {
         let mut args = vec!["report", s(&res), "--out", &out_s];

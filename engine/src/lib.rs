@@ -9,6 +9,7 @@ pub mod metrics;
 pub mod optimize;
 pub mod output;
 pub mod params;
+pub mod sensitivity;
 pub mod sim;
 pub mod vessel;
 pub mod waves;

@@ -326,6 +326,54 @@ impl Distribution {
     }
 }
 
+impl Distribution {
+    /// The inverse CDF at `u` in (0, 1), truncated to [lo, hi] as
+    /// [`Distribution::sample`] truncates: what a quasi-random design (the
+    /// Sobol' points of `cranesim sensitivity`) maps its uniform
+    /// coordinates through. Normal and lognormal: x = μ + σ Φ⁻¹(Φ(α) + u
+    /// (Φ(β) − Φ(α))) between the standardised bounds α, β (in log space
+    /// for the lognormal); choice: the value whose cumulative weight first
+    /// exceeds u; a grid: its points, equally likely.
+    pub fn quantile(&self, u: f64, lo: f64, hi: f64) -> f64 {
+        use statrs::distribution::{ContinuousCDF, Normal as StdNormal};
+        let unit = StdNormal::standard();
+        let u = u.clamp(f64::MIN_POSITIVE, 1.0 - f64::EPSILON);
+        let normal_between = |mu: f64, sigma: f64, a: f64, b: f64| {
+            let (pa, pb) = (unit.cdf((a - mu) / sigma), unit.cdf((b - mu) / sigma));
+            let p = (pa + u * (pb - pa)).clamp(f64::MIN_POSITIVE, 1.0 - f64::EPSILON);
+            mu + sigma * unit.inverse_cdf(p)
+        };
+        let pick = |n: usize| ((u * n as f64).floor() as usize).min(n - 1);
+        match self {
+            Distribution::Fixed { value } => *value,
+            Distribution::Uniform { min, max } => (min * (1.0 - u) + max * u).clamp(*min, *max),
+            Distribution::Triangular { min, mode, max } => triangular_inverse(u, *min, *mode, *max),
+            Distribution::Normal { mean, sd, min, max } => {
+                let (a, b) = (min.unwrap_or(lo).max(lo), max.unwrap_or(hi).min(hi));
+                normal_between(*mean, *sd, a, b).clamp(a, b)
+            }
+            Distribution::Lognormal {
+                median,
+                sigma,
+                min,
+                max,
+            } => {
+                let (a, b) = (min.unwrap_or(lo).max(lo), max.unwrap_or(hi).min(hi));
+                let la = if a > 0.0 { a.ln() } else { f64::NEG_INFINITY };
+                normal_between(median.ln(), *sigma, la, b.ln()).exp().clamp(a, b)
+            }
+            Distribution::Choice { values, weights } => match weights {
+                None => values[pick(values.len())],
+                Some(w) => values[weighted_index(w, u)],
+            },
+            Distribution::Grid { .. } => {
+                let points = self.grid_points().expect("validated");
+                points[pick(points.len())]
+            }
+        }
+    }
+}
+
 /// The triangular distribution's inverse CDF at `u` in [0, 1) on
 /// [a, b] with mode c: a + sqrt(u (b-a)(c-a)) below the mode, b -
 /// sqrt((1-u)(b-a)(b-c)) above. Written with square roots of each factor and
@@ -407,6 +455,45 @@ mod tests {
             .filter(|&c| d.sample(&mut cycle_stream(3, c), 0.0, 10.0) == values[0])
             .count();
         hits as f64 / n as f64
+    }
+
+    /// The inverse CDFs against closed forms: the median of a normal is its
+    /// mean, its 97.5 % point mean + 1.959964 sd; a lognormal's median is its
+    /// median; truncation maps (0, 1) onto [min, max]; a choice with
+    /// weights 1:3 gives the first value below u = 0.25.
+    #[test]
+    fn quantiles_match_closed_forms() {
+        let n = Distribution::Normal {
+            mean: 580.0,
+            sd: 100.0,
+            min: None,
+            max: None,
+        };
+        assert!((n.quantile(0.5, -1e9, 1e9) - 580.0).abs() < 1e-9);
+        assert!((n.quantile(0.975, -1e9, 1e9) - (580.0 + 195.9964)).abs() < 1e-3);
+        let t = Distribution::Normal {
+            mean: 580.0,
+            sd: 100.0,
+            min: Some(500.0),
+            max: Some(600.0),
+        };
+        assert!((t.quantile(1e-12, -1e9, 1e9) - 500.0).abs() < 1e-6);
+        assert!((t.quantile(1.0 - 1e-12, -1e9, 1e9) - 600.0).abs() < 1e-6);
+        let l = Distribution::Lognormal {
+            median: 8e8,
+            sigma: 0.3,
+            min: Some(3e8),
+            max: Some(1.8e9),
+        };
+        // The truncation is nearly symmetric in log space: median ~ 8e8.
+        assert!((l.quantile(0.5, 0.0, 1e12) / 8e8 - 1.0).abs() < 0.01);
+        let c = Distribution::Choice {
+            values: vec![1.0, 3.0],
+            weights: Some(vec![1.0, 3.0]),
+        };
+        assert_eq!((c.quantile(0.2, 0.0, 5.0), c.quantile(0.3, 0.0, 5.0)), (1.0, 3.0));
+        let u = Distribution::Uniform { min: 2.0, max: 4.0 };
+        assert_eq!(u.quantile(0.25, 0.0, 5.0), 2.5);
     }
 
     #[test]

@@ -16,5 +16,6 @@ pub mod progress;
 pub mod rng;
 pub mod runner;
 pub mod scenario;
+pub mod sensitivity;
 pub mod synth;
 pub mod table;

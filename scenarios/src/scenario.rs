@@ -184,6 +184,10 @@ pub struct Plan {
     pub metrics: Vec<(String, &'static str, &'static str)>,
     /// Channels kept for time series (the union over the models, in first-seen order).
     pub channels: Vec<ChannelInfo>,
+    /// A design of experiments replacing the draws: row `cycle` holds the
+    /// varied values of that cycle (column order of [`Plan::varied`]); set
+    /// by `cranesim sensitivity` for its Saltelli design (None: draw).
+    pub design: Option<std::sync::Arc<Vec<Vec<f64>>>>,
 }
 
 /// Where a parameter column's values come from.
@@ -554,6 +558,7 @@ impl Plan {
             cycles,
             metrics,
             channels,
+            design: None,
         })
     }
 
@@ -612,9 +617,13 @@ impl Plan {
         Instant::now().checked_add(budget)
     }
 
-    /// The varied parameter values of cycle `cycle`: grid axes enumerated in
-    /// mixed radix (first axis slowest), the rest drawn from the cycle's stream.
+    /// The varied parameter values of cycle `cycle`: the design's row if
+    /// the plan has one; else grid axes enumerated in mixed radix (first
+    /// axis slowest), the rest drawn from the cycle's stream.
     pub fn sample(&self, cycle: u64) -> Vec<f64> {
+        if let Some(rows) = self.design.as_ref().and_then(|d| d.get(cycle as usize)) {
+            return rows.clone();
+        }
         let mut rng = crate::rng::cycle_stream(self.scenario.seed, cycle);
         let mut values = vec![0.0; self.varied.len()];
         let mut rest = cycle % self.grid_size;

@@ -6,7 +6,8 @@
 //! version, command, parameters and their distributions), [`outcomes`]
 //! (status counts and the failures' reasons), [`distributions`] (each
 //! metric's histogram and statistics), [`influence`] (Spearman ranking and
-//! metric against each sampled parameter), [`differences`] (each group
+//! metric against each sampled parameter), [`sobol`] (the indices of
+//! `cranesim sensitivity`, with `--sobol`), [`differences`] (each group
 //! against the first, paired by cycle where the design pairs them) and
 //! [`series`] (selected cycles of a `--timeseries` file). With `--by` every
 //! figure and table is split by that column's values. Figures are inline
@@ -21,6 +22,7 @@ mod outcomes;
 mod provenance;
 mod scale;
 mod series;
+mod sobol;
 mod svg;
 
 use scenarios::analysis::groups::Split;
@@ -48,6 +50,9 @@ pub struct ReportArgs {
     /// Only these metrics (repeatable; default: all). The first one also picks the plotted cycles.
     #[arg(long = "metric", value_name = "NAME")]
     pub metrics: Vec<String>,
+    /// Sobol' indices of the same scenario (`cranesim sensitivity --out FILE`): bar charts and the ranking against Spearman's.
+    #[arg(long, value_name = "FILE")]
+    pub sobol: Option<PathBuf>,
     /// Plot these recorded cycles (comma-separated indices; default: lowest, median and highest of the first metric).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub cycles: Vec<u64>,
@@ -181,6 +186,22 @@ pub fn run(args: ReportArgs) -> Result<(), String> {
         None if !args.cycles.is_empty() => return Err("--cycles needs --timeseries".into()),
         None => None,
     };
+    let sobol = match &args.sobol {
+        Some(p) => {
+            let rows = scenarios::sensitivity::read_indices(p)?;
+            if !rows.iter().any(|r| cx.metrics.iter().any(|m| m.name == r.metric)) {
+                return Err(format!(
+                    "--sobol {}: none of its metrics is among the reported metrics of {}",
+                    p.display(),
+                    args.results.display()
+                ));
+            }
+            let theirs = scenarios::analysis::results_file::file_metadata(p)?;
+            let same = theirs.get("cranesim.scenario").map(String::as_str) == file.meta("cranesim.scenario");
+            Some((rows, same))
+        }
+        None => None,
+    };
     let scenario = file
         .meta("cranesim.scenario")
         .and_then(|t| scenarios::scenario::parse(t, "the file's scenario").ok());
@@ -193,6 +214,12 @@ pub fn run(args: ReportArgs) -> Result<(), String> {
     outcomes::section(&mut page, &cx);
     distributions::section(&mut page, &cx);
     influence::section(&mut page, &cx);
+    if let (Some((rows, same)), Some(p)) = (&sobol, &args.sobol) {
+        sobol::section(&mut page, &cx, rows, &p.display().to_string());
+        if !same {
+            page.note("Note: the indices were computed for another scenario text than this results file's.");
+        }
+    }
     if cx.is_split() {
         differences::section(&mut page, &cx);
     }

@@ -297,6 +297,19 @@ impl Chart {
         );
     }
 
+    /// A horizontal bar from data x = 0 to `value` at row centre y, `height`
+    /// px tall.
+    pub fn hbar(&mut self, value: f64, y: f64, height: f64, colour: &str) {
+        let (a, b) = (self.px(0.0), self.px(value));
+        let _ = write!(
+            self.svg,
+            r#"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{height}" fill="{colour}"/>"#,
+            a.min(b),
+            self.py(y) - height / 2.0,
+            (b - a).abs()
+        );
+    }
+
     /// A vertical reference line at data x.
     pub fn vline(&mut self, x: f64, colour: &str) {
         let p = self.px(x);

@@ -1,0 +1,232 @@
+//! `cranesim sensitivity`: the Sobol' indices of every metric of a scenario
+//! to its varied parameters (issue 13 item 3).
+//!
+//! The scenario's `[vary]` distributions are the inputs: a Saltelli design
+//! of N base samples ([`engine::sensitivity::design`], N (k + 2) rows) is
+//! drawn in the unit hypercube from a Sobol' sequence scrambled with the
+//! scenario's seed, and each coordinate is mapped through its parameter's
+//! inverse CDF ([`Distribution::quantile`]). The plan then runs that design
+//! as its cycles on the ordinary batch runner (parallel, deterministic,
+//! failures recorded), and the indices are estimated from the results file
+//! per model and metric, with bootstrap intervals.
+//!
+//! Inputs are assumed independent (the scenario draws them so): Sobol'
+//! indices of dependent inputs need other estimators.
+
+use crate::analysis::results_file::ResultsFile;
+use crate::distribution::Distribution;
+use crate::scenario::Plan;
+use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_schema::{DataType, Field, Schema};
+use engine::output::{field_with_unit, ParquetFile};
+use engine::sensitivity::{design, rows_per_sample, sobol_indices, sobol_sequence::MAX_DIMENSIONS};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Most inputs: the design uses a 2k-dimensional Sobol' sequence.
+pub const MAX_INPUTS: usize = MAX_DIMENSIONS / 2;
+
+/// Stream of the bootstrap resamples, apart from the design's.
+const BOOTSTRAP_STREAM: u64 = 0x5a17_e111;
+
+/// Sets the plan's cycles to the Saltelli design of `base_samples` base
+/// samples for its varied parameters. Errors: nothing varied, too many
+/// inputs, fewer than 2 base samples.
+pub fn use_saltelli_design(plan: &mut Plan, base_samples: u64) -> Result<(), String> {
+    let k = plan.varied.len();
+    if k == 0 {
+        return Err(
+            "the scenario varies no parameter; a sensitivity study needs at least one [vary] entry".into(),
+        );
+    }
+    if k > MAX_INPUTS {
+        return Err(format!(
+            "the scenario varies {k} parameters; a Sobol' analysis here takes at most {MAX_INPUTS} (screen them first)"
+        ));
+    }
+    if base_samples < 2 {
+        return Err(format!(
+            "--base-samples {base_samples}: at least 2 (a power of two, e.g. 512)"
+        ));
+    }
+    let rows = base_samples
+        .checked_mul(rows_per_sample(k) as u64)
+        .filter(|r| *r <= crate::limits::MAX_CYCLES_PER_RUN)
+        .ok_or_else(|| {
+            format!(
+                "--base-samples {base_samples}: {base_samples} x {} evaluations is more than one run takes ({})",
+                rows_per_sample(k),
+                crate::limits::MAX_CYCLES_PER_RUN
+            )
+        })?;
+    let unit = design(k, base_samples as usize, plan.scenario.seed);
+    let mapped: Vec<Vec<f64>> = unit
+        .iter()
+        .map(|u| {
+            plan.varied
+                .iter()
+                .zip(u)
+                .map(|((_, d, e), &x): (&(String, Distribution, _), &f64)| {
+                    d.quantile(x, e.info.min, e.info.max)
+                })
+                .collect()
+        })
+        .collect();
+    plan.design = Some(Arc::new(mapped));
+    plan.cycles = rows;
+    Ok(())
+}
+
+/// One metric's indices to one parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IndexRow {
+    /// Model name.
+    pub model: String,
+    /// Metric name.
+    pub metric: String,
+    /// Parameter path.
+    pub parameter: String,
+    /// First-order index and its 95 % interval.
+    pub s1: (f64, f64, f64),
+    /// Total index and its 95 % interval.
+    pub st: (f64, f64, f64),
+    /// Base samples used (all their rows ok).
+    pub used: u64,
+}
+
+/// The indices of every model and metric of `file`, the results of a
+/// Saltelli design with `parameters` as inputs (rows in cycle order per
+/// model). A metric without variance, or with fewer than 2 usable base
+/// samples, has no rows.
+pub fn indices(file: &ResultsFile, resamples: usize, seed: u64) -> Vec<IndexRow> {
+    let k = file.parameters.len();
+    let mut out = Vec::new();
+    for model in file.models() {
+        let mut rows = file.rows_of(&model);
+        rows.sort_by_key(|&i| file.cycle[i]);
+        for m in &file.metrics {
+            let y: Vec<f64> = rows
+                .iter()
+                .map(|&i| {
+                    if file.status[i] == "ok" {
+                        m.values[i]
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect();
+            let Some(r) = sobol_indices(&y, k, resamples, seed ^ BOOTSTRAP_STREAM) else {
+                continue;
+            };
+            for (i, p) in file.parameters.iter().enumerate() {
+                let (f, t) = (r.first[i], r.total[i]);
+                out.push(IndexRow {
+                    model: model.clone(),
+                    metric: m.name.clone(),
+                    parameter: p.name.clone(),
+                    s1: (f.value, f.low(), f.high()),
+                    st: (t.value, t.low(), t.high()),
+                    used: r.used as u64,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Writes `rows` as the indices file (one row per model, metric and
+/// parameter) with `metadata`.
+pub fn write_indices(path: &Path, rows: &[IndexRow], metadata: &[(String, String)]) -> Result<(), String> {
+    let text = |n: &str, doc: &str| {
+        Field::new(n, DataType::Utf8, false)
+            .with_metadata([("doc".to_string(), doc.to_string())].into_iter().collect())
+    };
+    let index = |n: &str, doc: &str| field_with_unit(n, "-", doc, false);
+    let schema = Arc::new(Schema::new(vec![
+        text("model", "model name"),
+        text("metric", "metric name"),
+        text("parameter", "varied parameter (dotted path)"),
+        index("S1", "first-order Sobol' index (Saltelli et al. 2010)"),
+        index("S1_low", "lower end of the 95 % bootstrap interval of S1"),
+        index("S1_high", "upper end of the 95 % bootstrap interval of S1"),
+        index("ST", "total Sobol' index (Jansen 1999)"),
+        index("ST_low", "lower end of the 95 % bootstrap interval of ST"),
+        index("ST_high", "upper end of the 95 % bootstrap interval of ST"),
+        Field::new("base_samples_used", DataType::UInt64, false),
+    ]));
+    let strings = |f: fn(&IndexRow) -> &str| -> ArrayRef {
+        Arc::new(StringArray::from(rows.iter().map(f).collect::<Vec<_>>()))
+    };
+    let floats = |f: fn(&IndexRow) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from(rows.iter().map(f).collect::<Vec<_>>()))
+    };
+    let cols: Vec<ArrayRef> = vec![
+        strings(|r| &r.model),
+        strings(|r| &r.metric),
+        strings(|r| &r.parameter),
+        floats(|r| r.s1.0),
+        floats(|r| r.s1.1),
+        floats(|r| r.s1.2),
+        floats(|r| r.st.0),
+        floats(|r| r.st.1),
+        floats(|r| r.st.2),
+        Arc::new(UInt64Array::from(rows.iter().map(|r| r.used).collect::<Vec<_>>())),
+    ];
+    let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?;
+    let mut f = ParquetFile::create(path, &schema, metadata)?;
+    f.write(&batch)?;
+    f.finish()
+}
+
+/// The indices file read back (for `cranesim report --sobol`).
+pub fn read_indices(path: &Path) -> Result<Vec<IndexRow>, String> {
+    let name = path.display();
+    let f = std::fs::File::open(path).map_err(|e| format!("--sobol {name}: cannot open: {e}"))?;
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(f)
+        .and_then(|b| b.build())
+        .map_err(|e| format!("--sobol {name}: not a readable Parquet file: {e}"))?;
+    let mut out = Vec::new();
+    for batch in reader {
+        let b = batch.map_err(|e| format!("--sobol {name}: {e}"))?;
+        let col = |c: &str| {
+            b.column_by_name(c).ok_or_else(|| {
+                format!("--sobol {name}: no `{c}` column; not an indices file of `cranesim sensitivity`")
+            })
+        };
+        let s = |c: &str| -> Result<StringArray, String> {
+            col(c)?
+                .as_any()
+                .downcast_ref::<StringArray>()
+                .cloned()
+                .ok_or_else(|| format!("--sobol {name}: column `{c}` is not text"))
+        };
+        let x = |c: &str| -> Result<Float64Array, String> {
+            col(c)?
+                .as_any()
+                .downcast_ref::<Float64Array>()
+                .cloned()
+                .ok_or_else(|| format!("--sobol {name}: column `{c}` is not Float64"))
+        };
+        let (model, metric, parameter) = (s("model")?, s("metric")?, s("parameter")?);
+        let v: Vec<Float64Array> = ["S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high"]
+            .iter()
+            .map(|c| x(c))
+            .collect::<Result<_, _>>()?;
+        let used = col("base_samples_used")?
+            .as_any()
+            .downcast_ref::<UInt64Array>()
+            .cloned()
+            .ok_or_else(|| format!("--sobol {name}: column `base_samples_used` is not UInt64"))?;
+        for i in 0..b.num_rows() {
+            out.push(IndexRow {
+                model: model.value(i).to_string(),
+                metric: metric.value(i).to_string(),
+                parameter: parameter.value(i).to_string(),
+                s1: (v[0].value(i), v[1].value(i), v[2].value(i)),
+                st: (v[3].value(i), v[4].value(i), v[5].value(i)),
+                used: used.value(i),
+            });
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,188 @@
+//! `cranesim sensitivity [SCENARIO] [--base-samples N] [--out FILE]
+//! [--evaluations FILE] [--seed S] [--jobs J] [--resamples R] [--force]
+//! [--quiet]`: first-order and total Sobol' indices of every metric to the
+//! scenario's varied parameters (see `scenarios::sensitivity`).
+
+use crate::outputs::{check_overwrite, check_parquet_name};
+use crate::run::{load_scenario, run_metadata};
+use crate::text_table::{render, strings};
+use engine::output::check_output_file;
+use scenarios::analysis::results_file::ResultsFile;
+use scenarios::runner::{run_batch, RunConfig};
+use scenarios::scenario::{parse, Plan};
+use scenarios::sensitivity::{indices, use_saltelli_design, write_indices, IndexRow};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicUsize;
+use std::sync::Arc;
+
+/// Arguments of `cranesim sensitivity`.
+#[derive(clap::Args)]
+pub struct SensitivityArgs {
+    /// Built-in scenario name or scenario file: its [vary] parameters are the inputs (default: the first built-in).
+    pub scenario: Option<String>,
+    /// Base samples N of the Saltelli design (N (k + 2) evaluations for k inputs; a power of two keeps the Sobol' points balanced).
+    #[arg(long, default_value_t = 512)]
+    pub base_samples: u64,
+    /// The indices file (default: <scenario name>.sobol.parquet).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// The evaluations (a results file of the design's rows; default: <scenario name>.sobol-evaluations.parquet).
+    #[arg(long)]
+    pub evaluations: Option<PathBuf>,
+    /// Seed of the design's scrambling and of the bootstrap (overrides the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Bootstrap resamples for the 95 % intervals.
+    #[arg(long, default_value_t = 1000)]
+    pub resamples: usize,
+    /// Overwrite existing outputs.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs the design, writes the evaluations and the indices, prints the
+/// ranking by total index.
+pub fn run(args: SensitivityArgs) -> Result<(), String> {
+    let (text, origin) = load_scenario(args.scenario.as_deref())?;
+    let mut scenario = parse(&text, &origin)?;
+    let names = scenario.model_names().map_err(|e| format!("{origin}: {e}"))?;
+    let models = scenarios::models::find_all(&names)
+        .map_err(|e| format!("{origin}: `{}`: {e}", scenario.models_key()))?;
+    if let Some(s) = args.seed {
+        scenario.seed = s;
+    }
+    if args.resamples < 2 {
+        return Err(format!(
+            "--resamples {}: at least 2 (default 1000)",
+            args.resamples
+        ));
+    }
+    let mut plan = Plan::new(scenario, text.clone(), &models).map_err(|e| format!("{origin}: {e}"))?;
+    use_saltelli_design(&mut plan, args.base_samples)?;
+    if !args.base_samples.is_power_of_two() {
+        eprintln!(
+            "warning: --base-samples {} is not a power of two; the Sobol' points are balanced only at powers of two",
+            args.base_samples
+        );
+    }
+    let name = plan.scenario.name.clone();
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol.parquet")));
+    let evals = args
+        .evaluations
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol-evaluations.parquet")));
+    for (p, flag) in [(&out, "--out"), (&evals, "--evaluations")] {
+        check_output_file(p, flag)?;
+        check_parquet_name(p, flag)?;
+        check_overwrite(p, flag, args.force)?;
+    }
+    if out == evals {
+        return Err("--out and --evaluations must name different files".into());
+    }
+    let jobs = match args.jobs {
+        Some(j) => scenarios::limits::check_jobs(j)?,
+        None => scenarios::limits::cores(),
+    };
+    let mut metadata = run_metadata(&plan, &text, &origin, &names, (0, plan.cycles));
+    metadata.push(("cranesim.design".into(), "saltelli".into()));
+    metadata.push(("cranesim.base_samples".into(), args.base_samples.to_string()));
+    let identity = [
+        ("design", serde_json::json!("saltelli")),
+        ("base_samples", serde_json::json!(args.base_samples)),
+        ("seed", serde_json::json!(plan.scenario.seed)),
+        (
+            "scenario_sha256",
+            serde_json::json!(scenarios::parts::sha256_hex(text.as_bytes())),
+        ),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
+    let stop = Arc::new(AtomicUsize::new(0));
+    crate::signals::install(&stop)?;
+    let cfg = RunConfig {
+        jobs,
+        out: evals.clone(),
+        timeseries: None,
+        range: (0, plan.cycles),
+        resume: false,
+        sample_only: false,
+        quiet: args.quiet,
+        metadata: metadata.clone(),
+        identity,
+        checkpoint: std::time::Duration::from_secs_f64(scenarios::runner::CHECKPOINT_SECONDS),
+        stop: Some(stop),
+    };
+    let k = plan.varied.len();
+    if !args.quiet {
+        eprintln!(
+            "{name}: Sobol' indices of {k} parameters, {} base samples -> {} evaluations on {jobs} threads",
+            args.base_samples, plan.cycles
+        );
+    }
+    let summary = run_batch(&plan, &models, &cfg)?;
+    if let Some(code) = summary.interrupted {
+        return Err(format!(
+            "interrupted (exit {code}): the finished evaluations are in {}; the indices need them all, so run again",
+            scenarios::parts::partial_dir(&evals).display()
+        ));
+    }
+    let file = ResultsFile::read(&evals)?;
+    let rows = indices(&file, args.resamples, plan.scenario.seed);
+    metadata.push(("cranesim.evaluations".into(), evals.display().to_string()));
+    metadata.push(("cranesim.resamples".into(), args.resamples.to_string()));
+    write_indices(&out, &rows, &metadata)?;
+    print_ranking(&rows);
+    println!(
+        "{} evaluations in {:.1} s ({:.1}/s); indices written to {}, evaluations to {} (`cranesim report {} --sobol {}` plots them)",
+        summary.simulated,
+        summary.wall,
+        summary.simulated as f64 / summary.wall.max(1e-9),
+        out.display(),
+        evals.display(),
+        evals.display(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// Per model and metric, the parameters by total index, with intervals.
+fn print_ranking(rows: &[IndexRow]) {
+    let header = strings(&["metric", "parameter", "S1", "S1 95 %", "ST", "ST 95 %", "ST - S1"]);
+    let mut table = Vec::new();
+    let mut i = 0;
+    while i < rows.len() {
+        let j = (i..rows.len())
+            .find(|&j| rows[j].metric != rows[i].metric || rows[j].model != rows[i].model)
+            .unwrap_or(rows.len());
+        let mut block: Vec<&IndexRow> = rows[i..j].iter().collect();
+        block.sort_by(|a, b| b.st.0.total_cmp(&a.st.0));
+        for (n, r) in block.iter().enumerate() {
+            let f = |v: f64| format!("{v:.3}");
+            table.push(vec![
+                if n == 0 {
+                    format!("{} ({})", r.metric, r.model)
+                } else {
+                    String::new()
+                },
+                r.parameter.clone(),
+                f(r.s1.0),
+                format!("[{}, {}]", f(r.s1.1), f(r.s1.2)),
+                f(r.st.0),
+                format!("[{}, {}]", f(r.st.1), f(r.st.2)),
+                f(r.st.0 - r.s1.0),
+            ]);
+        }
+        i = j;
+    }
+    print!("{}", render(&header, &table, 0));
+}
