@@ -264,8 +264,8 @@ mod tests {
         y[5 * 5 + 2] = f64::NAN;
         let r = sobol_indices(&y, 3, 200, 1).unwrap();
         assert_eq!(r.used, 1023);
-        for i in 0..3 {
-            let truth = c[i] * c[i] / 5.0;
+        for (i, ci) in c.iter().enumerate() {
+            let truth = ci * ci / 5.0;
             assert!(
                 (r.first[i].value - truth).abs() < 0.02,
                 "S{i} {}",
