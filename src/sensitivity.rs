@@ -1,5 +1,6 @@
 //! `cranesim sensitivity [SCENARIO] [--base-samples N] [--out FILE]
-//! [--evaluations FILE] [--seed S] [--jobs J] [--resamples R] [--force]
+//! [--evaluations FILE] [--channel NAME]... [--interval S] [--channel-out FILE]
+//! [--timeseries FILE] [--seed S] [--jobs J] [--resamples R] [--force]
 //! [--quiet]`: first-order and total Sobol' indices of every metric to the
 //! scenario's varied parameters (see `scenarios::sensitivity`).
 
@@ -35,6 +36,18 @@ pub struct SensitivityArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Also time-resolved indices of this channel (repeatable; e.g. p2): at every recorded time.
+    #[arg(long = "channel", value_name = "NAME")]
+    pub channels: Vec<String>,
+    /// Recording interval of --channel [s].
+    #[arg(long, default_value_t = 0.05)]
+    pub interval: f64,
+    /// The time-resolved indices (default: <scenario name>.sobol-channels.parquet).
+    #[arg(long, value_name = "FILE")]
+    pub channel_out: Option<PathBuf>,
+    /// The design's recorded channels (default: <scenario name>.sobol-timeseries.parquet).
+    #[arg(long, value_name = "FILE")]
+    pub timeseries: Option<PathBuf>,
     /// Bootstrap resamples for the 95 % intervals.
     #[arg(long, default_value_t = 1000)]
     pub resamples: usize,
@@ -56,6 +69,13 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
         .map_err(|e| format!("{origin}: `{}`: {e}", scenario.models_key()))?;
     if let Some(s) = args.seed {
         scenario.seed = s;
+    }
+    if !args.channels.is_empty() {
+        scenario.timeseries = Some(scenarios::scenario::TimeseriesSpec {
+            channels: Some(args.channels.clone()),
+            interval: args.interval,
+            cycles: None,
+        });
     }
     if args.resamples < 2 {
         return Err(format!(
@@ -80,13 +100,26 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
         .evaluations
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol-evaluations.parquet")));
-    for (p, flag) in [(&out, "--out"), (&evals, "--evaluations")] {
+    let timed = !args.channels.is_empty();
+    let series = args
+        .timeseries
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol-timeseries.parquet")));
+    let channel_out = args
+        .channel_out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol-channels.parquet")));
+    let mut outputs = vec![(&out, "--out"), (&evals, "--evaluations")];
+    if timed {
+        outputs.extend([(&series, "--timeseries"), (&channel_out, "--channel-out")]);
+    }
+    for (i, (p, flag)) in outputs.iter().enumerate() {
         check_output_file(p, flag)?;
         check_parquet_name(p, flag)?;
         check_overwrite(p, flag, args.force)?;
-    }
-    if out == evals {
-        return Err("--out and --evaluations must name different files".into());
+        if let Some((_, other)) = outputs[..i].iter().find(|(q, _)| q == p) {
+            return Err(format!("{flag} and {other} must name different files"));
+        }
     }
     let jobs = match args.jobs {
         Some(j) => scenarios::limits::check_jobs(j)?,
@@ -112,7 +145,7 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
     let cfg = RunConfig {
         jobs,
         out: evals.clone(),
-        timeseries: None,
+        timeseries: timed.then(|| series.clone()),
         range: (0, plan.cycles),
         resume: false,
         sample_only: false,
@@ -142,6 +175,30 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
     metadata.push(("cranesim.resamples".into(), args.resamples.to_string()));
     write_indices(&out, &rows, &metadata)?;
     print_ranking(&rows);
+    if timed {
+        let parameters: Vec<String> = plan.varied.iter().map(|v| v.0.clone()).collect();
+        let mut all = Vec::new();
+        for model in &names {
+            for ch in &args.channels {
+                let m = scenarios::analysis::timeseries_file::read_channel(&series, ch, model)?;
+                all.push(scenarios::sensitivity::channel_indices(
+                    model,
+                    ch,
+                    &m,
+                    &parameters,
+                    plan.cycles,
+                    args.resamples,
+                    plan.scenario.seed,
+                )?);
+            }
+        }
+        scenarios::sensitivity::write_channel_indices(&channel_out, &all, &metadata)?;
+        println!(
+            "time-resolved indices of {} written to {}",
+            args.channels.join(", "),
+            channel_out.display()
+        );
+    }
     println!(
         "{} evaluations in {:.1} s ({:.1}/s); indices written to {}, evaluations to {} (`cranesim report {} --sobol {}` plots them)",
         summary.simulated,

@@ -182,13 +182,15 @@ fn split_by_pilot_ratio_opens_in_chromium() {
 }
 
 /// `--sobol`: the indices of `cranesim sensitivity` as bar charts and the
-/// ranking against Spearman's, rendered in Chromium; the leader of p2_hold
+/// ranking against Spearman's, and `--sobol-channels` the time-resolved
+/// indices of p2, rendered in Chromium; the leader of p2_hold
 /// by total index is the payload, as the Spearman ranking says.
 #[test]
 fn sobol_section_opens_in_chromium() {
     let d = scratch_dir("report", "sobol");
     let (ix, ev, out) = (d.join("ix.parquet"), d.join("ev.parquet"), d.join("sobol.html"));
     let sc = format!("{}/tests/data/short.toml", env!("CARGO_MANIFEST_DIR"));
+    let (ch, ts) = (d.join("ch.parquet"), d.join("ts.parquet"));
     ok(&[
         "sensitivity",
         &sc,
@@ -198,12 +200,30 @@ fn sobol_section_opens_in_chromium() {
         s(&ix),
         "--evaluations",
         s(&ev),
+        "--channel",
+        "p2",
+        "--interval",
+        "0.25",
+        "--channel-out",
+        s(&ch),
+        "--timeseries",
+        s(&ts),
         "--quiet",
     ]);
-    ok(&["report", s(&ev), "--sobol", s(&ix), "--out", s(&out)]);
+    ok(&[
+        "report",
+        s(&ev),
+        "--sobol",
+        s(&ix),
+        "--sobol-channels",
+        s(&ch),
+        "--out",
+        s(&out),
+    ]);
     let html = assert_renders(&out, &d, 2000);
     assert_self_contained(&html);
     assert!(html.contains("id=\"sobol\""));
+    assert!(html.contains("id=\"sobol-channels\"") && html.contains("p2 (boom)"));
     let row = html
         .lines()
         .find(|l| l.starts_with("<tr><td class=\"l\">p2_hold (boom)</td>"))

@@ -107,6 +107,69 @@ print(checked)
     assert_eq!(top.0, "geometry.mass", "{hold:?}");
 }
 
+/// Time-resolved indices (`--channel p2`): at every recorded time they are
+/// the indices of that time's values over the design, so SALib on the p2
+/// column of the recorded series at a few times gives them again (to
+/// 1e-9); at t = 0, before the move, p2 holds the load, so the payload
+/// carries its variance (ST > 0.9).
+#[test]
+fn time_resolved_indices_match_salib_at_each_time() {
+    let d = scratch_dir("sensitivity", "timed");
+    let (ch, ts) = (d.join("ch.parquet"), d.join("ts.parquet"));
+    let (_, evals, printed) = sensitivity(
+        &d,
+        "t",
+        &[
+            "--channel",
+            "p2",
+            "--interval",
+            "0.25",
+            "--channel-out",
+            s(&ch),
+            "--timeseries",
+            s(&ts),
+        ],
+    );
+    assert!(printed.contains("time-resolved indices of p2"), "{printed}");
+    let script = r#"
+import sys, json
+import numpy as np, pyarrow.parquet as pq
+from SALib.analyze import sobol
+ts = pq.read_table(sys.argv[1]).to_pandas()
+ch = pq.read_table(sys.argv[2]).to_pandas()
+names = json.loads(pq.read_metadata(sys.argv[3]).metadata[b"cranesim.parameters"])
+problem = {"num_vars": len(names), "names": names, "bounds": [[0, 1]] * len(names)}
+times = sorted(set(ts.t))
+checked = 0
+for t in times[:: max(1, len(times) // 8)]:
+    y = ts[ts.t == t].sort_values("cycle")["p2"].to_numpy(dtype=float)
+    rows = ch[(ch.t == t) & (ch.channel == "p2")]
+    if rows.ST.isna().all():
+        continue
+    r = sobol.analyze(problem, y, calc_second_order=False, num_resamples=100, seed=1)
+    for i, p in enumerate(names):
+        row = rows[rows.parameter == p].iloc[0]
+        assert abs(r["S1"][i] - row.S1) < 1e-9 and abs(r["ST"][i] - row.ST) < 1e-9, (t, p, r["S1"][i], row.S1)
+    checked += 1
+first = ch[(ch.t == times[0]) & (ch.parameter == "geometry.mass")].iloc[0]
+print(checked, first.ST)
+"#;
+    let o = Command::new("python3")
+        .args(["-c", script, s(&ts), s(&ch), s(&evals)])
+        .output()
+        .expect("python3 runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let mut it = out.split_whitespace();
+    let checked: usize = it.next().unwrap().parse().unwrap();
+    let st_mass_at_start: f64 = it.next().unwrap().parse().unwrap();
+    assert!(checked >= 5, "only {checked} times compared");
+    assert!(
+        st_mass_at_start > 0.9,
+        "ST of the payload at t = 0: {st_mass_at_start}"
+    );
+}
+
 /// The same seed gives the same evaluations and indices with 1 and 2
 /// threads; another seed scrambles the design differently.
 #[test]

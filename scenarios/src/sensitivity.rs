@@ -16,7 +16,7 @@
 use crate::analysis::results_file::ResultsFile;
 use crate::distribution::Distribution;
 use crate::scenario::Plan;
-use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
+use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
 use engine::output::{field_with_unit, ParquetFile};
 use engine::sensitivity::{design, rows_per_sample, sobol_indices, sobol_sequence::MAX_DIMENSIONS};
@@ -225,6 +225,194 @@ pub fn read_indices(path: &Path) -> Result<Vec<IndexRow>, String> {
                 s1: (v[0].value(i), v[1].value(i), v[2].value(i)),
                 st: (v[3].value(i), v[4].value(i), v[5].value(i)),
                 used: used.value(i),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// One channel's indices at one time: (time [s], the indices per
+/// parameter), or no indices where the channel has no spread there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChannelIndices {
+    /// Model name.
+    pub model: String,
+    /// Channel name.
+    pub channel: String,
+    /// Sample times [s].
+    pub times: Vec<f64>,
+    /// Parameter paths.
+    pub parameters: Vec<String>,
+    /// Per time sample: per parameter (S1, ST), or None.
+    pub at: Vec<Option<Vec<(engine::sensitivity::Estimate, engine::sensitivity::Estimate)>>>,
+    /// Base samples used per time sample.
+    pub used: Vec<u64>,
+}
+
+/// Relative noise floor of the time-resolved indices: where a channel's
+/// standard deviation over the design is below this fraction of its
+/// largest over the cycle, its variance is numerical noise (e.g. every
+/// cycle starts from the same state) and no index is reported.
+pub const TIME_RESOLVED_FLOOR: f64 = 1e-4;
+
+/// Time-resolved Sobol' indices of `channel` (issue 13 item 3): at each
+/// sample time the indices of the channel's value over the design's
+/// cycles (`matrix.values`, cycle c of the design in row c).
+pub fn channel_indices(
+    model: &str,
+    channel: &str,
+    matrix: &crate::analysis::timeseries_file::ChannelMatrix,
+    parameters: &[String],
+    rows: u64,
+    resamples: usize,
+    seed: u64,
+) -> Result<ChannelIndices, String> {
+    let expect: Vec<u64> = (0..rows).collect();
+    if matrix.cycles != expect {
+        return Err(format!(
+            "the time series of `{channel}` ({model}) holds {} of the design's {rows} cycles; time-resolved indices need every cycle recorded",
+            matrix.cycles.len()
+        ));
+    }
+    let k = parameters.len();
+    let sd_at = |s: usize| {
+        let v: Vec<f64> = matrix
+            .values
+            .iter()
+            .map(|c| c[s])
+            .filter(|x| x.is_finite())
+            .collect();
+        let m = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len().max(1) as f64).sqrt()
+    };
+    let sds: Vec<f64> = (0..matrix.times.len()).map(sd_at).collect();
+    let top = sds.iter().cloned().fold(0.0, f64::max);
+    let mut at = Vec::with_capacity(matrix.times.len());
+    let mut used = Vec::with_capacity(matrix.times.len());
+    for (s, sd) in sds.iter().enumerate() {
+        let y: Vec<f64> = matrix.values.iter().map(|c| c[s]).collect();
+        let r = (*sd > TIME_RESOLVED_FLOOR * top)
+            .then(|| sobol_indices(&y, k, resamples, seed ^ BOOTSTRAP_STREAM))
+            .flatten();
+        used.push(r.as_ref().map_or(0, |r| r.used as u64));
+        at.push(r.map(|r| r.first.into_iter().zip(r.total).collect()));
+    }
+    Ok(ChannelIndices {
+        model: model.to_string(),
+        channel: channel.to_string(),
+        times: matrix.times.clone(),
+        parameters: parameters.to_vec(),
+        at,
+        used,
+    })
+}
+
+/// Writes time-resolved indices: one row per model, channel, time and
+/// parameter (null indices where the channel has no spread).
+pub fn write_channel_indices(
+    path: &Path,
+    all: &[ChannelIndices],
+    metadata: &[(String, String)],
+) -> Result<(), String> {
+    let text = |n: &str| Field::new(n, DataType::Utf8, false);
+    let index = |n: &str, doc: &str| field_with_unit(n, "-", doc, true);
+    let schema = Arc::new(Schema::new(vec![
+        text("model"),
+        text("channel"),
+        field_with_unit("t", "s", "sample time", false),
+        text("parameter"),
+        index("S1", "first-order Sobol' index of the channel at t"),
+        index("S1_low", "lower end of the 95 % bootstrap interval of S1"),
+        index("S1_high", "upper end of the 95 % bootstrap interval of S1"),
+        index("ST", "total Sobol' index of the channel at t"),
+        index("ST_low", "lower end of the 95 % bootstrap interval of ST"),
+        index("ST_high", "upper end of the 95 % bootstrap interval of ST"),
+        Field::new("base_samples_used", DataType::UInt64, false),
+    ]));
+    let mut f = ParquetFile::create(path, &schema, metadata)?;
+    for c in all {
+        let (mut model, mut channel, mut t, mut parameter) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut v: [Vec<Option<f64>>; 6] = Default::default();
+        let mut used = Vec::new();
+        for (s, time) in c.times.iter().enumerate() {
+            for (i, p) in c.parameters.iter().enumerate() {
+                model.push(c.model.as_str());
+                channel.push(c.channel.as_str());
+                t.push(*time);
+                parameter.push(p.as_str());
+                used.push(c.used[s]);
+                let e = c.at[s].as_ref().map(|x| x[i]);
+                let vals = e.map(|(a, b)| [a.value, a.low(), a.high(), b.value, b.low(), b.high()]);
+                for (j, col) in v.iter_mut().enumerate() {
+                    col.push(vals.map(|x| x[j]));
+                }
+            }
+        }
+        let mut cols: Vec<ArrayRef> = vec![
+            Arc::new(StringArray::from(model)),
+            Arc::new(StringArray::from(channel)),
+            Arc::new(Float64Array::from(t)),
+            Arc::new(StringArray::from(parameter)),
+        ];
+        cols.extend(v.into_iter().map(|x| Arc::new(Float64Array::from(x)) as ArrayRef));
+        cols.push(Arc::new(UInt64Array::from(used)));
+        f.write(&RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?)?;
+    }
+    f.finish()
+}
+
+/// One row of a time-resolved indices file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChannelIndexRow {
+    /// Model name.
+    pub model: String,
+    /// Channel name.
+    pub channel: String,
+    /// Sample time [s].
+    pub t: f64,
+    /// Parameter path.
+    pub parameter: String,
+    /// First-order index (NaN: none at this time).
+    pub s1: f64,
+    /// Total index (NaN: none at this time).
+    pub st: f64,
+}
+
+/// The time-resolved indices file read back (for `cranesim report
+/// --sobol-channels`).
+pub fn read_channel_indices(path: &Path) -> Result<Vec<ChannelIndexRow>, String> {
+    let name = path.display();
+    let f = std::fs::File::open(path).map_err(|e| format!("--sobol-channels {name}: cannot open: {e}"))?;
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(f)
+        .and_then(|b| b.build())
+        .map_err(|e| format!("--sobol-channels {name}: not a readable Parquet file: {e}"))?;
+    let mut out = Vec::new();
+    for batch in reader {
+        let b = batch.map_err(|e| format!("--sobol-channels {name}: {e}"))?;
+        let missing = |c: &str| {
+            format!("--sobol-channels {name}: no `{c}` column of the right type; not a file of `cranesim sensitivity --channel`")
+        };
+        let text = |c: &str| {
+            b.column_by_name(c)
+                .and_then(|a| a.as_any().downcast_ref::<StringArray>().cloned())
+                .ok_or_else(|| missing(c))
+        };
+        let num = |c: &str| {
+            b.column_by_name(c)
+                .and_then(|a| a.as_any().downcast_ref::<Float64Array>().cloned())
+                .ok_or_else(|| missing(c))
+        };
+        let (model, channel, parameter) = (text("model")?, text("channel")?, text("parameter")?);
+        let (t, s1, st) = (num("t")?, num("S1")?, num("ST")?);
+        let get = |a: &Float64Array, i: usize| if a.is_null(i) { f64::NAN } else { a.value(i) };
+        for i in 0..b.num_rows() {
+            out.push(ChannelIndexRow {
+                model: model.value(i).to_string(),
+                channel: channel.value(i).to_string(),
+                t: t.value(i),
+                parameter: parameter.value(i).to_string(),
+                s1: get(&s1, i),
+                st: get(&st, i),
             });
         }
     }

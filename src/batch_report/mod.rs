@@ -53,6 +53,9 @@ pub struct ReportArgs {
     /// Sobol' indices of the same scenario (`cranesim sensitivity --out FILE`): bar charts and the ranking against Spearman's.
     #[arg(long, value_name = "FILE")]
     pub sobol: Option<PathBuf>,
+    /// Time-resolved Sobol' indices (`cranesim sensitivity --channel NAME --channel-out FILE`): index against time.
+    #[arg(long, value_name = "FILE")]
+    pub sobol_channels: Option<PathBuf>,
     /// Plot these recorded cycles (comma-separated indices; default: lowest, median and highest of the first metric).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub cycles: Vec<u64>,
@@ -202,6 +205,10 @@ pub fn run(args: ReportArgs) -> Result<(), String> {
         }
         None => None,
     };
+    let sobol_channels = match &args.sobol_channels {
+        Some(p) => Some(scenarios::sensitivity::read_channel_indices(p)?),
+        None => None,
+    };
     let scenario = file
         .meta("cranesim.scenario")
         .and_then(|t| scenarios::scenario::parse(t, "the file's scenario").ok());
@@ -219,6 +226,9 @@ pub fn run(args: ReportArgs) -> Result<(), String> {
         if !same {
             page.note("Note: the indices were computed for another scenario text than this results file's.");
         }
+    }
+    if let (Some(rows), Some(p)) = (&sobol_channels, &args.sobol_channels) {
+        sobol::channels_section(&mut page, rows, &p.display().to_string());
     }
     if cx.is_split() {
         differences::section(&mut page, &cx);

@@ -9,7 +9,7 @@ use super::html::{figure, table, Cell, Page};
 use super::svg::{group_colour, Chart};
 use super::Context;
 use scenarios::analysis::rank::ranking;
-use scenarios::sensitivity::IndexRow;
+use scenarios::sensitivity::{ChannelIndexRow, IndexRow};
 
 /// Appends the section for the indices `rows`.
 pub fn section(page: &mut Page, cx: &Context, rows: &[IndexRow], source: &str) {
@@ -103,4 +103,73 @@ fn bars(of: &[&IndexRow]) -> String {
     }
     c.vline(0.0, "#555");
     c.finish()
+}
+
+/// Appends the time-resolved indices: per model and channel, ST(t) (solid)
+/// and S1(t) (thin) of each parameter.
+pub fn channels_section(page: &mut Page, rows: &[ChannelIndexRow], source: &str) {
+    page.section("sobol-channels", "Time-resolved Sobol' indices");
+    page.note(&format!(
+        "From {source}: at each recorded time, the share of the channel's variance over the design due to each parameter: total ST (solid) and first-order S1 (thin). Gaps: the channel has no spread there (every cycle alike)."
+    ));
+    let mut keys: Vec<(&str, &str)> = Vec::new();
+    for r in rows {
+        if !keys.contains(&(r.model.as_str(), r.channel.as_str())) {
+            keys.push((&r.model, &r.channel));
+        }
+    }
+    let mut figs = String::from("<div class=\"figs\">");
+    for (model, channel) in keys {
+        let of: Vec<&ChannelIndexRow> = rows
+            .iter()
+            .filter(|r| r.model == model && r.channel == channel)
+            .collect();
+        let mut params: Vec<&str> = Vec::new();
+        for r in &of {
+            if !params.contains(&r.parameter.as_str()) {
+                params.push(&r.parameter);
+            }
+        }
+        let times: Vec<f64> = of
+            .iter()
+            .filter(|r| r.parameter == params[0])
+            .map(|r| r.t)
+            .collect();
+        let xr = super::svg::range_of([times.as_slice()]);
+        let top = of
+            .iter()
+            .map(|r| r.st)
+            .filter(|v| v.is_finite())
+            .fold(1.0f64, f64::max);
+        let mut c = Chart::new(
+            640.0,
+            300.0,
+            xr,
+            (0.0, top * 1.04),
+            &format!("{channel} ({model})"),
+            "t [s]",
+            "Sobol' index",
+        );
+        let mut legend = Vec::new();
+        for (k, p) in params.iter().enumerate() {
+            let mine: Vec<&&ChannelIndexRow> = of.iter().filter(|r| r.parameter == *p).collect();
+            let t: Vec<f64> = mine.iter().map(|r| r.t).collect();
+            let st: Vec<f64> = mine.iter().map(|r| r.st).collect();
+            let s1: Vec<f64> = mine.iter().map(|r| r.s1).collect();
+            c.line(&t, &st, group_colour(k), 1.8);
+            c.line(&t, &s1, group_colour(k), 0.7);
+            legend.push(format!(
+                "<span><span class=\"swatch\" style=\"background:{}\"></span>{}</span>",
+                group_colour(k),
+                super::svg::escape(p)
+            ));
+        }
+        figs.push_str(&format!(
+            "<figure>{}<figcaption>{}</figcaption></figure>\n",
+            c.finish(),
+            legend.join(" &nbsp; ")
+        ));
+    }
+    figs.push_str("</div>\n");
+    page.push(&figs);
 }

@@ -346,9 +346,12 @@ mod tests {
         assert_eq!(nice_ticks(0.0, 10.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
         let t = nice_ticks(1480.0, 5020.0, 4);
         assert_eq!(t, vec![2000.0, 3000.0, 4000.0, 5000.0]);
+        // Span 0.044 / 4 = 0.011: the next 1-2-5 step is 0.02.
         let t = nice_ticks(-0.013, 0.031, 4);
+        assert_eq!(t, vec![0.0, 0.02]);
+        let t = nice_ticks(-0.013, 0.031, 5);
         assert!(t.iter().all(|v| (-0.013..=0.031).contains(v)));
-        assert!((t[1] - t[0] - 0.01).abs() < 1e-15);
+        assert!((t[1] - t[0] - 0.01).abs() < 1e-15, "{t:?}");
     }
 
     #[test]

@@ -31,6 +31,14 @@ use super::sobol_sequence::SobolSequence;
 /// z of the two-sided 95 % normal interval.
 const Z95: f64 = 1.959_963_984_540_054;
 
+/// Least V of the standardised outputs (whose variance over all rows is
+/// 1). A, B and the mixed rows all sample the same distribution, so V is
+/// near 1 for any output the design resolves; far below it (here under
+/// 5 %), the variance sits in a few mixed rows, e.g. an output that is
+/// constant but for rare threshold crossings, and the estimators divide by
+/// almost nothing (a channel at the instant motion starts gave 1e32).
+const MIN_VARIANCE_SHARE: f64 = 0.05;
+
 /// Rows per base sample for `k` inputs: A, k mixed rows, B.
 pub fn rows_per_sample(k: usize) -> usize {
     k + 2
@@ -105,12 +113,17 @@ impl Blocks<'_> {
         self.y[j * (self.k + 2) + self.k + 1]
     }
 
+    /// V: the variance of f(A) and f(B) together over the base samples `js`.
+    fn variance(&self, js: &[usize]) -> f64 {
+        let both: Vec<f64> = js.iter().flat_map(|&j| [self.a(j), self.b(j)]).collect();
+        let m = both.iter().sum::<f64>() / both.len() as f64;
+        both.iter().map(|x| (x - m).powi(2)).sum::<f64>() / both.len() as f64
+    }
+
     /// (S_i, S_Ti) for every i over the base samples `js`; None without variance.
     fn indices(&self, js: &[usize]) -> Option<(Vec<f64>, Vec<f64>)> {
         let n = js.len() as f64;
-        let both: Vec<f64> = js.iter().flat_map(|&j| [self.a(j), self.b(j)]).collect();
-        let m = both.iter().sum::<f64>() / both.len() as f64;
-        let v = both.iter().map(|x| (x - m).powi(2)).sum::<f64>() / both.len() as f64;
+        let v = self.variance(js);
         if v <= 0.0 || !v.is_finite() {
             return None;
         }
@@ -167,6 +180,9 @@ pub fn sobol_indices(y: &[f64], k: usize, resamples: usize, seed: u64) -> Option
     let z: Vec<f64> = rows.iter().map(|v| (v - mean) / scale).collect();
     let blocks = Blocks { y: &z, k };
     let all: Vec<usize> = (0..usable.len()).collect();
+    if blocks.variance(&all) < MIN_VARIANCE_SHARE {
+        return None;
+    }
     let (first, total) = blocks.indices(&all)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut boot_first = vec![Vec::with_capacity(resamples); k];
@@ -281,6 +297,15 @@ mod tests {
             sobol_indices(&vec![1.0; 5 * 10], 3, 10, 1).is_none(),
             "no variance"
         );
+    }
+
+    /// An output constant but for one mixed row has its variance outside
+    /// A and B: no indices (they would divide by ~0), rather than garbage.
+    #[test]
+    fn variance_only_in_mixed_rows_gives_no_indices() {
+        let mut y = vec![1.0; 5 * 64];
+        y[3 * 5 + 2] = 2.0;
+        assert!(sobol_indices(&y, 3, 10, 1).is_none());
     }
 
     #[test]

@@ -103,6 +103,7 @@ pub fn read(path: &Path, wanted: &[(u64, String)]) -> Result<Timeseries, String>
         })
         .collect();
     let mut found: BTreeMap<(u64, String), CycleSeries> = BTreeMap::new();
+    let wanted_set: std::collections::HashSet<(u64, String)> = wanted.iter().cloned().collect();
     let reader = b.build().map_err(|e| format!("--timeseries {name}: {e}"))?;
     for batch in batches(reader, &name) {
         let batch = batch?;
@@ -117,7 +118,7 @@ pub fn read(path: &Path, wanted: &[(u64, String)]) -> Result<Timeseries, String>
             .collect::<Result<_, _>>()?;
         for i in 0..batch.num_rows() {
             let key = (c.value(i), m.value(i).to_string());
-            if !wanted.contains(&key) {
+            if !wanted_set.contains(&key) {
                 continue;
             }
             let s = found.entry(key.clone()).or_insert_with(|| CycleSeries {
@@ -135,5 +136,76 @@ pub fn read(path: &Path, wanted: &[(u64, String)]) -> Result<Timeseries, String>
     Ok(Timeseries {
         channels,
         cycles: wanted.iter().filter_map(|k| found.remove(k)).collect(),
+    })
+}
+
+/// One channel of one model over every recorded cycle, on the time grid
+/// of the longest cycle: `values[c][s]` is cycle `cycles[c]` at `times[s]`
+/// (NaN where that cycle has no sample: it stopped early, or null).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChannelMatrix {
+    /// Cycle indices, ascending.
+    pub cycles: Vec<u64>,
+    /// Sample times [s] of the longest cycle.
+    pub times: Vec<f64>,
+    /// Per cycle, per sample.
+    pub values: Vec<Vec<f64>>,
+    /// The channel's unit.
+    pub unit: String,
+}
+
+/// Reads `channel` of `model` from `path` as a [`ChannelMatrix`] (the
+/// k-th sample of every cycle is taken at the same time: the recorder
+/// samples every cycle on the same interval from t = 0).
+pub fn read_channel(path: &Path, channel: &str, model: &str) -> Result<ChannelMatrix, String> {
+    use parquet::arrow::ProjectionMask;
+    let (b, name) = open(path)?;
+    let field = b
+        .schema()
+        .field_with_name(channel)
+        .map_err(|_| format!("--timeseries {name}: no channel `{channel}`"))?
+        .clone();
+    let idx = ["cycle", "model", "t", channel].map(|c| b.schema().index_of(c).expect("checked"));
+    let mask = ProjectionMask::roots(b.parquet_schema(), idx);
+    let reader = b
+        .with_projection(mask)
+        .build()
+        .map_err(|e| format!("--timeseries {name}: {e}"))?;
+    let mut by_cycle: BTreeMap<u64, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for batch in batches(reader, &name) {
+        let batch = batch?;
+        let (c, m, t, v) = (
+            column::<UInt64Array>(&batch, "cycle", &name)?,
+            column::<StringArray>(&batch, "model", &name)?,
+            column::<Float64Array>(&batch, "t", &name)?,
+            column::<Float64Array>(&batch, channel, &name)?,
+        );
+        for i in 0..batch.num_rows() {
+            if m.value(i) != model {
+                continue;
+            }
+            let e = by_cycle.entry(c.value(i)).or_default();
+            e.0.push(t.value(i));
+            e.1.push(if v.is_null(i) { f64::NAN } else { v.value(i) });
+        }
+    }
+    let times = by_cycle
+        .values()
+        .max_by_key(|(t, _)| t.len())
+        .map(|(t, _)| t.clone())
+        .unwrap_or_default();
+    let cycles: Vec<u64> = by_cycle.keys().copied().collect();
+    let values = by_cycle
+        .into_values()
+        .map(|(_, mut v)| {
+            v.resize(times.len(), f64::NAN);
+            v
+        })
+        .collect();
+    Ok(ChannelMatrix {
+        cycles,
+        times,
+        values,
+        unit: field.metadata().get("unit").cloned().unwrap_or_default(),
     })
 }
