@@ -12,11 +12,12 @@
 //! * `cranesim optimize FILE` — a design optimised with the Complex-RF method;
 //! * `cranesim sensitivity [SCENARIO] [--base-samples N]` — Sobol' indices of every metric.
 
-mod batch_report;
+pub(crate) mod batch_report;
 mod compare;
 mod diagnose;
 mod measure;
 mod models;
+mod optimize;
 mod outputs;
 mod plots;
 mod report;
@@ -90,6 +91,9 @@ enum Command {
         /// The best design as a [set] TOML (default: <name>.best.toml).
         #[arg(long)]
         best: Option<PathBuf>,
+        /// The convergence plot, SVG (default: <name>.convergence.svg).
+        #[arg(long)]
+        plot: Option<PathBuf>,
         /// Overwrite existing outputs.
         #[arg(long)]
         force: bool,
@@ -142,41 +146,6 @@ enum Command {
     },
 }
 
-/// `cranesim optimize FILE [--out F] [--best F] [--force]`.
-fn optimize(
-    file: &std::path::Path,
-    out: Option<PathBuf>,
-    best: Option<PathBuf>,
-    force: bool,
-) -> Result<(), String> {
-    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
-    let origin = file.display().to_string();
-    let model_name = scenarios::optimize::model_name(&text, &origin)?;
-    let model = models::find(&model_name).map_err(|e| format!("{origin}: {e}"))?;
-    let f = scenarios::optimize::parse(&text, &origin, model)?;
-    let out = out.unwrap_or_else(|| PathBuf::from(format!("{}.evaluations.parquet", f.name)));
-    let best = best.unwrap_or_else(|| PathBuf::from(format!("{}.best.toml", f.name)));
-    for p in [&out, &best] {
-        if p.exists() && !force {
-            return Err(format!(
-                "{}: the file exists; pass --force to overwrite it",
-                p.display()
-            ));
-        }
-    }
-    let r = f.run(model);
-    scenarios::optimize::write_evaluations(&out, &r, &f, model, &text)?;
-    let toml_text = scenarios::optimize::best_as_toml(&r, &f);
-    std::fs::write(&best, &toml_text).map_err(|e| format!("{}: {e}", best.display()))?;
-    print!("{toml_text}");
-    println!(
-        "evaluations written to {}, best design to {}",
-        out.display(),
-        best.display()
-    );
-    Ok(())
-}
-
 /// `cranesim merge OUT SHARD... [--force]`.
 fn merge_shards(out: &std::path::Path, shards: &[PathBuf], force: bool) -> Result<(), String> {
     if out.extension().is_none_or(|e| e != "parquet") {
@@ -221,8 +190,9 @@ fn main() -> ExitCode {
             file,
             out,
             best,
+            plot,
             force,
-        } => optimize(&file, out, best, force),
+        } => optimize::run(&file, out, best, plot, force),
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Report(args) => batch_report::run(args),

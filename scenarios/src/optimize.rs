@@ -227,6 +227,9 @@ pub fn parse(text: &str, origin: &str, model: &dyn Model) -> Result<Optimization
 pub struct OptimizationResult {
     /// Every evaluation (design values in the variables' units).
     pub history: Vec<(Evaluation, Vec<f64>)>,
+    /// Per evaluation (same order), per load case, the metric values the
+    /// objective and constraints read (empty for a failed run).
+    pub metrics: Vec<Vec<BTreeMap<String, f64>>>,
     /// Best design (path, value).
     pub best: Vec<(String, f64)>,
     /// Best objective.
@@ -314,6 +317,20 @@ impl OptimizationFile {
         total
     }
 
+    /// Whether metric values `m` (per load case) satisfy every constraint
+    /// in every case (a failed run does not).
+    pub fn feasible(&self, m: &[BTreeMap<String, f64>]) -> bool {
+        m.len() == self.load_case.len()
+            && m.iter().all(|case| {
+                !case.is_empty()
+                    && self.constraint.iter().all(|c| {
+                        case.get(&c.metric).is_some_and(|v| {
+                            v.is_finite() && c.max.is_none_or(|l| *v <= l) && c.min.is_none_or(|l| *v >= l)
+                        })
+                    })
+            })
+    }
+
     /// Runs the optimisation of `model`.
     pub fn run(&self, model: &dyn Model) -> OptimizationResult {
         // The nominal design: the model's values of the variables after [set].
@@ -329,7 +346,16 @@ impl OptimizationFile {
             ..ComplexRf::default()
         };
         let mut stream = ModelStream::new(self.seed, 0);
-        let objective_of = |u: &[f64]| self.objective(&self.evaluate(model, &self.design(u)), &nominal);
+        // Each design's metrics, kept for the evaluations file (a design
+        // always gives the same metrics, so its first evaluation stands).
+        let seen: std::sync::Mutex<Vec<(Vec<f64>, Vec<BTreeMap<String, f64>>)>> = Default::default();
+        let objective_of = |u: &[f64]| {
+            let design = self.design(u);
+            let m = self.evaluate(model, &design);
+            let f = self.objective(&m, &nominal);
+            seen.lock().expect("not poisoned").push((design, m));
+            f
+        };
         let outcome = minimize(
             &opts,
             &lo,
@@ -344,13 +370,24 @@ impl OptimizationFile {
             .map(|v| v.path.clone())
             .zip(self.design(&outcome.best))
             .collect();
-        let history = outcome
+        let history: Vec<(Evaluation, Vec<f64>)> = outcome
             .history
             .iter()
             .map(|e| (e.clone(), self.design(&e.x)))
             .collect();
+        let seen = seen.into_inner().expect("not poisoned");
+        let metrics = history
+            .iter()
+            .map(|(_, d)| {
+                seen.iter()
+                    .find(|(x, _)| x == d)
+                    .map(|(_, m)| m.clone())
+                    .unwrap_or_default()
+            })
+            .collect();
         OptimizationResult {
             history,
+            metrics,
             best,
             best_objective: outcome.best_f,
             converged: outcome.converged,
@@ -359,8 +396,9 @@ impl OptimizationFile {
 }
 
 /// Writes every evaluation to `path` (Parquet): `evaluation`, `iteration`,
-/// each variable (its unit from the model) and `objective`; the file text in
-/// the metadata `cranesim.optimization`.
+/// each variable (its unit from the model), `objective`, the metrics the
+/// objective and constraints read per load case, and `feasible`; the file
+/// text in the metadata `cranesim.optimization`.
 pub fn write_evaluations(
     path: &std::path::Path,
     r: &OptimizationResult,
@@ -394,6 +432,38 @@ pub fn write_evaluations(
         "objective (+inf: the run failed)",
         false,
     ));
+    // The metrics the objective and constraints read, per load case
+    // (`metric@case` with several cases), null for a failed run.
+    let mut read: Vec<&str> = Vec::new();
+    for m in f
+        .objective
+        .iter()
+        .map(|t| &t.metric)
+        .chain(f.constraint.iter().map(|c| &c.metric))
+    {
+        if !read.contains(&m.as_str()) {
+            read.push(m);
+        }
+    }
+    let units: BTreeMap<&str, &str> = model.metrics().iter().map(|m| (m.name, m.unit)).collect();
+    let mut metric_cols: Vec<(usize, &str)> = Vec::new();
+    for (c, case) in f.load_case.iter().enumerate() {
+        for m in &read {
+            let name = if f.load_case.len() > 1 {
+                format!("{m}@{}", case.name)
+            } else {
+                m.to_string()
+            };
+            fields.push(engine::output::field_with_unit(
+                &name,
+                units.get(m).copied().unwrap_or(""),
+                &format!("metric {m} of load case {}", case.name),
+                true,
+            ));
+            metric_cols.push((c, m));
+        }
+    }
+    fields.push(Field::new("feasible", DataType::Boolean, false));
     let schema = Arc::new(Schema::new(fields));
     let mut cols: Vec<ArrayRef> = vec![
         Arc::new(UInt64Array::from_iter_values(0..r.history.len() as u64)),
@@ -408,6 +478,26 @@ pub fn write_evaluations(
     }
     cols.push(Arc::new(Float64Array::from_iter_values(
         r.history.iter().map(|(e, _)| e.f),
+    )));
+    for (c, m) in &metric_cols {
+        cols.push(Arc::new(Float64Array::from(
+            r.metrics
+                .iter()
+                .map(|cases| {
+                    cases
+                        .get(*c)
+                        .and_then(|x| x.get(*m))
+                        .copied()
+                        .filter(|v| v.is_finite())
+                })
+                .collect::<Vec<_>>(),
+        )));
+    }
+    cols.push(Arc::new(arrow_array::BooleanArray::from(
+        r.metrics
+            .iter()
+            .map(|cases| f.feasible(cases))
+            .collect::<Vec<_>>(),
     )));
     let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?;
     let meta = vec![

@@ -23,7 +23,7 @@ mod provenance;
 mod scale;
 mod series;
 mod sobol;
-mod svg;
+pub(crate) mod svg;
 
 use scenarios::analysis::groups::Split;
 use scenarios::analysis::results_file::{NumericColumn, ResultsFile};
