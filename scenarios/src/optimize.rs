@@ -223,13 +223,16 @@ pub fn parse(text: &str, origin: &str, model: &dyn Model) -> Result<Optimization
     Ok(f)
 }
 
+/// Per load case, metric name to value (empty: the run failed).
+pub type CaseMetrics = Vec<BTreeMap<String, f64>>;
+
 /// The result of an optimisation.
 pub struct OptimizationResult {
     /// Every evaluation (design values in the variables' units).
     pub history: Vec<(Evaluation, Vec<f64>)>,
     /// Per evaluation (same order), per load case, the metric values the
     /// objective and constraints read (empty for a failed run).
-    pub metrics: Vec<Vec<BTreeMap<String, f64>>>,
+    pub metrics: Vec<CaseMetrics>,
     /// Best design (path, value).
     pub best: Vec<(String, f64)>,
     /// Best objective.
@@ -348,7 +351,7 @@ impl OptimizationFile {
         let mut stream = ModelStream::new(self.seed, 0);
         // Each design's metrics, kept for the evaluations file (a design
         // always gives the same metrics, so its first evaluation stands).
-        let seen: std::sync::Mutex<Vec<(Vec<f64>, Vec<BTreeMap<String, f64>>)>> = Default::default();
+        let seen: std::sync::Mutex<Vec<(Vec<f64>, CaseMetrics)>> = Default::default();
         let objective_of = |u: &[f64]| {
             let design = self.design(u);
             let m = self.evaluate(model, &design);
