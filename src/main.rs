@@ -81,7 +81,7 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Optimise a design with the Complex-RF method (paper III §5.2): an optimisation file (TOML).
+    /// Optimise a design with the Complex-RF method (paper III §5.2): an optimisation file (TOML) or a built-in (paper3-dcv, paper3-cbv-dcv).
     Optimize {
         /// The optimisation file.
         file: PathBuf,

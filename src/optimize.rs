@@ -40,8 +40,24 @@ pub fn run(
     plot: Option<PathBuf>,
     force: bool,
 ) -> Result<(), String> {
-    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
-    let origin = file.display().to_string();
+    let name = file.to_string_lossy();
+    let (text, origin) = match scenarios::builtin::builtin_optimization(&name) {
+        Some(t) if !file.exists() => (t.to_string(), format!("built-in:{name}")),
+        _ => (
+            std::fs::read_to_string(file).map_err(|e| {
+                let names: Vec<&str> = scenarios::builtin::BUILTIN_OPTIMIZATIONS
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect();
+                format!(
+                    "{}: {e} (built-in optimisations: {})",
+                    file.display(),
+                    names.join(", ")
+                )
+            })?,
+            file.display().to_string(),
+        ),
+    };
     let model_name = scenarios::optimize::model_name(&text, &origin)?;
     let model = crate::models::find(&model_name).map_err(|e| format!("{origin}: {e}"))?;
     let f = scenarios::optimize::parse(&text, &origin, model)?;
@@ -56,11 +72,43 @@ pub fn run(
             ));
         }
     }
-    let r = f.run(model);
-    scenarios::optimize::write_evaluations(&out, &r, &f, model, &text)?;
-    let toml_text = scenarios::optimize::best_as_toml(&r, &f);
+    let steps = f.search(model);
+    scenarios::optimize::write_evaluations(&out, &steps, &f, model, &text)?;
+    if let Some(ls) = &f.load_search {
+        for s in &steps {
+            println!(
+                "{} = {}: best objective {:.4}, {} evaluations, {}",
+                ls.path,
+                s.load,
+                s.result.best_objective,
+                s.result.history.len(),
+                if s.feasible {
+                    "feasible"
+                } else {
+                    "no feasible design: the search stops"
+                }
+            );
+        }
+    }
+    // The result: the lowest load with a feasible best design (without a
+    // search, the one run).
+    let chosen = steps
+        .iter()
+        .rev()
+        .find(|s| s.feasible)
+        .unwrap_or(steps.last().expect("at least one step"));
+    let r = &chosen.result;
+    let mut toml_text = scenarios::optimize::best_as_toml(r, &f);
+    if let Some(ls) = &f.load_search {
+        let found = if chosen.feasible {
+            format!("works down to {} = {}", ls.path, chosen.load)
+        } else {
+            format!("no feasible design even at {} = {}", ls.path, chosen.load)
+        };
+        toml_text = format!("# Minimum-load search (paper III §5.2.2): {found}\n{toml_text}");
+    }
     std::fs::write(&best, &toml_text).map_err(|e| format!("{}: {e}", best.display()))?;
-    std::fs::write(&plot, convergence_svg(&r, &f.name)).map_err(|e| format!("{}: {e}", plot.display()))?;
+    std::fs::write(&plot, convergence_svg(r, &f.name)).map_err(|e| format!("{}: {e}", plot.display()))?;
     print!("{toml_text}");
     println!(
         "evaluations written to {}, best design to {}, convergence plot to {}",

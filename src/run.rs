@@ -115,13 +115,20 @@ pub fn shard_range(spec: Option<&str>, cycles: u64) -> Result<(u64, u64), String
 
 /// `cranesim show NAME`.
 pub fn show(name: &str) -> Result<(), String> {
-    let text = builtin(name).ok_or_else(|| {
-        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
-        format!(
-            "no built-in scenario `{name}`; built-in scenarios: {}",
-            names.join(", ")
-        )
-    })?;
+    let text = builtin(name)
+        .or_else(|| scenarios::builtin::builtin_optimization(name))
+        .ok_or_else(|| {
+            let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+            let opt: Vec<&str> = scenarios::builtin::BUILTIN_OPTIMIZATIONS
+                .iter()
+                .map(|(n, _)| *n)
+                .collect();
+            format!(
+                "no built-in scenario `{name}`; built-in scenarios: {}; built-in optimisations: {}",
+                names.join(", "),
+                opt.join(", ")
+            )
+        })?;
     print!("{text}");
     Ok(())
 }

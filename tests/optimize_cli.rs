@@ -127,3 +127,107 @@ fn optimize_writes_evaluations_and_the_best_design() {
     forced.push("--force");
     assert!(cranesim(&forced).status.success());
 }
+
+/// The best row of each step of a minimum-load search: (search load,
+/// psi, C_v, feasible, p3 at the minimum load, p2 at the maximum).
+fn best_per_step(t: &arrow_array::RecordBatch, cv: &str) -> Vec<(f64, f64, f64, bool, f64, f64)> {
+    let f = |c: &str| {
+        t.column_by_name(c)
+            .unwrap_or_else(|| panic!("column {c}"))
+            .as_any()
+            .downcast_ref::<arrow_array::Float64Array>()
+            .unwrap()
+            .clone()
+    };
+    let (load, psi, cvs, obj, p3, p2) = (
+        f("search_load"),
+        f("cbv.psi"),
+        f(cv),
+        f("objective"),
+        f("p3_lowering@min"),
+        f("p2_lowering@max"),
+    );
+    let feasible = t.column_by_name("feasible").unwrap();
+    let feasible = feasible
+        .as_any()
+        .downcast_ref::<arrow_array::BooleanArray>()
+        .unwrap();
+    let mut loads: Vec<f64> = (0..t.num_rows()).map(|i| load.value(i)).collect();
+    loads.dedup();
+    loads
+        .iter()
+        .map(|&l| {
+            let i = (0..t.num_rows())
+                .filter(|&i| load.value(i) == l)
+                .min_by(|&a, &b| obj.value(a).total_cmp(&obj.value(b)))
+                .unwrap();
+            (
+                l,
+                psi.value(i),
+                cvs.value(i),
+                feasible.value(i),
+                p3.value(i),
+                p2.value(i),
+            )
+        })
+        .collect()
+}
+
+/// Paper III §5.2 as built-ins (`cranesim show` prints them): the
+/// minimum-load search lowers the load in steps of 500 kg, stops at the
+/// first infeasible step, and every best design before holds §5.2.1's
+/// limits (p3 <= 180 bar at the minimum load, p2 <= 250 bar at the
+/// maximum). Published result checked: the DCV-throttling concept picks
+/// the largest pilot ratio, psi = 5 (§5.2.3), with a return edge inside
+/// [0.5e-6, 1e-6] (paper: 0.7e-6). Deterministic for 1 and 2 threads.
+#[test]
+fn paper3_builtins_search_the_minimum_load() {
+    let d = scratch_dir("optimize", "paper3");
+    let o = cranesim(&["show", "paper3-dcv"]);
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success() && text.contains("[load_search]") && text.contains("dcv.cv_bt"),
+        "{text}"
+    );
+    let run = |name: &str, threads: &str| {
+        let out = d.join(format!("{name}-{threads}.parquet"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_cranesim"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["optimize", name, "--out", out.to_str().unwrap()])
+            .args([
+                "--best",
+                d.join(format!("{name}-{threads}.toml")).to_str().unwrap(),
+            ])
+            .args([
+                "--plot",
+                d.join(format!("{name}-{threads}.svg")).to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    let dcv = run("paper3-dcv", "2");
+    let steps = best_per_step(&table(&dcv), "dcv.cv_bt");
+    assert!(!steps.is_empty());
+    for (k, s) in steps.iter().enumerate() {
+        assert_eq!(
+            s.0,
+            4500.0 - 500.0 * k as f64,
+            "loads step down by 500 kg: {steps:?}"
+        );
+        if k + 1 < steps.len() {
+            assert!(s.3, "only the last step may be infeasible: {steps:?}");
+        }
+        if s.3 {
+            assert!(s.4 <= 180e5 && s.5 <= 250e5, "limits: {s:?}");
+        }
+    }
+    let last_feasible = steps.iter().rev().find(|s| s.3).expect("a feasible design");
+    assert_eq!(
+        last_feasible.1, 5.0,
+        "DCV concept: psi = 5 (paper III §5.2.3): {steps:?}"
+    );
+    assert!((0.5e-6..=1.0e-6).contains(&last_feasible.2), "{steps:?}");
+    common::assert_same_table(&dcv, &run("paper3-dcv", "1"));
+}

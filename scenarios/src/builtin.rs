@@ -30,6 +30,21 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
 ];
 
+/// (name, TOML text) of every built-in optimisation file (`cranesim
+/// optimize NAME`): paper III §5.2's two concepts.
+pub const BUILTIN_OPTIMIZATIONS: &[(&str, &str)] = &[
+    ("paper3-dcv", include_str!("../builtin/paper3-dcv.toml")),
+    ("paper3-cbv-dcv", include_str!("../builtin/paper3-cbv-dcv.toml")),
+];
+
+/// The text of built-in optimisation file `name`.
+pub fn builtin_optimization(name: &str) -> Option<&'static str> {
+    BUILTIN_OPTIMIZATIONS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+}
+
 /// The text of built-in scenario `name`.
 pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)

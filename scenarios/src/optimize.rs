@@ -70,6 +70,10 @@ pub struct Term {
     /// Divide by the nominal design's value (paper III eq. 32).
     #[serde(default)]
     pub normalise: bool,
+    /// Use 1 − the metric (paper III eq. 33's 1 − ξ̄_cbv, zero when the
+    /// CBV is fully open).
+    #[serde(default)]
+    pub complement: bool,
 }
 
 /// A constraint on a metric, by penalty.
@@ -146,6 +150,45 @@ pub struct OptimizationFile {
     /// Load cases (default: one, with no settings).
     #[serde(default)]
     pub load_case: Vec<LoadCase>,
+    /// How a violated constraint counts: `penalty` (default: a quadratic
+    /// penalty added) or `unit` (paper III §5.2.1: the load case's error is
+    /// 1, i.e. each of its objective terms counts as its weight).
+    #[serde(default)]
+    pub violation: Violation,
+    /// The minimum-load search of paper III §5.2.2 (optional).
+    pub load_search: Option<LoadSearch>,
+}
+
+/// How a violated constraint enters the objective.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Violation {
+    /// A penalty `penalty ((m - limit)/|limit|)^2` is added.
+    #[default]
+    Penalty,
+    /// The load case's error is 1 (paper III §5.2.1).
+    Unit,
+}
+
+/// Paper III §5.2.2: "the minimum load is identified by running the
+/// optimization procedure a number of times, each time reducing the
+/// minimum load until it is no longer possible to find a design that works
+/// for both maximum and minimum load". The load case `case` gets `path` =
+/// `from`, `from − step`, ... down to `to`; the search stops at the first
+/// load whose best design violates a constraint.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSearch {
+    /// The load case whose load is lowered.
+    pub case: String,
+    /// Its load parameter (e.g. `geometry.mass`).
+    pub path: String,
+    /// First (highest) load tried.
+    pub from: f64,
+    /// Decrement (> 0).
+    pub step: f64,
+    /// Lowest load tried.
+    pub to: f64,
 }
 
 /// The `model` key of an optimisation file's text.
@@ -211,6 +254,32 @@ pub fn parse(text: &str, origin: &str, model: &dyn Model) -> Result<Optimization
             return Err(format!(
                 "{origin}: `{m}` is not a metric of `{}` (`cranesim metrics {}`)",
                 f.model, f.model
+            ));
+        }
+    }
+    if let Some(ls) = &f.load_search {
+        if !f.load_case.iter().any(|c| c.name == ls.case) {
+            return Err(format!(
+                "{origin}: [load_search] `case` = `{}` names no [[load_case]]",
+                ls.case
+            ));
+        }
+        let e = known(&ls.path).ok_or_else(|| {
+            format!(
+                "{origin}: [load_search] `path` = `{}` is not a parameter of `{}`",
+                ls.path, f.model
+            )
+        })?;
+        let ok = ls.step > 0.0
+            && ls.step.is_finite()
+            && ls.to <= ls.from
+            && ls.to >= e.info.min
+            && ls.from <= e.info.max
+            && (ls.from - ls.to) / ls.step <= 1000.0;
+        if !ok {
+            return Err(format!(
+                "{origin}: [load_search] needs `step` > 0 and `to` <= `from` within [{}, {}], at most 1000 steps",
+                e.info.min, e.info.max
             ));
         }
     }
@@ -294,14 +363,23 @@ impl OptimizationFile {
     fn objective(&self, m: &[BTreeMap<String, f64>], nominal: &[BTreeMap<String, f64>]) -> f64 {
         let mut total = 0.0;
         for (case, nom) in m.iter().zip(nominal) {
+            if self.violation == Violation::Unit && !self.case_feasible(case) {
+                // Paper III §5.2.1: the error of a violating design is 1.
+                total += self.objective.iter().map(|t| t.weight).sum::<f64>();
+                continue;
+            }
             for t in &self.objective {
-                let v = *case.get(&t.metric).unwrap_or(&f64::NAN);
+                let raw = *case.get(&t.metric).unwrap_or(&f64::NAN);
+                let v = if t.complement { 1.0 - raw } else { raw };
                 let scale = if t.normalise {
                     *nom.get(&t.metric).unwrap_or(&f64::NAN)
                 } else {
                     1.0
                 };
                 total += t.weight * v / scale;
+            }
+            if self.violation == Violation::Unit {
+                continue;
             }
             for c in &self.constraint {
                 let v = *case.get(&c.metric).unwrap_or(&f64::NAN);
@@ -323,14 +401,17 @@ impl OptimizationFile {
     /// Whether metric values `m` (per load case) satisfy every constraint
     /// in every case (a failed run does not).
     pub fn feasible(&self, m: &[BTreeMap<String, f64>]) -> bool {
-        m.len() == self.load_case.len()
-            && m.iter().all(|case| {
-                !case.is_empty()
-                    && self.constraint.iter().all(|c| {
-                        case.get(&c.metric).is_some_and(|v| {
-                            v.is_finite() && c.max.is_none_or(|l| *v <= l) && c.min.is_none_or(|l| *v >= l)
-                        })
-                    })
+        m.len() == self.load_case.len() && m.iter().all(|case| self.case_feasible(case))
+    }
+
+    /// Whether one load case's metrics (empty: the run failed) satisfy
+    /// every constraint.
+    fn case_feasible(&self, case: &BTreeMap<String, f64>) -> bool {
+        !case.is_empty()
+            && self.constraint.iter().all(|c| {
+                case.get(&c.metric).is_some_and(|v| {
+                    v.is_finite() && c.max.is_none_or(|l| *v <= l) && c.min.is_none_or(|l| *v >= l)
+                })
             })
     }
 
@@ -398,17 +479,87 @@ impl OptimizationFile {
     }
 }
 
+/// One optimisation of a minimum-load search.
+pub struct SearchStep {
+    /// The minimum load tried (NaN without a search).
+    pub load: f64,
+    /// The optimisation at that load.
+    pub result: OptimizationResult,
+    /// Whether its best design satisfies every constraint in every case.
+    pub feasible: bool,
+}
+
+impl OptimizationResult {
+    /// The index of the best evaluation.
+    pub fn best_index(&self) -> Option<usize> {
+        (0..self.history.len()).min_by(|&a, &b| self.history[a].0.f.total_cmp(&self.history[b].0.f))
+    }
+}
+
+impl OptimizationFile {
+    /// Runs the optimisation, or with `[load_search]` one per load from
+    /// `from` down until the best design is infeasible (or `to` is passed);
+    /// the steps in order.
+    pub fn search(&self, model: &dyn Model) -> Vec<SearchStep> {
+        let step = |f: &OptimizationFile, load: f64| {
+            let result = f.run(model);
+            let feasible = result
+                .best_index()
+                .is_some_and(|i| f.feasible(&result.metrics[i]));
+            SearchStep {
+                load,
+                result,
+                feasible,
+            }
+        };
+        let Some(ls) = &self.load_search else {
+            return vec![step(self, f64::NAN)];
+        };
+        let mut steps = Vec::new();
+        let mut k = 0u32;
+        loop {
+            let load = ls.from - ls.step * k as f64;
+            if load < ls.to - 1e-9 * ls.step.abs() {
+                break;
+            }
+            let mut f = self.clone();
+            for c in f.load_case.iter_mut().filter(|c| c.name == ls.case) {
+                c.set.insert(ls.path.clone(), load);
+            }
+            let s = step(&f, load);
+            let stop = !s.feasible;
+            steps.push(s);
+            if stop {
+                break;
+            }
+            k += 1;
+        }
+        steps
+    }
+}
+
 /// Writes every evaluation to `path` (Parquet): `evaluation`, `iteration`,
 /// each variable (its unit from the model), `objective`, the metrics the
 /// objective and constraints read per load case, and `feasible`; the file
 /// text in the metadata `cranesim.optimization`.
 pub fn write_evaluations(
     path: &std::path::Path,
-    r: &OptimizationResult,
+    steps: &[SearchStep],
     f: &OptimizationFile,
     model: &dyn Model,
     text: &str,
 ) -> Result<(), String> {
+    let loads: Vec<f64> = steps
+        .iter()
+        .flat_map(|s| std::iter::repeat_n(s.load, s.result.history.len()))
+        .collect();
+    let r = &OptimizationResult {
+        history: steps.iter().flat_map(|s| s.result.history.clone()).collect(),
+        metrics: steps.iter().flat_map(|s| s.result.metrics.clone()).collect(),
+        best: Vec::new(),
+        best_objective: f64::NAN,
+        converged: false,
+    };
     use arrow_array::{ArrayRef, Float64Array, RecordBatch, UInt64Array};
     use arrow_schema::{DataType, Field, Schema};
     use std::sync::Arc;
@@ -467,6 +618,20 @@ pub fn write_evaluations(
         }
     }
     fields.push(Field::new("feasible", DataType::Boolean, false));
+    if let Some(ls) = &f.load_search {
+        fields.push(engine::output::field_with_unit(
+            "search_load",
+            params
+                .iter()
+                .find(|e| e.path == ls.path)
+                .map_or("", |e| e.info.unit),
+            &format!(
+                "{} of load case {} in this step of the minimum-load search",
+                ls.path, ls.case
+            ),
+            false,
+        ));
+    }
     let schema = Arc::new(Schema::new(fields));
     let mut cols: Vec<ArrayRef> = vec![
         Arc::new(UInt64Array::from_iter_values(0..r.history.len() as u64)),
@@ -502,6 +667,9 @@ pub fn write_evaluations(
             .map(|cases| f.feasible(cases))
             .collect::<Vec<_>>(),
     )));
+    if f.load_search.is_some() {
+        cols.push(Arc::new(Float64Array::from(loads)));
+    }
     let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?;
     let meta = vec![
         (
@@ -593,6 +761,77 @@ normalise = true
             ),
         ] {
             let e = parse(&text, "t.toml", model).unwrap_err();
+            assert!(e.contains(want) && !e.contains('\n'), "{e}");
+        }
+    }
+
+    fn case(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
+        pairs.iter().map(|(k, v)| (k.to_string(), *v)).collect()
+    }
+
+    /// Paper III §5.2.1 and eq. 33-34 on hand-made metric values: a case
+    /// violating a constraint has error 1 (its terms count their weights),
+    /// a feasible one 0.5 O/O_nom + 0.5 (1 - xi) per term weights; the
+    /// default `penalty` mode adds 100 ((m - limit)/limit)^2 instead.
+    #[test]
+    fn unit_violation_and_complement_follow_eq_33_and_34() {
+        let model = crate::models::find("boom").unwrap();
+        let text = format!(
+            "violation = \"unit\"\n{FILE}[[constraint]]\nmetric = \"p3_lowering\"\nmax = 180e5\n\n[[objective]]\nmetric = \"cbv_opening_lowering\"\ncomplement = true\nweight = 0.5\n"
+        );
+        let text = text.replace("normalise = true", "normalise = true\nweight = 0.5");
+        let f = parse(&text, "t.toml", model).unwrap();
+        let nominal = vec![case(&[
+            ("oscillation_p2", 4.0),
+            ("cbv_opening_lowering", 0.2),
+            ("p3_lowering", 1e7),
+        ])];
+        let ok = vec![case(&[
+            ("oscillation_p2", 2.0),
+            ("cbv_opening_lowering", 0.6),
+            ("p3_lowering", 1.7e7),
+        ])];
+        let e = f.objective(&ok, &nominal);
+        assert!((e - (0.5 * 2.0 / 4.0 + 0.5 * (1.0 - 0.6))).abs() < 1e-12, "{e}");
+        let violated = vec![case(&[
+            ("oscillation_p2", 0.1),
+            ("cbv_opening_lowering", 1.0),
+            ("p3_lowering", 1.9e7),
+        ])];
+        assert_eq!(f.objective(&violated, &nominal), 1.0);
+        assert!(!f.feasible(&violated) && f.feasible(&ok));
+        let mut g = f.clone();
+        g.violation = Violation::Penalty;
+        let p = g.objective(&violated, &nominal);
+        let want = 0.5 * 0.1 / 4.0 + 0.0 + 100.0 * (0.1e7 / 1.8e7f64).powi(2);
+        assert!((p - want).abs() < 1e-12, "{p} vs {want}");
+    }
+
+    #[test]
+    fn bad_load_searches_are_refused() {
+        let model = crate::models::find("boom").unwrap();
+        let base = format!(
+            "{FILE}[[load_case]]\nname = \"min\"\nset = {{ \"geometry.mass\" = 4000.0 }}\n[load_search]\n"
+        );
+        for (search, want) in [
+            (
+                "case = \"low\"\npath = \"geometry.mass\"\nfrom = 4000.0\nstep = 500.0\nto = 500.0",
+                "names no [[load_case]]",
+            ),
+            (
+                "case = \"min\"\npath = \"geometry.maas\"\nfrom = 4000.0\nstep = 500.0\nto = 500.0",
+                "not a parameter",
+            ),
+            (
+                "case = \"min\"\npath = \"geometry.mass\"\nfrom = 4000.0\nstep = 0.0\nto = 500.0",
+                "`step` > 0",
+            ),
+            (
+                "case = \"min\"\npath = \"geometry.mass\"\nfrom = 400.0\nstep = 50.0\nto = 500.0",
+                "`to` <= `from`",
+            ),
+        ] {
+            let e = parse(&format!("{base}{search}\n"), "t.toml", model).unwrap_err();
             assert!(e.contains(want) && !e.contains('\n'), "{e}");
         }
     }

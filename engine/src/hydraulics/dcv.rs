@@ -30,10 +30,14 @@ crate::parameters! {
             "seed 000 paper III Table 2 (C_v = 2e-6; reproduces K_v1 = 7.4, K_v2 = 4.3 of eq. 29)";
         /// Flow coefficient of the fully open P-B metering edge.
         cv_pb: "m^3/(s*Pa^0.5)" = 2.0e-6, [1.0e-8, 1.0e-4], "seed 000 paper III Table 2";
-        /// Flow coefficient of the fully open A-T return edge (design variable).
+        /// Flow coefficient of the fully open A-T return edge. (Paper III's
+        /// design variable "C_v,AT" is the return edge of the piston side:
+        /// in the boom, port B feeds the piston side, so that is `cv_bt`.)
         cv_at: "m^3/(s*Pa^0.5)" = 2.0e-6, [1.0e-8, 1.0e-4],
             "seed 000 paper III Table 2; design range [0.5e-6, 2e-6] in paper III §5.2";
-        /// Flow coefficient of the fully open B-T return edge (design variable).
+        /// Flow coefficient of the fully open B-T return edge: in the boom the
+        /// piston side's return edge when lowering, paper III §5.2's design
+        /// variable C_v,AT (its A is the piston side).
         cv_bt: "m^3/(s*Pa^0.5)" = 2.0e-6, [1.0e-8, 1.0e-4],
             "seed 000 paper III Table 2; design range [0.5e-6, 2e-6] in paper III §5.2";
         /// Overlap OL_PB of the P-B metering edge (normalised spool position, > 0).

@@ -31,6 +31,8 @@ pub struct Accumulators {
     pub tracking: TrackingError,
     lowering_p2: Vec<f64>,
     lowering_p3: Vec<f64>,
+    /// Sum and count of the CBV opening over the lowering (paper III eq. 33).
+    lowering_cbv_opening: (f64, usize),
     hold_p2: (f64, usize),
     steady_lowering: [(f64, usize); 2],
     p_max: f64,
@@ -58,6 +60,7 @@ impl Accumulators {
             tracking: TrackingError::default(),
             lowering_p2: Vec::new(),
             lowering_p3: Vec::new(),
+            lowering_cbv_opening: (0.0, 0),
             hold_p2: (0.0, 0),
             steady_lowering: [(0.0, 0); 2],
             p_max: f64::NEG_INFINITY,
@@ -141,13 +144,23 @@ impl Windows {
         }
     }
 
-    /// Samples the pressures `p` at time `t` (once per mechanical step).
+    /// Samples the pressures `p` at time `t` (once per mechanical step),
+    /// and over the lowering the CBV opening `cbv_opening()` [-] (evaluated
+    /// only there).
     #[inline]
-    pub fn sample(&self, acc: &mut Accumulators, t: f64, p: &[f64; STATES]) {
+    pub fn sample(
+        &self,
+        acc: &mut Accumulators,
+        t: f64,
+        p: &[f64; STATES],
+        cbv_opening: impl FnOnce() -> f64,
+    ) {
         let inside = |w: (f64, f64)| t >= w.0 && t < w.1;
         if inside(self.lowering) {
             acc.lowering_p2.push(p[P2]);
             acc.lowering_p3.push(p[P3]);
+            acc.lowering_cbv_opening.0 += cbv_opening();
+            acc.lowering_cbv_opening.1 += 1;
         }
         if inside(self.hold_end) {
             acc.hold_p2.0 += p[P2];
@@ -279,6 +292,12 @@ pub fn collect_metrics(
             "mean rod pressure at constant lowering velocity",
         ),
         m("p_max", acc.p_max, "Pa", "highest of p1, p2, p3"),
+        m(
+            "cbv_opening_lowering",
+            mean(acc.lowering_cbv_opening),
+            "-",
+            "mean CBV relative opening over the lowering (paper III eq. 33 xi_cbv)",
+        ),
         m(
             "tracking_rms",
             acc.tracking.rms(),

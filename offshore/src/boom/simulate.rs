@@ -132,7 +132,9 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
             row[Ch::FF as usize] = cyl.friction_force(v, fh);
             rec.push(t, &row);
         }
-        windows.sample(&mut acc, t, &p);
+        windows.sample(&mut acc, t, &p, || {
+            circuit_flows(prm, &p, spool.position, x, v).cbv.opening
+        });
         if x_ref.is_finite() {
             acc.tracking.add(x_ref - x, dt);
         }
