@@ -6,7 +6,7 @@
 
 use crate::outputs::{check_overwrite, check_parquet_name};
 use crate::run::{load_scenario, run_metadata};
-use crate::text_table::{render, strings};
+use crate::text_table::{num, render, strings};
 use engine::output::check_output_file;
 use scenarios::analysis::results_file::ResultsFile;
 use scenarios::runner::{run_batch, RunConfig};
@@ -48,6 +48,15 @@ pub struct SensitivityArgs {
     /// The design's recorded channels (default: <scenario name>.sobol-timeseries.parquet).
     #[arg(long, value_name = "FILE")]
     pub timeseries: Option<PathBuf>,
+    /// `sobol` (first-order and total indices, Saltelli design) or `morris` (screening by elementary effects: r (k + 1) runs).
+    #[arg(long, default_value = "sobol", value_parser = ["sobol", "morris"])]
+    pub method: String,
+    /// Morris: trajectories r.
+    #[arg(long, default_value_t = 20)]
+    pub trajectories: u64,
+    /// Morris: grid levels p (even).
+    #[arg(long, default_value_t = 4)]
+    pub levels: usize,
     /// Bootstrap resamples for the 95 % intervals.
     #[arg(long, default_value_t = 1000)]
     pub resamples: usize,
@@ -84,8 +93,22 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
         ));
     }
     let mut plan = Plan::new(scenario, text.clone(), &models).map_err(|e| format!("{origin}: {e}"))?;
-    use_saltelli_design(&mut plan, args.base_samples)?;
-    if !args.base_samples.is_power_of_two() {
+    let morris = args.method == "morris";
+    if morris && !args.channels.is_empty() {
+        return Err("--channel: time-resolved indices are Sobol' indices; drop --method morris".into());
+    }
+    let morris_unit = if morris {
+        Some(scenarios::sensitivity::use_morris_design(
+            &mut plan,
+            args.trajectories,
+            args.levels,
+        )?)
+    } else {
+        use_saltelli_design(&mut plan, args.base_samples)?;
+        None
+    };
+    let tag = if morris { "morris" } else { "sobol" };
+    if !morris && !args.base_samples.is_power_of_two() {
         eprintln!(
             "warning: --base-samples {} is not a power of two; the Sobol' points are balanced only at powers of two",
             args.base_samples
@@ -95,11 +118,11 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol.parquet")));
+        .unwrap_or_else(|| PathBuf::from(format!("{name}.{tag}.parquet")));
     let evals = args
         .evaluations
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{name}.sobol-evaluations.parquet")));
+        .unwrap_or_else(|| PathBuf::from(format!("{name}.{tag}-evaluations.parquet")));
     let timed = !args.channels.is_empty();
     let series = args
         .timeseries
@@ -126,11 +149,25 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
         None => scenarios::limits::cores(),
     };
     let mut metadata = run_metadata(&plan, &text, &origin, &names, (0, plan.cycles));
-    metadata.push(("cranesim.design".into(), "saltelli".into()));
-    metadata.push(("cranesim.base_samples".into(), args.base_samples.to_string()));
+    let design = if morris { "morris" } else { "saltelli" };
+    let size = if morris {
+        args.trajectories
+    } else {
+        args.base_samples
+    };
+    metadata.push(("cranesim.design".into(), design.into()));
+    metadata.push((
+        if morris {
+            "cranesim.trajectories"
+        } else {
+            "cranesim.base_samples"
+        }
+        .into(),
+        size.to_string(),
+    ));
     let identity = [
-        ("design", serde_json::json!("saltelli")),
-        ("base_samples", serde_json::json!(args.base_samples)),
+        ("design", serde_json::json!(design)),
+        ("size", serde_json::json!(size)),
         ("seed", serde_json::json!(plan.scenario.seed)),
         (
             "scenario_sha256",
@@ -157,10 +194,18 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
     };
     let k = plan.varied.len();
     if !args.quiet {
-        eprintln!(
-            "{name}: Sobol' indices of {k} parameters, {} base samples -> {} evaluations on {jobs} threads",
-            args.base_samples, plan.cycles
-        );
+        let what = if morris {
+            format!(
+                "Morris screening of {k} parameters, {} trajectories",
+                args.trajectories
+            )
+        } else {
+            format!(
+                "Sobol' indices of {k} parameters, {} base samples",
+                args.base_samples
+            )
+        };
+        eprintln!("{name}: {what} -> {} evaluations on {jobs} threads", plan.cycles);
     }
     let summary = run_batch(&plan, &models, &cfg)?;
     if let Some(code) = summary.interrupted {
@@ -170,9 +215,22 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
         ));
     }
     let file = ResultsFile::read(&evals)?;
-    let rows = indices(&file, args.resamples, plan.scenario.seed);
     metadata.push(("cranesim.evaluations".into(), evals.display().to_string()));
     metadata.push(("cranesim.resamples".into(), args.resamples.to_string()));
+    if let Some(unit) = &morris_unit {
+        let rows = scenarios::sensitivity::morris_rows(&file, unit, args.resamples, plan.scenario.seed);
+        scenarios::sensitivity::write_morris(&out, &rows, unit, &metadata)?;
+        print_screening(&rows);
+        println!(
+            "{} evaluations in {:.1} s; Morris measures written to {}, evaluations to {}",
+            summary.simulated,
+            summary.wall,
+            out.display(),
+            evals.display()
+        );
+        return Ok(());
+    }
+    let rows = indices(&file, args.resamples, plan.scenario.seed);
     write_indices(&out, &rows, &metadata)?;
     print_ranking(&rows);
     if timed {
@@ -212,34 +270,81 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Per model and metric, the parameters by total index, with intervals.
-fn print_ranking(rows: &[IndexRow]) {
-    let header = strings(&["metric", "parameter", "S1", "S1 95 %", "ST", "ST 95 %", "ST - S1"]);
+/// `rows` (model, metric, parameter rows in file order) as a table: per
+/// model and metric block, the rows by `key` descending, the block's label
+/// on its first line, the other cells from `cells`.
+fn ranked_table<R>(
+    rows: &[R],
+    label: impl Fn(&R) -> (&str, &str),
+    key: impl Fn(&R) -> f64,
+    cells: impl Fn(&R) -> Vec<String>,
+) -> Vec<Vec<String>> {
     let mut table = Vec::new();
     let mut i = 0;
     while i < rows.len() {
         let j = (i..rows.len())
-            .find(|&j| rows[j].metric != rows[i].metric || rows[j].model != rows[i].model)
+            .find(|&j| label(&rows[j]) != label(&rows[i]))
             .unwrap_or(rows.len());
-        let mut block: Vec<&IndexRow> = rows[i..j].iter().collect();
-        block.sort_by(|a, b| b.st.0.total_cmp(&a.st.0));
+        let mut block: Vec<&R> = rows[i..j].iter().collect();
+        block.sort_by(|a, b| key(b).total_cmp(&key(a)));
         for (n, r) in block.iter().enumerate() {
-            let f = |v: f64| format!("{v:.3}");
-            table.push(vec![
-                if n == 0 {
-                    format!("{} ({})", r.metric, r.model)
-                } else {
-                    String::new()
-                },
+            let (model, metric) = label(r);
+            let mut line = vec![if n == 0 {
+                format!("{metric} ({model})")
+            } else {
+                String::new()
+            }];
+            line.extend(cells(r));
+            table.push(line);
+        }
+        i = j;
+    }
+    table
+}
+
+/// Per model and metric, the parameters by total index, with intervals.
+fn print_ranking(rows: &[IndexRow]) {
+    let header = strings(&["metric", "parameter", "S1", "S1 95 %", "ST", "ST 95 %", "ST - S1"]);
+    let f = |v: f64| format!("{v:.3}");
+    let table = ranked_table(
+        rows,
+        |r| (r.model.as_str(), r.metric.as_str()),
+        |r| r.st.0,
+        |r| {
+            vec![
                 r.parameter.clone(),
                 f(r.s1.0),
                 format!("[{}, {}]", f(r.s1.1), f(r.s1.2)),
                 f(r.st.0),
                 format!("[{}, {}]", f(r.st.1), f(r.st.2)),
                 f(r.st.0 - r.s1.0),
-            ]);
-        }
-        i = j;
-    }
+            ]
+        },
+    );
+    print!("{}", render(&header, &table, 0));
+}
+
+/// Per model and metric, the parameters by μ*, with μ and σ.
+fn print_screening(rows: &[scenarios::sensitivity::MorrisRow]) {
+    let header = strings(&["metric", "parameter", "mu*", "mu* 95 %", "mu", "sigma"]);
+    let table = ranked_table(
+        rows,
+        |r| (r.model.as_str(), r.metric.as_str()),
+        |r| r.measures.mu_star,
+        |r| {
+            let m = &r.measures;
+            vec![
+                r.parameter.clone(),
+                num(m.mu_star),
+                format!(
+                    "[{}, {}]",
+                    num(m.mu_star - m.mu_star_half_width),
+                    num(m.mu_star + m.mu_star_half_width)
+                ),
+                num(m.mu),
+                num(m.sigma),
+            ]
+        },
+    );
     print!("{}", render(&header, &table, 0));
 }

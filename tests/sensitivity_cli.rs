@@ -170,6 +170,72 @@ print(checked, first.ST)
     );
 }
 
+/// `--method morris`: SALib's `morris.analyze` on our design (its unit
+/// coordinates, stored in the metadata) and our outputs gives the same μ*,
+/// μ and σ (to 1e-9 relative). The holding pressure is the load over the
+/// piston area: the payload leads p2_hold's screening, and every one of
+/// its elementary effects is positive (μ = μ*).
+#[test]
+fn morris_measures_match_salib() {
+    let d = scratch_dir("sensitivity", "morris");
+    let (out, evals) = (d.join("m.parquet"), d.join("me.parquet"));
+    let sc = short();
+    let o = cranesim(&[
+        "sensitivity",
+        &sc,
+        "--method",
+        "morris",
+        "--trajectories",
+        "16",
+        "--quiet",
+        "--out",
+        s(&out),
+        "--evaluations",
+        s(&evals),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = r#"
+import sys, json
+import numpy as np, pyarrow.parquet as pq
+from SALib.analyze import morris
+ev = pq.read_table(sys.argv[1]).to_pandas().sort_values("cycle")
+meta = pq.read_metadata(sys.argv[2]).metadata
+X = np.array(json.loads(meta[b"cranesim.morris_design"]))
+ix = pq.read_table(sys.argv[2]).to_pandas()
+names = json.loads(pq.read_metadata(sys.argv[1]).metadata[b"cranesim.parameters"])
+problem = {"num_vars": len(names), "names": names, "bounds": [[0, 1]] * len(names)}
+checked = 0
+for metric in sorted(set(ix.metric)):
+    y = ev[metric].to_numpy(dtype=float)
+    if not np.isfinite(y).all():
+        continue
+    r = morris.analyze(problem, X, y, num_levels=4, num_resamples=100, seed=1)
+    for i, p in enumerate(names):
+        row = ix[(ix.metric == metric) & (ix.parameter == p)].iloc[0]
+        for key, ours in (("mu_star", row.mu_star), ("mu", row.mu), ("sigma", row.sigma)):
+            theirs = r[key][i]
+            assert abs(theirs - ours) <= 1e-9 * max(1.0, abs(ours)), (metric, p, key, theirs, ours)
+        checked += 1
+hold = ix[ix.metric == "p2_hold"].sort_values("mu_star").iloc[-1]
+print(checked, hold.parameter, hold.mu / hold.mu_star)
+"#;
+    let o = Command::new("python3")
+        .args(["-c", script, s(&evals), s(&out)])
+        .output()
+        .expect("python3 runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let printed = String::from_utf8_lossy(&o.stdout).to_string();
+    let mut it = printed.split_whitespace();
+    let checked: usize = it.next().unwrap().parse().unwrap();
+    assert!(checked >= 20, "only {checked} pairs compared");
+    assert_eq!(it.next(), Some("geometry.mass"), "{printed}");
+    let monotone: f64 = it.next().unwrap().parse().unwrap();
+    assert!(
+        monotone > 0.99,
+        "p2_hold rises with the payload at every step: mu/mu* = {monotone}"
+    );
+}
+
 /// The same seed gives the same evaluations and indices with 1 and 2
 /// threads; another seed scrambles the design differently.
 #[test]
@@ -203,6 +269,18 @@ fn bad_requests_are_refused() {
             "more than one run takes",
         ),
         (vec![&sc, "--out", s(&csv)], "cranesim writes Parquet"),
+        (
+            vec![&sc, "--method", "morris", "--levels", "3"],
+            "--levels 3: an even number",
+        ),
+        (
+            vec![&sc, "--method", "morris", "--trajectories", "1"],
+            "--trajectories 1: at least 2",
+        ),
+        (
+            vec![&sc, "--method", "morris", "--channel", "p2"],
+            "drop --method morris",
+        ),
     ];
     for (extra, words) in cases {
         let mut args = vec!["sensitivity"];

@@ -94,18 +94,17 @@ pub struct IndexRow {
     pub used: u64,
 }
 
-/// The indices of every model and metric of `file`, the results of a
-/// Saltelli design with `parameters` as inputs (rows in cycle order per
-/// model). A metric without variance, or with fewer than 2 usable base
-/// samples, has no rows.
-pub fn indices(file: &ResultsFile, resamples: usize, seed: u64) -> Vec<IndexRow> {
-    let k = file.parameters.len();
+/// Per model and metric of `file`, the metric over the design's cycles in
+/// cycle order (NaN where a cycle is not ok).
+fn design_outputs(
+    file: &ResultsFile,
+) -> Vec<(String, &crate::analysis::results_file::NumericColumn, Vec<f64>)> {
     let mut out = Vec::new();
     for model in file.models() {
         let mut rows = file.rows_of(&model);
         rows.sort_by_key(|&i| file.cycle[i]);
         for m in &file.metrics {
-            let y: Vec<f64> = rows
+            let y = rows
                 .iter()
                 .map(|&i| {
                     if file.status[i] == "ok" {
@@ -115,20 +114,33 @@ pub fn indices(file: &ResultsFile, resamples: usize, seed: u64) -> Vec<IndexRow>
                     }
                 })
                 .collect();
-            let Some(r) = sobol_indices(&y, k, resamples, seed ^ BOOTSTRAP_STREAM) else {
-                continue;
-            };
-            for (i, p) in file.parameters.iter().enumerate() {
-                let (f, t) = (r.first[i], r.total[i]);
-                out.push(IndexRow {
-                    model: model.clone(),
-                    metric: m.name.clone(),
-                    parameter: p.name.clone(),
-                    s1: (f.value, f.low(), f.high()),
-                    st: (t.value, t.low(), t.high()),
-                    used: r.used as u64,
-                });
-            }
+            out.push((model.clone(), m, y));
+        }
+    }
+    out
+}
+
+/// The indices of every model and metric of `file`, the results of a
+/// Saltelli design with `parameters` as inputs (rows in cycle order per
+/// model). A metric without variance, or with fewer than 2 usable base
+/// samples, has no rows.
+pub fn indices(file: &ResultsFile, resamples: usize, seed: u64) -> Vec<IndexRow> {
+    let k = file.parameters.len();
+    let mut out = Vec::new();
+    for (model, m, y) in design_outputs(file) {
+        let Some(r) = sobol_indices(&y, k, resamples, seed ^ BOOTSTRAP_STREAM) else {
+            continue;
+        };
+        for (i, p) in file.parameters.iter().enumerate() {
+            let (f, t) = (r.first[i], r.total[i]);
+            out.push(IndexRow {
+                model: model.clone(),
+                metric: m.name.clone(),
+                parameter: p.name.clone(),
+                s1: (f.value, f.low(), f.high()),
+                st: (t.value, t.low(), t.high()),
+                used: r.used as u64,
+            });
         }
     }
     out
@@ -417,4 +429,134 @@ pub fn read_channel_indices(path: &Path) -> Result<Vec<ChannelIndexRow>, String>
         }
     }
     Ok(out)
+}
+
+/// Sets the plan's cycles to a Morris design of `trajectories`
+/// trajectories on `levels` levels; returns the design in the unit
+/// hypercube. Level j of p maps to its parameter's quantile at
+/// (j + 1/2)/p, the centre of p equiprobable bins, so unbounded
+/// distributions stay finite (SALib maps the grid's 0 and 1 to the bounds
+/// of a uniform instead).
+pub fn use_morris_design(plan: &mut Plan, trajectories: u64, levels: usize) -> Result<Vec<Vec<f64>>, String> {
+    let k = plan.varied.len();
+    if k == 0 {
+        return Err(
+            "the scenario varies no parameter; a sensitivity study needs at least one [vary] entry".into(),
+        );
+    }
+    if levels < 2 || !levels.is_multiple_of(2) || levels > 100 {
+        return Err(format!(
+            "--levels {levels}: an even number from 2 to 100 (default 4)"
+        ));
+    }
+    if trajectories < 2 {
+        return Err(format!("--trajectories {trajectories}: at least 2 (default 20)"));
+    }
+    let rows = trajectories
+        .checked_mul(k as u64 + 1)
+        .filter(|r| *r <= crate::limits::MAX_CYCLES_PER_RUN)
+        .ok_or_else(|| format!("--trajectories {trajectories}: more evaluations than one run takes"))?;
+    let unit =
+        engine::sensitivity::morris::morris_design(k, trajectories as usize, levels, plan.scenario.seed);
+    let p = levels as f64;
+    let mapped = unit
+        .iter()
+        .map(|u| {
+            plan.varied
+                .iter()
+                .zip(u)
+                .map(|((_, d, e), &x)| d.quantile((x * (p - 1.0) + 0.5) / p, e.info.min, e.info.max))
+                .collect()
+        })
+        .collect();
+    plan.design = Some(Arc::new(mapped));
+    plan.cycles = rows;
+    Ok(unit)
+}
+
+/// One metric's screening measures for one parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MorrisRow {
+    /// Model name.
+    pub model: String,
+    /// Metric name.
+    pub metric: String,
+    /// Parameter path.
+    pub parameter: String,
+    /// The measures (in the metric's unit per unit of the grid).
+    pub measures: engine::sensitivity::morris::Screening,
+    /// Trajectories used.
+    pub used: u64,
+}
+
+/// The Morris measures of every model and metric of `file`, the results of
+/// the design `unit` (rows in cycle order per model).
+pub fn morris_rows(file: &ResultsFile, unit: &[Vec<f64>], resamples: usize, seed: u64) -> Vec<MorrisRow> {
+    let k = file.parameters.len();
+    let mut out = Vec::new();
+    for (model, m, y) in design_outputs(file) {
+        let Some((ms, used)) =
+            engine::sensitivity::morris::morris_measures(unit, &y, k, resamples, seed ^ BOOTSTRAP_STREAM)
+        else {
+            continue;
+        };
+        for (p, measures) in file.parameters.iter().zip(ms) {
+            out.push(MorrisRow {
+                model: model.clone(),
+                metric: m.name.clone(),
+                parameter: p.name.clone(),
+                measures,
+                used: used as u64,
+            });
+        }
+    }
+    out
+}
+
+/// Writes the Morris measures; the unit design goes into the metadata
+/// `cranesim.morris_design` (JSON rows) so SALib can re-analyse it.
+pub fn write_morris(
+    path: &Path,
+    rows: &[MorrisRow],
+    unit: &[Vec<f64>],
+    metadata: &[(String, String)],
+) -> Result<(), String> {
+    let text = |n: &str| Field::new(n, DataType::Utf8, false);
+    let schema = Arc::new(Schema::new(vec![
+        text("model"),
+        text("metric"),
+        text("parameter"),
+        Field::new("mu_star", DataType::Float64, false),
+        Field::new("mu_star_low", DataType::Float64, false),
+        Field::new("mu_star_high", DataType::Float64, false),
+        Field::new("mu", DataType::Float64, false),
+        Field::new("sigma", DataType::Float64, false),
+        Field::new("trajectories_used", DataType::UInt64, false),
+    ]));
+    let strings = |f: fn(&MorrisRow) -> &str| -> ArrayRef {
+        Arc::new(StringArray::from(rows.iter().map(f).collect::<Vec<_>>()))
+    };
+    let floats = |f: fn(&MorrisRow) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from(rows.iter().map(f).collect::<Vec<_>>()))
+    };
+    let cols: Vec<ArrayRef> = vec![
+        strings(|r| &r.model),
+        strings(|r| &r.metric),
+        strings(|r| &r.parameter),
+        floats(|r| r.measures.mu_star),
+        floats(|r| r.measures.mu_star - r.measures.mu_star_half_width),
+        floats(|r| r.measures.mu_star + r.measures.mu_star_half_width),
+        floats(|r| r.measures.mu),
+        floats(|r| r.measures.sigma),
+        Arc::new(UInt64Array::from(rows.iter().map(|r| r.used).collect::<Vec<_>>())),
+    ];
+    let mut meta = metadata.to_vec();
+    meta.push((
+        "cranesim.morris_design".into(),
+        serde_json::to_string(unit).expect("serialisable"),
+    ));
+    let batch = RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?;
+    let mut f = ParquetFile::create(path, &schema, &meta)?;
+    f.write(&batch)?;
+    f.finish()
 }
