@@ -18,7 +18,11 @@ fn timed(dir: &std::path::Path, args: &[&str]) -> f64 {
         .args(args)
         .output()
         .expect("cranesim runs");
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     t0.elapsed().as_secs_f64()
 }
 
@@ -46,14 +50,49 @@ fn main() {
     for name in ["paper3-dcv", "paper3-cbv-dcv"] {
         let wall = timed(&dir, &["optimize", name, "--force"]);
         let evals = rows(&dir.join(format!("{name}.evaluations.parquet")));
-        line(&format!("`optimize {name}` (2 load cases)"), evals, 2 * evals, wall);
+        line(
+            &format!("`optimize {name}` (2 load cases)"),
+            evals,
+            2 * evals,
+            wall,
+        );
     }
     let n = std::env::var("CRANESIM_BENCH_SOBOL_N").unwrap_or_else(|_| "1024".into());
-    let wall = timed(&dir, &["sensitivity", "boom-robustness", "--base-samples", &n, "--force", "--quiet"]);
+    let wall = timed(
+        &dir,
+        &[
+            "sensitivity",
+            "boom-robustness",
+            "--base-samples",
+            &n,
+            "--force",
+            "--quiet",
+        ],
+    );
     let evals = rows(&dir.join("boom-robustness.sobol-evaluations.parquet"));
-    line(&format!("`sensitivity boom-robustness`, N = {n}"), evals, evals, wall);
-    let wall = timed(&dir, &["sensitivity", "boom-robustness", "--method", "morris", "--force", "--quiet"]);
+    line(
+        &format!("`sensitivity boom-robustness`, N = {n}"),
+        evals,
+        evals,
+        wall,
+    );
+    let wall = timed(
+        &dir,
+        &[
+            "sensitivity",
+            "boom-robustness",
+            "--method",
+            "morris",
+            "--force",
+            "--quiet",
+        ],
+    );
     let evals = rows(&dir.join("boom-robustness.morris-evaluations.parquet"));
-    line("`sensitivity boom-robustness --method morris`, 20 trajectories", evals, evals, wall);
+    line(
+        "`sensitivity boom-robustness --method morris`, 20 trajectories",
+        evals,
+        evals,
+        wall,
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -335,9 +335,12 @@ impl OptimizationFile {
     }
 
     /// Metric values per load case of a design (NaN on a failed run).
+    /// The load cases run in parallel: the method's reflections are
+    /// sequential, so this is what keeps a second core busy after the
+    /// initial complex (the results do not depend on it).
     fn evaluate(&self, model: &dyn Model, design: &[f64]) -> Vec<BTreeMap<String, f64>> {
         self.load_case
-            .iter()
+            .par_iter()
             .map(|case| {
                 let mut ov: Vec<(String, f64)> = self.set.iter().map(|(k, v)| (k.clone(), *v)).collect();
                 ov.extend(case.set.iter().map(|(k, v)| (k.clone(), *v)));
