@@ -275,6 +275,35 @@ mod tests {
         assert!(good >= 19, "{good} of 20 seeds");
     }
 
+    /// An implicitly constrained problem (Himmelblau's test problem style,
+    /// solved by hand with the KKT conditions): minimise (x − 2)² + (y − 1)²
+    /// subject to x² − y <= 0 and x + y <= 2 on [−3, 3]²; both constraints
+    /// are active at the optimum (1, 1), f = 1 (multipliers 2/3 and 2/3 > 0).
+    /// Constraints enter as a penalty 1e3 × violation², as the optimisation
+    /// files' `penalty` mode does; the best point lies within 0.02 of
+    /// (1, 1) for 19 of 20 seeds.
+    #[test]
+    fn finds_the_optimum_of_a_constrained_problem() {
+        let f = |x: &[f64]| {
+            let g1 = (x[0] * x[0] - x[1]).max(0.0);
+            let g2 = (x[0] + x[1] - 2.0).max(0.0);
+            (x[0] - 2.0).powi(2) + (x[1] - 1.0).powi(2) + 1e3 * (g1 * g1 + g2 * g2)
+        };
+        let opts = ComplexRf {
+            max_evaluations: 3000,
+            tol_f: 1e-12,
+            tol_x: 1e-9,
+            ..ComplexRf::default()
+        };
+        let good = (0..20)
+            .filter(|&s| {
+                let o = run(f, &[-3.0, -3.0], &[3.0, 3.0], s, &opts);
+                (o.best[0] - 1.0).hypot(o.best[1] - 1.0) < 0.02
+            })
+            .count();
+        assert!(good >= 19, "{good} of 20 seeds");
+    }
+
     /// A minimum on a bound (x = 0 of [0, 1] x [0, 1]) is reached, and the
     /// same seed gives the same history.
     #[test]
