@@ -10,7 +10,7 @@ use super::metrics::{collect_metrics, Accumulators, Windows};
 use super::params::BoomParams;
 use super::sensors::SensorModel;
 use engine::control::Feedforward;
-use engine::hydraulics::{apply_command_deadband, Cavitation, SpoolState, SpoolStepCoefficients};
+use engine::hydraulics::{apply_command_deadband, cbv_flow, Cavitation, SpoolState, SpoolStepCoefficients};
 use engine::sim::{CycleOutput, LinearlyImplicitEuler, ModelError, Recorder, RunOptions};
 
 /// Standard gravity [m/s^2] (ISO 80000-3).
@@ -132,8 +132,9 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
             row[Ch::FF as usize] = cyl.friction_force(v, fh);
             rec.push(t, &row);
         }
+        // The CBV opening alone (paper III eq. 13), not the whole circuit.
         windows.sample(&mut acc, t, &p, || {
-            circuit_flows(prm, &p, spool.position, x, v).cbv.opening
+            cbv_flow(p[P1], p[P2], p[P3], &prm.cbv).opening
         });
         if x_ref.is_finite() {
             acc.tracking.add(x_ref - x, dt);
