@@ -1,11 +1,26 @@
-//! `cranesim diagnose --model MODEL --measured FILE [--map FILE] [--json] [--report DIR]`.
+//! `cranesim diagnose --model MODEL --measured FILE [--map FILE] [--json] [--report DIR]
+//! [--tolerance PATH=VALUE] [--write-set FILE]` and `cranesim causes MODEL`.
 
+use engine::identify::cause::Tolerance;
 use scenarios::diagnose::{diagnose, CauseResult, DiagnoseOptions, Diagnosis};
 use scenarios::measured::{load_measured, read_channel_map, ModelChannels};
 use std::path::PathBuf;
 
 /// Arguments of `cranesim diagnose`.
+///
+/// Gains, in the text and the JSON alike: `heldout_gain` is the share of
+/// the excess held-out misfit a cause removes, (J0 - J) / (J0 - N), with J
+/// the held-out sum of squared residuals over the sensor noise and N its
+/// samples (1 = the cause explains everything above the noise);
+/// `gain_over_noise` is (J0 - J) / N, in noise variances per sample.
+/// Verdicts (`verdict_kind`): `agrees`, `explained` (named causes, each
+/// outside its tolerance), `unexplained` (with the residual's signature).
 #[derive(clap::Args)]
+#[command(
+    after_help = "Gains: heldout_gain = share of the excess held-out misfit removed, (J0 - J) / (J0 - N) \
+(J: held-out sum of squared residuals over the sensor noise, N: samples); gain_over_noise = (J0 - J) / N \
+[noise variances per sample]. verdict_kind: agrees | explained | unexplained."
+)]
 pub struct DiagnoseArgs {
     /// Model name.
     #[arg(long)]
@@ -31,6 +46,130 @@ pub struct DiagnoseArgs {
     /// Known settings of the test rig applied to every experiment (`--set path=value`).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// A cause parameter's engineering tolerance, in its unit or as `5%`;
+    /// `offset.CHANNEL=VALUE` a sensor's accuracy [SI] (repeatable; `cranesim causes MODEL` lists the defaults).
+    #[arg(long = "tolerance", value_name = "PATH=VALUE")]
+    pub tolerance: Vec<String>,
+    /// Write the named causes' fitted values as a `[set]` TOML for `simulate --set-file`, `run` and scenario files.
+    #[arg(long, value_name = "FILE")]
+    pub write_set: Option<PathBuf>,
+    /// Overwrite an existing --write-set file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `--tolerance PATH=VALUE` parsed (the paths are checked by the diagnosis).
+fn parse_tolerances(items: &[String]) -> Result<Vec<(String, Tolerance)>, String> {
+    items
+        .iter()
+        .map(|t| {
+            let (path, value) = t.split_once('=').ok_or_else(|| {
+                format!("--tolerance `{t}`: give PATH=VALUE, e.g. fluid.bulk_modulus=5% or offset.p2=1e5")
+            })?;
+            let tol = Tolerance::parse(value).map_err(|e| format!("--tolerance {}: {e}", path.trim()))?;
+            Ok((path.trim().to_string(), tol))
+        })
+        .collect()
+}
+
+/// Prints the causes of `model` with their tolerances (`cranesim causes`).
+pub fn print_causes(model: &dyn engine::sim::Model, json: bool) {
+    let causes = model.causes();
+    let outputs = model.replay_channels().outputs;
+    if json {
+        let c: Vec<serde_json::Value> = causes
+            .iter()
+            .map(|c| {
+                serde_json::json!({
+                    "name": c.name, "description": c.description, "signature": c.signature,
+                    "params": c.params.iter().map(|p| serde_json::json!({
+                        "path": p.path, "no_effect": p.no_effect, "lo": p.lo, "hi": p.hi, "log": p.log,
+                        "tolerance": p.tolerance.describe(), "tolerance_band": [p.tolerance_band().0, p.tolerance_band().1],
+                    })).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let sensors: serde_json::Map<String, serde_json::Value> = outputs
+            .iter()
+            .map(|o| {
+                (
+                    o.name.to_string(),
+                    serde_json::json!(model.sensor_accuracy(o.name)),
+                )
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({"model": model.name(), "causes": c, "sensor_accuracy": sensors})
+        );
+        return;
+    }
+    println!(
+        "{:<20} {:<34} {:>11} {:>11} {:>11} {:>10}  what it is",
+        "cause", "parameter", "no effect", "fit lo", "fit hi", "tolerance"
+    );
+    for c in &causes {
+        for (k, p) in c.params.iter().enumerate() {
+            println!(
+                "{:<20} {:<34} {:>11.4e} {:>11.4e} {:>11.4e} {:>10}  {}",
+                if k == 0 { c.name } else { "" },
+                p.path,
+                p.no_effect,
+                p.lo,
+                p.hi,
+                format!("±{}", p.tolerance.describe()),
+                if k == 0 { c.description } else { "" }
+            );
+        }
+    }
+    println!(
+        "\nsensor accuracy (a fitted offset inside it is no finding; `--tolerance offset.CHANNEL=VALUE`):"
+    );
+    for o in &outputs {
+        match model.sensor_accuracy(o.name) {
+            Some(a) => println!("  {:<16} ±{a:.3e} {}", o.name, o.unit),
+            None => println!(
+                "  {:<16} not declared (only statistical significance counts)",
+                o.name
+            ),
+        }
+    }
+}
+
+/// Writes the named causes' fitted values as a `[set]` TOML.
+fn write_set_file(path: &std::path::Path, d: &Diagnosis, model: &str, force: bool) -> Result<(), String> {
+    if path.exists() && !force {
+        return Err(format!(
+            "--write-set {}: exists; pass --force to overwrite",
+            path.display()
+        ));
+    }
+    let mut text = format!(
+        "# The extended model of `cranesim diagnose --model {model}`: the named causes' fitted values.\n# Verdict: {}\n# Use: cranesim simulate {model} --set-file THIS, or a scenario's [set].\n[set]\n",
+        scenarios::measured::one_line(d.verdict.replace('\n', " "))
+    );
+    let deviation = |path: &str| {
+        d.causes
+            .iter()
+            .chain(d.combined.as_ref())
+            .flat_map(|c| &c.params)
+            .find(|p| p.path == path)
+            .and_then(|p| p.deviation)
+    };
+    for (p, v) in &d.final_overrides {
+        match deviation(p) {
+            // Known per experiment: the fitted deviation applies to each
+            // experiment's own value, which a [set] cannot hold.
+            Some(kind) => text.push_str(&format!(
+                "# \"{p}\": fitted {kind} {v:e} on each experiment's known value (apply it to your own settings)\n"
+            )),
+            None => text.push_str(&format!("\"{p}\" = {v:e}\n")),
+        }
+    }
+    let tmp = path.with_extension("toml.partial");
+    std::fs::write(&tmp, text)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| format!("--write-set {}: {e}", path.display()))
 }
 
 fn cause_json(c: &CauseResult) -> serde_json::Value {
@@ -49,19 +188,52 @@ fn cause_json(c: &CauseResult) -> serde_json::Value {
         .iter()
         .map(|p| (p.path.clone(), serde_json::json!(p.no_effect)))
         .collect();
+    let tolerances: serde_json::Map<String, serde_json::Value> = c
+        .params
+        .iter()
+        .map(|p| (p.path.clone(), serde_json::json!([p.tolerance.0, p.tolerance.1])))
+        .collect();
+    let cost = |v: f64| {
+        if v.is_finite() {
+            serde_json::json!(v)
+        } else {
+            serde_json::Value::Null
+        }
+    };
     serde_json::json!({
         "name": c.name, "description": c.description, "signature": c.signature,
-        "params": params, "intervals": intervals, "no_effect": no_effect,
-        "heldout_gain": c.heldout_gain, "gain_over_noise": c.gain_over_noise,
-        "cost_estimation": c.cost_estimation, "cost_heldout": c.cost_heldout, "score": c.score,
-        "significant": c.significant, "evaluations": c.evaluations,
+        "params": params, "intervals": intervals, "no_effect": no_effect, "tolerances": tolerances,
+        "outside_tolerance": c.params.iter().any(|p| p.outside_tolerance),
+        "heldout_gain": c.heldout_gain, "explained_share": c.heldout_gain, "gain_over_noise": c.gain_over_noise,
+        "cost_estimation": cost(c.cost_estimation), "cost_heldout": c.cost_heldout, "cost_allowed": c.cost_allowed, "score": c.score,
+        "significant": c.significant, "relevant": c.relevant, "evaluations": c.evaluations,
     })
 }
 
 /// The diagnosis as one JSON object.
 pub fn to_json(d: &Diagnosis, channels: &serde_json::Value) -> serde_json::Value {
+    let signature: Vec<serde_json::Value> = d
+        .signature
+        .channels
+        .iter()
+        .map(|c| {
+            serde_json::json!({
+                "channel": c.channel, "excess_share": c.excess_share, "bias_sigma": c.bias_sigma, "bias": c.bias,
+                "phase_share": scenarios::diagnose::signature::phase_names(&d.signature.input).iter().zip(c.phase_share)
+                    .map(|(n, v)| (n.clone(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+                "frequency_hz": c.frequency_hz,
+                "peaks": c.peaks.iter().map(|(f, a)| serde_json::json!({"frequency_hz": f, "amplitude": a})).collect::<Vec<_>>(),
+                "lag_s": if c.lag_s.is_finite() { serde_json::json!(c.lag_s) } else { serde_json::Value::Null },
+            })
+        })
+        .collect();
     serde_json::json!({
         "verdict": d.verdict,
+        "verdict_kind": d.verdict_kind.as_str(),
+        "excess": {"nominal": d.excess.nominal, "remaining": d.excess.remaining, "allowed": d.excess.allowed},
+        "signature": signature,
+        "sensors": d.sensors.as_ref().map(cause_json),
+        "sensor_findings": d.sensor_findings,
         "named": d.named,
         "ambiguous_with": d.ambiguous_with,
         "causes": d.causes.iter().map(cause_json).collect::<Vec<_>>(),
@@ -159,6 +331,18 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
     if let Some(dir) = &a.report {
         engine::output::check_output_dir(dir, "--report")?;
     }
+    let tolerances = parse_tolerances(&a.tolerance)?;
+    if let Some(p) = &a.write_set {
+        if p.extension().and_then(|e| e.to_str()) != Some("toml") {
+            return Err(format!("--write-set {}: give a .toml file", p.display()));
+        }
+        if p.exists() && !a.force {
+            return Err(format!(
+                "--write-set {}: exists; pass --force to overwrite",
+                p.display()
+            ));
+        }
+    }
     let mc = ModelChannels::of_model(model, &fixed);
     let map = a.map.as_deref().map(read_channel_map).transpose()?;
     let data = load_measured(&a.measured, map.as_ref(), &mc)?;
@@ -172,9 +356,15 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         holdout,
         only: (!a.causes.is_empty()).then(|| a.causes.clone()),
         channels: data.channels.clone(),
+        tolerances,
         ..DiagnoseOptions::default()
     };
-    let settings = vec![fixed.clone(); data.experiments.len()];
+    // Each experiment: the --set values, then its own known settings.
+    let settings: Vec<Vec<(String, f64)>> = data
+        .experiments
+        .iter()
+        .map(|e| fixed.iter().cloned().chain(e.settings.iter().cloned()).collect())
+        .collect();
     let start = std::time::Instant::now();
     let d =
         diagnose(model, &data.experiments, settings.clone(), &opts).map_err(|e| format!("{file}: {e}"))?;
@@ -185,6 +375,9 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
     let report = crate::report::channel_report(model, &data.experiments, &settings, &d);
     if let Some(dir) = &a.report {
         crate::report::write_report(dir, model, &data.experiments, &settings, &d)?;
+    }
+    if let Some(p) = &a.write_set {
+        write_set_file(p, &d, model.name(), a.force)?;
     }
     if a.json {
         println!("{}", to_json(&d, &report.json));
@@ -206,25 +399,26 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         d.baseline.1 / d.baseline.3 as f64
     );
     println!(
-        "{:<3} {:<20} {:>5} {:>12} {:>12}  parameters (95 % interval)",
-        "", "cause", "sig", "heldout_gain", "gain/noise"
+        "{:<3} {:<20} {:>5} {:>8} {:>12} {:>12}  parameters (95 % interval; tolerance)",
+        "", "cause", "sig", "relevant", "heldout_gain", "gain/noise"
     );
-    for (i, c) in d.causes.iter().enumerate() {
+    for (i, c) in d.causes.iter().chain(d.sensors.as_ref()).enumerate() {
         let ps: Vec<String> = c
             .params
             .iter()
             .map(|p| {
                 format!(
-                    "{} = {:.4e} [{:.3e}, {:.3e}]",
-                    p.path, p.value, p.interval.0, p.interval.1
+                    "{} = {:.4e} [{:.3e}, {:.3e}; {:.3e}, {:.3e}]",
+                    p.path, p.value, p.interval.0, p.interval.1, p.tolerance.0, p.tolerance.1
                 )
             })
             .collect();
         println!(
-            "{:<3} {:<20} {:>5} {:>12.4} {:>12.3}  {}",
+            "{:<3} {:<20} {:>5} {:>8} {:>12.4} {:>12.3}  {}",
             i + 1,
             c.name,
             if c.significant { "yes" } else { "no" },
+            if c.relevant { "yes" } else { "no" },
             c.heldout_gain,
             c.gain_over_noise,
             ps.join("; ")
@@ -234,6 +428,15 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         println!("best pair {}: held-out gain {:.4}", c.name, c.heldout_gain);
     }
     println!("{}", report.text);
+    for f in &d.sensor_findings {
+        println!("sensor finding: {f}");
+    }
+    println!(
+        "excess misfit [noise variances per held-out sample]: nominal {:.2}, final {:.2}, least within tolerances {:.2}",
+        d.excess.nominal, d.excess.remaining, d.excess.allowed
+    );
+    println!("residual: {}", d.signature.summary());
+    println!("verdict_kind: {}", d.verdict_kind.as_str());
     println!("verdict: {}", d.verdict);
     println!("({wall:.1} s)");
     Ok(())

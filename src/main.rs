@@ -113,6 +113,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// List a model's diagnosis causes: each freed parameter, its no-effect value, fit bounds and engineering tolerance, and the sensors' declared accuracy.
+    Causes {
+        /// Model name (see `cranesim list`).
+        model: String,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// List the metrics of a model (name, unit, meaning): the metric columns of `cranesim run`.
     Metrics {
         /// Model name (see `cranesim list`).
@@ -128,6 +136,9 @@ enum Command {
         /// Start from a preset of the model (`cranesim params MODEL` lists them); `--set` overrides it.
         #[arg(long, value_name = "NAME")]
         preset: Option<String>,
+        /// Override parameters from a TOML file's `[set]` table (`diagnose --write-set`, `optimize --best`); after the preset, before `--set`.
+        #[arg(long, value_name = "FILE")]
+        set_file: Option<PathBuf>,
         /// Override a parameter: `--set cbv.psi=1` (repeatable).
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
@@ -198,10 +209,12 @@ fn main() -> ExitCode {
         Command::Report(args) => batch_report::run(args),
         Command::Sensitivity(args) => sensitivity::run(args),
         Command::Diagnose(args) => diagnose::run(args),
+        Command::Causes { model, json } => models::find(&model).map(|m| diagnose::print_causes(m, json)),
         Command::Measure(args) => measure::run(args),
         Command::Simulate {
             model,
             preset,
+            set_file,
             set,
             out,
             force,
@@ -210,6 +223,7 @@ fn main() -> ExitCode {
         } => simulate::run(
             &model,
             preset.as_deref(),
+            set_file.as_deref(),
             &set,
             out.as_deref().map(|p| (p, force)),
             record_interval,

@@ -49,6 +49,9 @@ pub struct RunArgs {
     /// Fix a parameter for all cycles: `--set cbv.psi=1` (repeatable; replaces a [vary] entry).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// Fix the parameters of a TOML file's `[set]` table for all cycles (`diagnose --write-set`, `optimize --best`); `--set` wins.
+    #[arg(long, value_name = "FILE")]
+    pub set_file: Option<PathBuf>,
     /// Overwrite existing results and time-series files.
     #[arg(long)]
     pub force: bool,
@@ -211,7 +214,11 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
     if let Some(s) = args.seed {
         scenario.seed = s;
     }
-    let cli_set = parse_overrides(&args.set)?;
+    let mut cli_set = match &args.set_file {
+        Some(f) => crate::simulate::read_set_file(f)?,
+        None => Vec::new(),
+    };
+    cli_set.extend(parse_overrides(&args.set)?);
     for (path, value) in &cli_set {
         scenario.vary.remove(path);
         scenario.set.insert(path.clone(), *value);

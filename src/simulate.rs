@@ -23,11 +23,14 @@ pub fn parse_overrides(set: &[String]) -> Result<Vec<(String, f64)>, String> {
         .collect()
 }
 
+pub use scenarios::set_file::read_set_file;
+
 /// Runs one cycle (the model's defaults, then the preset, then `set`) and
 /// reports it; `out` is the channel file and whether it may be overwritten.
 pub fn run(
     model: &str,
     preset: Option<&str>,
+    set_file: Option<&Path>,
     set: &[String],
     out: Option<(&Path, bool)>,
     record_interval: f64,
@@ -38,6 +41,9 @@ pub fn run(
         Some(name) => engine::sim::preset_overrides(model, name)?,
         None => Vec::new(),
     };
+    if let Some(f) = set_file {
+        overrides.extend(read_set_file(f)?);
+    }
     overrides.extend(parse_overrides(set)?);
     if let Some((path, force)) = out {
         engine::output::check_output_file(path, "--out")?;

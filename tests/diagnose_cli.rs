@@ -118,3 +118,112 @@ fn bad_diagnose_and_measure_input_is_a_clear_error() {
         assert!(e.contains(needle), "{args:?}: {e}");
     }
 }
+
+/// Issue 11: tolerances decide what is named, `cranesim causes` lists them,
+/// and `--write-set` writes the extended model that `simulate --set-file`
+/// runs. The same data (bulk modulus planted at 6e8, -40 %) are
+/// *explained* under the default ±5 % and *agree* under ±50 %.
+#[test]
+fn tolerances_causes_listing_and_write_set() {
+    let d = std::env::temp_dir().join(format!("cranesim-diag-tol-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let data = d.join("m.parquet");
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let o = cranesim(&[
+        "measure",
+        "boom",
+        "--plant-effect",
+        "bulk_modulus=6e8",
+        "--out",
+        &s(&data),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let o = cranesim(&["causes", "boom", "--json"]);
+    assert!(o.status.success());
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let bulk = j["causes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "bulk_modulus")
+        .unwrap();
+    assert_eq!(bulk["params"][0]["tolerance"], "5%");
+    assert_eq!(j["sensor_accuracy"]["p2"], 1.25e5);
+
+    let set = d.join("extended.toml");
+    let diagnose = |extra: &[&str]| {
+        let mut args = vec![
+            "diagnose",
+            "--model",
+            "boom",
+            "--measured",
+            data.to_str().unwrap(),
+        ];
+        args.extend(["--cause", "bulk_modulus", "--cause", "friction_static", "--json"]);
+        args.extend(extra);
+        let o = cranesim(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let j = diagnose(&["--write-set", set.to_str().unwrap()]);
+    assert_eq!(j["verdict_kind"], "explained", "{}", j["verdict"]);
+    assert_eq!(j["named"], serde_json::json!(["bulk_modulus"]));
+    assert!(j["causes"][0]["heldout_gain"].as_f64().unwrap() > 0.9);
+    let text = std::fs::read_to_string(&set).unwrap();
+    let beta: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("\"fluid.bulk_modulus\" = "))
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no bulk modulus in {text}"));
+    assert!(
+        text.contains("[set]") && (beta / 6e8 - 1.0).abs() < 0.01,
+        "{text}"
+    );
+    // The extended model runs, and is not the nominal one.
+    let metric = |args: &[&str]| {
+        let o = cranesim(args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        j["oscillation_p2"].as_f64().unwrap()
+    };
+    let extended = metric(&["simulate", "boom", "--set-file", set.to_str().unwrap(), "--json"]);
+    let planted = metric(&["simulate", "boom", "--set", "fluid.bulk_modulus=6e8", "--json"]);
+    let nominal = metric(&["simulate", "boom", "--json"]);
+    assert!(
+        (extended / planted - 1.0).abs() < (nominal / planted - 1.0).abs(),
+        "{extended} {planted} {nominal}"
+    );
+
+    let j = diagnose(&["--tolerance", "fluid.bulk_modulus=50%"]);
+    assert_eq!(j["verdict_kind"], "agrees", "{}", j["verdict"]);
+    assert_eq!(j["named"], serde_json::json!([]));
+
+    for (args, needle) in [
+        (
+            vec!["--tolerance", "fluid.bulk=5%"],
+            "no cause of `boom` frees this parameter",
+        ),
+        (vec!["--tolerance", "fluid.bulk_modulus=five"], "not a tolerance"),
+        (vec!["--tolerance", "fluid.bulk_modulus"], "give PATH=VALUE"),
+        (vec!["--write-set", "x.txt"], "give a .toml file"),
+        (vec!["--write-set", set.to_str().unwrap()], "exists; pass --force"),
+    ] {
+        let mut all = vec![
+            "diagnose",
+            "--model",
+            "boom",
+            "--measured",
+            data.to_str().unwrap(),
+        ];
+        all.extend(args.iter());
+        let o = cranesim(&all);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains(needle), "{args:?}: {e}");
+        assert_eq!(e.trim().lines().count(), 1, "one line: {e}");
+    }
+    let o = cranesim(&["simulate", "boom", "--set-file", "/nonexistent.toml"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("file not found"));
+    std::fs::remove_dir_all(&d).ok();
+}

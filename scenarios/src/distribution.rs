@@ -429,16 +429,8 @@ fn truncated<R: Rng>(rng: &mut R, mut draw: impl FnMut(&mut R) -> f64, a: f64, b
     draw(rng).clamp(a, b)
 }
 
-/// Error function (Abramowitz & Stegun 7.1.26, |error| < 1.5e-7): enough
-/// to judge whether a truncation keeps a usable share of probability.
-pub fn erf(x: f64) -> f64 {
-    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
-    let y = 1.0
-        - (((((1.061405429 * t - 1.453152027) * t) + 1.421413741) * t - 0.284496736) * t + 0.254829592)
-            * t
-            * (-x * x).exp();
-    y.copysign(x)
-}
+/// Error function (statrs).
+pub use statrs::function::erf::erf;
 
 #[cfg(test)]
 mod tests {

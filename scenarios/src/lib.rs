@@ -17,5 +17,6 @@ pub mod rng;
 pub mod runner;
 pub mod scenario;
 pub mod sensitivity;
+pub mod set_file;
 pub mod synth;
 pub mod table;

@@ -430,6 +430,10 @@ impl OptimizationFile {
         let opts = ComplexRf {
             points: self.points,
             max_evaluations: self.max_evaluations,
+            // Unit violation: a design violating in every case scores the
+            // sum of the weights over the cases (see `objective`).
+            penalty: (self.violation == Violation::Unit)
+                .then(|| self.load_case.len() as f64 * self.objective.iter().map(|t| t.weight).sum::<f64>()),
             ..ComplexRf::default()
         };
         let mut stream = ModelStream::new(self.seed, 0);

@@ -143,6 +143,7 @@ pub fn synthesize(model: &dyn Model, spec: &PlantSpec) -> Result<Vec<Experiment>
             inputs,
             outputs,
             mask: vec![true; n],
+            settings: Vec::new(),
         });
     }
     Ok(out)

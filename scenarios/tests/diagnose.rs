@@ -5,8 +5,10 @@
 //! 0.1 mm and 0.25 bar and small offsets (0.02 mm, 0.05 bar: calibration
 //! residue, below the noise floor).
 
+mod common;
+
 use rand::Rng;
-use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis};
+use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis, VerdictKind};
 use scenarios::rng::cycle_stream;
 use scenarios::synth::{default_experiments, realistic_noise, synthesize, ExperimentSpec, PlantSpec};
 
@@ -36,31 +38,7 @@ fn magnitude(name: &str, lo: f64, hi: f64) -> f64 {
 }
 
 fn summary(d: &Diagnosis) -> String {
-    let top: Vec<String> = d
-        .causes
-        .iter()
-        .take(3)
-        .map(|c| {
-            let p: Vec<String> = c
-                .params
-                .iter()
-                .map(|p| {
-                    format!(
-                        "{}={:.4e} [{:.3e},{:.3e}]",
-                        p.path, p.value, p.interval.0, p.interval.1
-                    )
-                })
-                .collect();
-            format!(
-                "{} (gain/noise {:.2}, sig {}) {}",
-                c.name,
-                c.gain_over_noise,
-                c.significant,
-                p.join(" ")
-            )
-        })
-        .collect();
-    format!("verdict: {} | {}", d.verdict, top.join(" | "))
+    common::summary(d, 3)
 }
 
 /// Plants `path = value` (drawn in [lo, hi]) and requires `cause` ranked
@@ -94,6 +72,7 @@ fn finds(cause: &str, path: &str, lo: f64, hi: f64) {
         "{}",
         summary(&d)
     );
+    assert_eq!(d.verdict_kind, VerdictKind::Explained, "{}", d.verdict);
 }
 
 macro_rules! planted {
@@ -119,15 +98,20 @@ planted! {
     finds_sensor_lag: "sensor_lag", "sensors.lag", 0.02, 0.08;
 }
 
-/// A sensor offset is estimated with every fit and reported as a finding.
+/// A sensor offset is estimated with every fit and reported as a finding
+/// about the sensors, apart from the causes (issue 11): the model agrees
+/// once the offset is removed, and p2's offset lies outside the declared
+/// ±1.25 bar accuracy.
 #[test]
 fn finds_sensor_offset() {
     let v = magnitude("sensor_offset", 2e5, 5e5);
     let d = plant(&[("sensors.p2_offset", v)], default_experiments(), 11);
     eprintln!("sensor_offset: planted p2 offset {v:.4e}; {}", summary(&d));
-    let f = d.causes.iter().find(|c| c.name == "sensor_offset").unwrap();
-    assert_eq!(d.causes[0].name, "sensor_offset", "{}", summary(&d));
-    assert_eq!(d.named, ["sensor_offset"], "{}", summary(&d));
+    let f = d.sensors.as_ref().expect("an offset finding");
+    assert!(d.named.is_empty(), "{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+    assert_eq!(d.sensor_findings.len(), 1, "{:?}", d.sensor_findings);
+    assert!(d.sensor_findings[0].starts_with("p2:"), "{:?}", d.sensor_findings);
     let p = f.params.iter().find(|p| p.path == "sensor offset p2").unwrap();
     // The data also carry the 5e3 Pa calibration offset of p2.
     let planted = v + 5e3;
@@ -144,11 +128,8 @@ fn no_planted_effect_no_discrepancy() {
     let d = plant(&[], default_experiments(), 12);
     eprintln!("{}", summary(&d));
     assert!(d.named.is_empty(), "{}", summary(&d));
-    assert!(
-        d.verdict.starts_with("no significant discrepancy"),
-        "{}",
-        d.verdict
-    );
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", d.verdict);
+    assert!(d.sensor_findings.is_empty(), "{:?}", d.sensor_findings);
     // The nominal model already fits to the noise: ~1 per sample.
     let per_sample = d.baseline.1 / d.baseline.3 as f64;
     assert!(per_sample < 1.2, "baseline {per_sample} per sample");

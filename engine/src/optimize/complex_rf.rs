@@ -15,11 +15,13 @@
 //!    blend of the centroid and the best point, x = (c (1 - a) + x_best a +
 //!    x)/2 + the random factor, a = 1 - exp(-m/5) after m retries (the blend
 //!    shifts to the best point the longer it fails); while no point of the
-//!    complex is feasible (every value non-finite) it is drawn afresh.
+//!    complex is feasible (every value non-finite, or at or above the
+//!    [`ComplexRf::penalty`] level) it is drawn afresh.
 //!
 //! It stops when the objective's spread (max - min, relative to max |f|,
 //! with an absolute floor) or the complex's normalised spread falls below
-//! its tolerance, or after `max_evaluations`. Deterministic for a given
+//! its tolerance, or after `max_evaluations`. A complex with no feasible
+//! point is never taken as converged (its flat values say nothing). Deterministic for a given
 //! uniform stream. The initial complex is evaluated as one batch (the place
 //! to run it in parallel, [`minimize`]'s `evaluate_batch`); the method is
 //! sequential after that.
@@ -49,6 +51,13 @@ pub struct ComplexRf {
     pub tol_f: f64,
     /// Convergence: normalised spread of the points.
     pub tol_x: f64,
+    /// The objective value of a design that violates a constraint, when the
+    /// caller penalises by a fixed value (paper III §5.2.1: error 1);
+    /// values at or above it count as infeasible. `None`: only non-finite
+    /// values do. Without it, a complex drawn wholly in the infeasible
+    /// region is flat at the penalty and "converges" at once (measured: 4
+    /// evaluations on paper III's DCV concept with a CBV-opening limit).
+    pub penalty: Option<f64>,
 }
 
 impl Default for ComplexRf {
@@ -61,6 +70,7 @@ impl Default for ComplexRf {
             max_evaluations: 1000,
             tol_f: 1e-6,
             tol_x: 1e-5,
+            penalty: None,
         }
     }
 }
@@ -106,6 +116,7 @@ pub fn minimize(
     assert!(n > 0 && hi.len() == n, "one bound pair per variable");
     let k = opts.points.unwrap_or((2 * n).max(MIN_POINTS)).max(n + 1);
     let clean = |v: f64| if v.is_finite() { v } else { f64::INFINITY };
+    let infeasible = |v: f64| !v.is_finite() || opts.penalty.is_some_and(|p| v >= p);
     let span: Vec<f64> = (0..n).map(|j| hi[j] - lo[j]).collect();
     let clamp = |x: &mut [f64]| {
         for j in 0..n {
@@ -147,7 +158,10 @@ pub fn minimize(
         iteration += 1;
         let (fmax, fmin) = (raw[worst(&raw)], raw[best(&raw)]);
         let scale = fmax.abs().max(fmin.abs()).max(1e-300);
-        if (fmax.is_finite() && (fmax - fmin) <= opts.tol_f * scale) || spread(&xs) <= opts.tol_x {
+        let any_feasible = !raw.iter().all(|&v| infeasible(v));
+        if any_feasible
+            && ((fmax.is_finite() && (fmax - fmin) <= opts.tol_f * scale) || spread(&xs) <= opts.tol_x)
+        {
             converged = true;
             break;
         }
@@ -193,7 +207,7 @@ pub fn minimize(
             if worst(&fs) != w || history.len() >= opts.max_evaluations {
                 break;
             }
-            if fs.iter().all(|g| !g.is_finite()) {
+            if raw.iter().all(|&g| infeasible(g)) {
                 // Nothing feasible yet: no direction to move in, draw afresh.
                 x = (0..n).map(|j| lo[j] + uniform() * span[j]).collect();
                 continue;
@@ -331,6 +345,43 @@ mod tests {
         );
         assert_eq!(a, b);
         assert!(a.best[0] < 1e-3 && (a.best[1] - 0.3).abs() < 1e-2, "{:?}", a.best);
+    }
+
+    /// With a unit penalty (paper III §5.2.1) and a feasible region of 1 %
+    /// of the box (x, y in [0.9, 1]), the initial complex is almost surely
+    /// all at the penalty. Declared as `penalty`, the method keeps drawing
+    /// until it finds the region (20 of 20 seeds) and then the minimum in it
+    /// (at (0.9, 0.9), f = 0.45) for at least 15; undeclared, it stops at
+    /// its initial complex (the flat values look converged).
+    #[test]
+    fn a_declared_penalty_level_is_not_convergence() {
+        let f = |x: &[f64]| {
+            if x[0] >= 0.9 && x[1] >= 0.9 {
+                0.25 * (x[0] + x[1])
+            } else {
+                1.0
+            }
+        };
+        let found = |penalty: Option<f64>| {
+            let opts = ComplexRf {
+                max_evaluations: 2000,
+                penalty,
+                ..ComplexRf::default()
+            };
+            (0..20)
+                .map(|s| run(f, &[0.0, 0.0], &[1.0, 1.0], s, &opts).best_f)
+                .collect::<Vec<_>>()
+        };
+        let (with, without) = (found(Some(1.0)), found(None));
+        let feasible = with.iter().filter(|&&f| f < 1.0).count();
+        let minimum = with.iter().filter(|&&f| f < 0.451).count();
+        assert!(
+            feasible == 20 && minimum >= 15,
+            "{with:?} with the penalty declared"
+        );
+        // Measured: 16 of 20 at the minimum; the other 4 collapse onto the
+        // corner (1, 1), f = 0.5, a bound the reflections clamp to.
+        assert!(without.iter().all(|&f| f == 1.0), "{without:?} without");
     }
 
     /// A failed design (NaN) is treated as the worst and avoided.

@@ -299,6 +299,12 @@ pub trait Model: Sync {
     fn causes(&self) -> Vec<crate::identify::cause::Cause> {
         Vec::new()
     }
+    /// Declared accuracy (±, SI) of the sensor of replay output `channel`:
+    /// a fitted sensor offset inside it is no finding (issue 11). `None`:
+    /// only its statistical significance counts.
+    fn sensor_accuracy(&self, _channel: &str) -> Option<f64> {
+        None
+    }
     /// The experiments of synthetic measured data (`cranesim measure`):
     /// (name, settings applied on top of the overrides) each; empty: the
     /// tool's defaults (the boom's three stroke ranges).

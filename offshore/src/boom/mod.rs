@@ -103,6 +103,10 @@ impl Model for BoomModel {
         causes::boom_causes()
     }
 
+    fn sensor_accuracy(&self, channel: &str) -> Option<f64> {
+        crate::sensor_accuracy(channel)
+    }
+
     fn metrics(&self) -> Vec<engine::sim::Metric> {
         metrics::metric_declarations()
     }

@@ -126,6 +126,10 @@ impl Model for KnuckleModel {
         causes::knuckle_causes()
     }
 
+    fn sensor_accuracy(&self, channel: &str) -> Option<f64> {
+        crate::sensor_accuracy(channel)
+    }
+
     fn measurement_experiments(&self) -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
         replay::experiments()
     }

@@ -1,6 +1,11 @@
 //! The Student-t distribution's two-sided critical value, for confidence
 //! intervals of a mean (paired) or of a difference of means (Welch, with
 //! fractional degrees of freedom).
+//!
+//! Kept our own (issue 11 item 8 asked for statrs where it does the job):
+//! statrs 0.19's `StudentsT::inverse_cdf` did not return within 60 s for
+//! df = 1e9 (the normal limit this module's test checks), so the critical
+//! value stays a bisection on our incomplete beta function.
 
 use engine::identify::features::ln_gamma;
 

@@ -20,6 +20,30 @@ pub struct Evaluator<'a> {
     /// Shift added to the initial value of the first output (the stroke of
     /// the boom) [SI]: to propagate the initial-state uncertainty.
     initial_shift: f64,
+    /// Cause parameters that are also known settings of every experiment
+    /// (issue 11 item 3): an override of one is a deviation common to all
+    /// experiments, applied to each experiment's known value.
+    pub known: Vec<(String, Deviation)>,
+}
+
+/// How an override of a known setting applies to each experiment's value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Deviation {
+    /// The override is a factor on the known value (no effect: 1).
+    Scale,
+    /// The override is added to the known value (no effect: 0); for a
+    /// known value of 0, which no factor can change.
+    Offset,
+}
+
+impl Deviation {
+    /// `scale` or `offset`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Deviation::Scale => "scale",
+            Deviation::Offset => "offset",
+        }
+    }
 }
 
 /// Simulated outputs of one experiment at the measured sample times.
@@ -55,13 +79,59 @@ impl<'a> Evaluator<'a> {
             };
             channels.push((c.name.to_string(), s[s.len() / 2].max(floor)));
         }
+        // Known settings that a cause frees: fitted as a common deviation.
+        let mut known = Vec::new();
+        for c in model.causes() {
+            for p in c.params {
+                let values: Vec<f64> = settings
+                    .iter()
+                    .filter_map(|s| s.iter().rev().find(|(q, _)| q == p.path).map(|(_, v)| *v))
+                    .collect();
+                if !settings.is_empty()
+                    && values.len() == settings.len()
+                    && !known.iter().any(|(q, _)| q == p.path)
+                {
+                    let d = if p.no_effect != 0.0 && values.iter().all(|v| *v != 0.0) {
+                        Deviation::Scale
+                    } else {
+                        Deviation::Offset
+                    };
+                    known.push((p.path.to_string(), d));
+                }
+            }
+        }
         Self {
             model,
             experiments,
             settings,
             channels,
             initial_shift: 0.0,
+            known,
         }
+    }
+
+    /// Paths known in some but not all experiments that a cause frees: a
+    /// deviation common to all cannot be fitted for them.
+    pub fn partly_known(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for c in self.model.causes() {
+            for p in c.params {
+                let n = self
+                    .settings
+                    .iter()
+                    .filter(|s| s.iter().any(|(q, _)| q == p.path))
+                    .count();
+                if n > 0 && n < self.settings.len() && !out.iter().any(|q: &String| q == p.path) {
+                    out.push(p.path.to_string());
+                }
+            }
+        }
+        out
+    }
+
+    /// How an override of `path` applies, if it is a known setting.
+    pub fn deviation(&self, path: &str) -> Option<Deviation> {
+        self.known.iter().find(|(p, _)| p == path).map(|(_, d)| *d)
     }
 
     /// The same data with the initial value of the first output shifted by `shift`.
@@ -72,6 +142,7 @@ impl<'a> Evaluator<'a> {
             settings: self.settings.clone(),
             channels: self.channels.clone(),
             initial_shift: shift,
+            known: self.known.clone(),
         }
     }
 
@@ -103,7 +174,19 @@ impl<'a> Evaluator<'a> {
         let e = &self.experiments[i];
         let dt = e.dt();
         let mut all = self.settings[i].clone();
-        all.extend_from_slice(overrides);
+        for (path, v) in overrides {
+            let value = match self.deviation(path) {
+                None => *v,
+                Some(d) => {
+                    let known = all.iter().rev().find(|(p, _)| p == path).map_or(0.0, |(_, k)| *k);
+                    match d {
+                        Deviation::Scale => known * v,
+                        Deviation::Offset => known + v,
+                    }
+                }
+            };
+            all.push((path.clone(), value));
+        }
         // Initial stroke reading: mean of the first 0.1 s (noise averaged).
         let initial: Vec<(String, f64)> = e
             .outputs

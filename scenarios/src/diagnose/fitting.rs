@@ -266,3 +266,39 @@ fn solve_small(a: &mut [Vec<f64>], b: &mut [f64]) -> Option<Vec<f64>> {
     }
     Some(x)
 }
+
+/// Half-widths [the parameters' units] of the 95 % interval of the common
+/// value from separate fits on each estimation experiment (started at
+/// `values`, no scan): t_{k-1} s_b / sqrt(k), s_b the spread of the k
+/// per-experiment estimates. Model-form error (an integrator, a
+/// formulation the model lacks) biases each experiment's estimate its own
+/// way; the statistical interval of the joint fit does not see it, the
+/// spread does (issue 11). Zero for fewer than two experiments.
+pub fn experiment_spread(
+    ev: &Evaluator,
+    est: &[usize],
+    paths: &[&str],
+    bounds: &[Bound],
+    values: &[f64],
+    opts: &DiagnoseOptions,
+) -> Vec<f64> {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let k = est.len();
+    if k < 2 {
+        return vec![0.0; paths.len()];
+    }
+    let fits: Vec<Vec<f64>> = est
+        .par_iter()
+        .map(|&i| fit(ev, &[i], paths, bounds, values, paths.len(), opts).values)
+        .collect();
+    let t = StudentsT::new(0.0, 1.0, (k - 1) as f64)
+        .map(|d| d.inverse_cdf(0.975))
+        .unwrap_or(f64::INFINITY);
+    (0..paths.len())
+        .map(|j| {
+            let mean = fits.iter().map(|f| f[j]).sum::<f64>() / k as f64;
+            let var = fits.iter().map(|f| (f[j] - mean).powi(2)).sum::<f64>() / (k - 1) as f64;
+            t * (var / k as f64).sqrt()
+        })
+        .collect()
+}

@@ -12,25 +12,44 @@
 //! 3. A cause is significant when it lowers the held-out cost by at least
 //!    `noise_floor` per sample (it explains at least that share of the noise
 //!    variance) and the 95 % interval of at least one of its parameters
-//!    excludes the no-effect value. Causes are ranked by held-out cost plus
-//!    a BIC penalty k ln(N) for their parameters.
-//! 4. The best cause is then combined with each other significant one; a
-//!    pair that gains another `noise_floor` on held-out data names both.
-//!    A runner-up within `ambiguity` of the winner is reported as not
-//!    separable with these experiments.
+//!    excludes the no-effect value. It is *relevant* (issue 11) when, on
+//!    top, that interval lies wholly outside the parameter's engineering
+//!    tolerance (an equivalence test) and the cause explains at least
+//!    `min_share` of the excess held-out misfit (cost above the noise's
+//!    one per sample). Only relevant causes are named. Causes are ranked
+//!    relevant first, then by held-out cost plus a BIC penalty k ln(N).
+//! 4. The best cause is then combined with each other one; a pair whose
+//!    second cause is relevant and explains another `min_share` of what
+//!    the first leaves names both. A relevant runner-up within `ambiguity`
+//!    of the winner is reported as not separable with these experiments.
+//! 5. The verdict ([`VerdictKind`]): *explained* when a cause is named;
+//!    else *agrees* when the misfit, with every cause's parameters moved
+//!    as far as their tolerances allow, is within `agree_excess` noise
+//!    variances per sample of the noise; else *unexplained*, with the
+//!    residual's signature ([`signature`]).
+//!
+//! One gain unit everywhere: `heldout_gain` (and `explained_share`) is
+//! the share of the excess held-out misfit a cause removes, (J0 - J) /
+//! (J0 - N), J the held-out sum of squared normalised residuals and N its
+//! sample count; `gain_over_noise` is (J0 - J) / N, in noise variances per
+//! sample.
 
 pub mod evaluate;
 pub mod fitting;
 pub mod offsets;
 pub mod sanity;
+pub mod signature;
+pub mod verdict;
 
 use crate::measured::{ChannelSpec, Experiment};
-use engine::identify::cause::Cause;
+use engine::identify::cause::{Cause, Tolerance};
 use engine::identify::fit::{Bound, Scale};
 use engine::sim::Model;
 use evaluate::Evaluator;
 use fitting::{fit, sum_sq};
 use rayon::prelude::*;
+pub use signature::ResidualSignature;
+pub use verdict::VerdictKind;
 
 /// Settings of a diagnosis.
 #[derive(Clone, Debug)]
@@ -54,6 +73,16 @@ pub struct DiagnoseOptions {
     /// unit), for the unit checks' messages; empty: the model's channel
     /// names in SI units.
     pub channels: Vec<ChannelSpec>,
+    /// Engineering tolerances replacing the causes' own, by parameter path;
+    /// `offset.CHANNEL` sets a sensor's declared accuracy [SI].
+    pub tolerances: Vec<(String, Tolerance)>,
+    /// Smallest share of the excess held-out misfit a named cause explains.
+    /// Assumption: 0.25; a cause explaining less is no answer to the misfit.
+    pub min_share: f64,
+    /// Largest excess misfit [noise variances per sample] of a model that
+    /// agrees with the data. Assumption: 1, residuals of at most sqrt(2)
+    /// times the noise, which no engineer would change a parameter for.
+    pub agree_excess: f64,
 }
 
 impl Default for DiagnoseOptions {
@@ -66,6 +95,9 @@ impl Default for DiagnoseOptions {
             only: None,
             initial_uncertainty: 1e-4,
             channels: Vec::new(),
+            tolerances: Vec::new(),
+            min_share: 0.25,
+            agree_excess: 1.0,
         }
     }
 }
@@ -83,6 +115,13 @@ pub struct FittedParam {
     pub no_effect: f64,
     /// Whether the interval covers the no-effect value.
     pub covers_no_effect: bool,
+    /// The engineering tolerance band around the no-effect value.
+    pub tolerance: (f64, f64),
+    /// Whether the interval lies wholly outside that band.
+    pub outside_tolerance: bool,
+    /// For a known setting of every experiment: the value is a `scale` on
+    /// (or an `offset` to) each experiment's known value.
+    pub deviation: Option<&'static str>,
 }
 
 /// One fitted candidate (or combination).
@@ -100,7 +139,8 @@ pub struct CauseResult {
     pub cost_estimation: f64,
     /// Held-out cost sum(r^2).
     pub cost_heldout: f64,
-    /// Held-out gain: 1 - cost_heldout / baseline held-out cost.
+    /// Held-out gain: the share of the excess held-out misfit removed,
+    /// (J0 - J) / (J0 - N) (the module doc).
     pub heldout_gain: f64,
     /// Held-out cost reduction per sample, in noise-variance units.
     pub gain_over_noise: f64,
@@ -108,6 +148,12 @@ pub struct CauseResult {
     pub score: f64,
     /// Passes both significance tests.
     pub significant: bool,
+    /// Significant, outside its tolerance, and explains at least
+    /// `min_share` of the excess misfit: a cause that may be named.
+    pub relevant: bool,
+    /// Held-out cost with the parameters moved only as far as their
+    /// tolerances allow (the fit clamped into the bands).
+    pub cost_allowed: f64,
     /// Residual evaluations spent.
     pub evaluations: usize,
 }
@@ -133,6 +179,20 @@ pub struct Diagnosis {
     pub ambiguous_with: Option<String>,
     /// One-sentence verdict.
     pub verdict: String,
+    /// Which of the three verdicts.
+    pub verdict_kind: VerdictKind,
+    /// Excess misfit [noise variances per sample] on held-out data: of the
+    /// nominal model, of the final (named causes fitted), and the least
+    /// the tolerances allow without naming a cause.
+    pub excess: verdict::Excess,
+    /// Where the final model's held-out residual lies (channel, phase,
+    /// frequency, lag, bias).
+    pub signature: ResidualSignature,
+    /// The sensor offsets, a finding about the sensors apart from the causes.
+    pub sensors: Option<CauseResult>,
+    /// Channels whose fitted offset lies outside the sensor's declared
+    /// accuracy, e.g. `p2: +3.2e5 Pa [2.9e5, 3.5e5], accuracy ±1.25e5 Pa`.
+    pub sensor_findings: Vec<String>,
     /// Overrides of the final model (named causes fitted).
     pub final_overrides: Vec<(String, f64)>,
     /// What the user should know about the data or the validation, e.g.
@@ -140,15 +200,17 @@ pub struct Diagnosis {
     pub warnings: Vec<String>,
 }
 
+/// The fit bound of one cause parameter.
+fn bound_of(p: &engine::identify::cause::CauseParam) -> Bound {
+    Bound {
+        lo: p.lo,
+        hi: p.hi,
+        scale: if p.log { Scale::Log } else { Scale::Linear },
+    }
+}
+
 fn bounds_of(c: &Cause) -> Vec<Bound> {
-    c.params
-        .iter()
-        .map(|p| Bound {
-            lo: p.lo,
-            hi: p.hi,
-            scale: if p.log { Scale::Log } else { Scale::Linear },
-        })
-        .collect()
+    c.params.iter().map(bound_of).collect()
 }
 
 /// Runs the diagnosis of `experiments` with the causes of `model`.
@@ -216,17 +278,22 @@ pub fn diagnose(
     let (n_est, n_held) = (base_est.len(), base_held.len());
     let (j0_est, j0_held) = (sum_sq(&Some(base_est)), sum_sq(&Some(base_held)));
 
-    let causes: Vec<Cause> = model
-        .causes()
-        .into_iter()
-        .filter(|c| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == c.name)))
-        .collect();
-    if causes.is_empty() {
+    let partly = ev.partly_known();
+    if !partly.is_empty() {
         return Err(format!(
-            "model `{}` has no causes to fit (or none matched)",
-            model.name()
+            "{} known for some experiments but not all; give each experiment its value (channel map [settings] or [experiments.\"NAME\"]) or none",
+            partly.join(", ")
         ));
     }
+    let causes = as_deviations(with_tolerances(model, opts)?, &ev);
+    // The excess misfit the causes compete for: above the noise's 1 per sample.
+    // Floored at the smallest gain that counts (`noise_floor` per sample),
+    // so a model that already agrees gives shares near 0, not 1e300.
+    let excess_floor = opts.noise_floor.max(1e-3) * n_held as f64;
+    let excess0 = (j0_held - n_held as f64).max(excess_floor);
+    let held_cost = |overrides: &[(String, f64)], offsets: &[f64]| {
+        sum_sq(&ev.residuals(&held, overrides, Some(offsets)).map(|(r, _)| r))
+    };
     let evaluate = |name: String,
                     desc: &str,
                     sig: &str,
@@ -241,19 +308,37 @@ pub fn diagnose(
             .map(|p| p.to_string())
             .zip(f.values.iter().copied())
             .collect();
-        let j_held = sum_sq(&ev.residuals(&held, &overrides, Some(&f.offsets)).map(|(r, _)| r));
+        let j_held = held_cost(&overrides, &f.offsets);
         let params: Vec<FittedParam> = cause_params
             .iter()
             .enumerate()
-            .map(|(k, (c, i))| FittedParam {
-                path: c.params[*i].path.to_string(),
-                value: f.values[k],
-                interval: f.intervals[k],
-                no_effect: c.params[*i].no_effect,
-                covers_no_effect: c.covers_no_effect(*i, f.intervals[k]),
+            .map(|(k, (c, i))| {
+                let cp = &c.params[*i];
+                FittedParam {
+                    path: cp.path.to_string(),
+                    value: f.values[k],
+                    interval: f.intervals[k],
+                    no_effect: cp.no_effect,
+                    covers_no_effect: c.covers_no_effect(*i, f.intervals[k]),
+                    tolerance: cp.tolerance_band(),
+                    outside_tolerance: cp.outside_tolerance(f.intervals[k]),
+                    deviation: ev.deviation(cp.path).map(|d| d.as_str()),
+                }
             })
             .collect();
+        // The fit moved only as far as the tolerances allow.
+        let clamped: Vec<(String, f64)> = cause_params
+            .iter()
+            .zip(&overrides)
+            .map(|((c, i), (p, v))| (p.clone(), c.params[*i].clamp_to_tolerance(*v)))
+            .collect();
+        let cost_allowed = if clamped == overrides {
+            j_held
+        } else {
+            held_cost(&clamped, &f.offsets)
+        };
         let gain_over_noise = (j0_held - j_held) / n_held as f64;
+        let heldout_gain = (j0_held - j_held) / excess0;
         let significant = gain_over_noise >= opts.noise_floor && params.iter().any(|p| !p.covers_no_effect);
         CauseResult {
             name,
@@ -262,10 +347,12 @@ pub fn diagnose(
             params,
             cost_estimation: f.cost_estimation,
             cost_heldout: j_held,
-            heldout_gain: 1.0 - j_held / j0_held,
+            heldout_gain,
             gain_over_noise,
             score: j_held + paths.len() as f64 * (n_held as f64).ln(),
             significant,
+            relevant: false, // judged against what the tolerances allow, below
+            cost_allowed,
             evaluations: f.evaluations,
         }
     };
@@ -277,25 +364,51 @@ pub fn diagnose(
             evaluate(c.name.to_string(), c.description, c.signature, pairs, start, 0)
         })
         .collect();
-    results.sort_by(|a, b| {
-        b.significant
-            .cmp(&a.significant)
+    // What the tolerances allow without naming anything: the least held-out
+    // cost of any cause moved only within its band. A cause is relevant
+    // when it beats that by `min_share` of what it leaves above the noise
+    // (a model-form error that a 0.6 % bulk-modulus shift absorbs better
+    // than a 6 kN friction hump names no friction hump).
+    let allowed_single = results.iter().map(|r| r.cost_allowed).fold(j0_held, f64::min);
+    let judge = |r: &mut CauseResult, allowed: f64, from: usize| {
+        let beyond = (allowed - n_held as f64).max(excess_floor);
+        r.relevant = r.significant
+            && r.params[from..]
+                .iter()
+                .any(|p| p.outside_tolerance && !p.covers_no_effect)
+            && r.heldout_gain >= opts.min_share
+            && (allowed - r.cost_heldout) / beyond >= opts.min_share;
+    };
+    for r in results.iter_mut() {
+        judge(r, allowed_single, 0);
+    }
+    let rank = |a: &CauseResult, b: &CauseResult| {
+        b.relevant
+            .cmp(&a.relevant)
+            .then(b.significant.cmp(&a.significant))
             .then(a.score.total_cmp(&b.score))
-    });
-    let significant: Vec<&CauseResult> = results.iter().filter(|r| r.significant).collect();
+    };
+    results.sort_by(rank);
     let mut named = Vec::new();
     let mut ambiguous_with = None;
     let mut combined = None;
     let mut final_overrides = Vec::new();
-    if let Some(best) = significant.first() {
-        named.push(best.name.clone());
-        final_overrides = best.params.iter().map(|p| (p.path.clone(), p.value)).collect();
-        if let Some(second) = significant.get(1) {
-            if (second.cost_heldout - best.cost_heldout) / (n_held as f64) < opts.ambiguity {
-                ambiguous_with = Some(second.name.clone());
+    let mut final_cost = j0_held;
+    if let Some(best) = results.first().filter(|r| r.significant) {
+        if best.relevant {
+            named.push(best.name.clone());
+            final_overrides = best.params.iter().map(|p| (p.path.clone(), p.value)).collect();
+            final_cost = best.cost_heldout;
+            if let Some(second) = results.get(1).filter(|r| r.relevant) {
+                if (second.cost_heldout - best.cost_heldout) / (n_held as f64) < opts.ambiguity {
+                    ambiguous_with = Some(second.name.clone());
+                }
             }
         }
-        // Second effect: the best cause combined with each other significant one.
+        // Second effect: the best cause combined with each other one (not
+        // only those relevant alone: a second effect can hide behind the
+        // first until that is fitted). Also when nothing is named yet: a
+        // pair within tolerance may be what brings the model to the noise.
         let cause_of = |name: &str| {
             causes
                 .iter()
@@ -303,12 +416,7 @@ pub fn diagnose(
                 .expect("fitted causes come from the list")
         };
         let c1 = cause_of(&best.name);
-        // Every other model cause, not only those significant alone: a
-        // second effect can hide behind the first until that is fitted.
-        let others: Vec<&CauseResult> = results
-            .iter()
-            .filter(|r| r.name != best.name && causes.iter().any(|c| c.name == r.name))
-            .collect();
+        let others: Vec<&CauseResult> = results.iter().filter(|r| r.name != best.name).collect();
         let pairs: Vec<CauseResult> = others
             .par_iter()
             .map(|other| {
@@ -325,45 +433,130 @@ pub fn diagnose(
                 evaluate(name, c2.description, c2.signature, cp, start, c1.params.len())
             })
             .collect();
-        if let Some(pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
+        if let Some(mut pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
             let extra = (best.cost_heldout - pair.cost_heldout) / n_held as f64;
-            let second_real = pair.params[c1.params.len()..].iter().any(|p| !p.covers_no_effect);
-            if extra >= opts.noise_floor && second_real {
-                let second = pair.name.split('+').nth(1).unwrap_or_default().to_string();
-                named.push(second);
+            // The second cause against what the first leaves, or what the
+            // tolerances allow if that is less.
+            let before = best.cost_heldout.min(allowed_single.min(pair.cost_allowed));
+            judge(&mut pair, before, c1.params.len());
+            // Sought only while the first leaves more than an agreeing
+            // model would: a model that agrees needs no second cause.
+            let first_leaves = (best.cost_heldout - n_held as f64) / n_held as f64;
+            let second_relevant =
+                pair.relevant && extra >= opts.noise_floor && first_leaves > opts.agree_excess;
+            pair.relevant = best.relevant && second_relevant;
+            if best.relevant && second_relevant {
+                named.push(pair.name.split('+').nth(1).unwrap_or_default().to_string());
                 final_overrides = pair.params.iter().map(|p| (p.path.clone(), p.value)).collect();
+                final_cost = pair.cost_heldout;
                 ambiguous_with = None;
             }
             combined = Some(pair);
         }
     }
-    // Sensor offsets of the final model, a finding of their own.
-    if let Some(f) = offsets::offset_finding(&ev, &est, &held, &final_overrides, opts) {
-        if f.significant {
-            named.push(f.name.clone());
+    // The named causes' intervals widened by the spread of per-experiment
+    // fits (model-form error); a cause no longer shown outside its
+    // tolerance is not named.
+    let mut demoted = false;
+    if !named.is_empty() {
+        let final_result = if named.len() == 2 {
+            combined.as_mut()
+        } else {
+            results.iter_mut().find(|r| r.name == named[0])
+        };
+        if let Some(r) = final_result {
+            let cause_params: Vec<&engine::identify::cause::CauseParam> = r
+                .params
+                .iter()
+                .map(|p| {
+                    causes
+                        .iter()
+                        .flat_map(|c| &c.params)
+                        .find(|q| q.path == p.path)
+                        .expect("fitted parameters come from the causes")
+                })
+                .collect();
+            let paths: Vec<&str> = cause_params.iter().map(|p| p.path).collect();
+            let bounds: Vec<Bound> = cause_params.iter().map(|p| bound_of(p)).collect();
+            let values: Vec<f64> = r.params.iter().map(|p| p.value).collect();
+            let spread = fitting::experiment_spread(&ev, &est, &paths, &bounds, &values, opts);
+            for ((p, cp), h) in r.params.iter_mut().zip(&cause_params).zip(spread) {
+                let stat = 0.5 * (p.interval.1 - p.interval.0);
+                let half = (stat * stat + h * h).sqrt();
+                p.interval = (
+                    (p.value - half).max(cp.lo).min(p.interval.0),
+                    (p.value + half).min(cp.hi).max(p.interval.1),
+                );
+                p.covers_no_effect = p.interval.0 <= p.no_effect && p.interval.1 >= p.no_effect;
+                p.outside_tolerance = cp.outside_tolerance(p.interval);
+            }
+            let still: Vec<String> = named
+                .iter()
+                .filter(|n| {
+                    let c = causes
+                        .iter()
+                        .find(|c| c.name == n.as_str())
+                        .expect("named causes are fitted");
+                    r.params
+                        .iter()
+                        .filter(|p| c.params.iter().any(|q| q.path == p.path))
+                        .any(|p| p.outside_tolerance && !p.covers_no_effect)
+                })
+                .cloned()
+                .collect();
+            if still.len() < named.len() {
+                warnings.push(format!(
+                    "{} no longer shown outside the tolerance once the spread of per-experiment fits (model-form error) widens the interval; not named",
+                    named.iter().filter(|n| !still.contains(n)).cloned().collect::<Vec<_>>().join(", ")
+                ));
+                named = still;
+                demoted = true;
+            }
         }
-        results.push(f);
-        results.sort_by(|a, b| {
-            b.significant
-                .cmp(&a.significant)
-                .then(a.score.total_cmp(&b.score))
-        });
     }
-    let verdict = match (named.as_slice(), &ambiguous_with) {
-        ([], _) => format!(
-            "no significant discrepancy: no cause gains {:.2} noise variances per held-out sample (baseline {:.2} per sample)",
-            opts.noise_floor,
-            j0_held / n_held as f64
-        ),
-        ([one], Some(other)) => format!(
-            "{one} or {other}: both explain the discrepancy equally well; these experiments cannot tell them apart"
-        ),
-        ([one], None) => {
-            let desc = results.iter().find(|r| &r.name == one).map(|r| r.description.clone()).unwrap_or_default();
-            format!("{one}: {desc}")
+    if demoted {
+        // The final model is what remains named: the single cause alone, or the nominal.
+        match named.first().and_then(|n| results.iter().find(|r| &r.name == n)) {
+            Some(b) => {
+                final_overrides = b.params.iter().map(|p| (p.path.clone(), p.value)).collect();
+                final_cost = b.cost_heldout;
+            }
+            None => {
+                final_overrides.clear();
+                final_cost = j0_held;
+                ambiguous_with = None;
+            }
         }
-        (many, _) => format!("{}: {} effects, each significant on held-out data", many.join(" and "), many.len()),
+    }
+    // Sensor offsets of the final model: a finding about the sensors.
+    let sensors = offsets::offset_finding(model, &ev, &est, &held, &final_overrides, opts);
+    let sensor_findings = sensors
+        .as_ref()
+        .map(|f| offsets::beyond_accuracy(f, model, opts))
+        .unwrap_or_default();
+    let allowed = results
+        .iter()
+        .chain(combined.as_ref())
+        .map(|r| r.cost_allowed)
+        .fold(j0_held, f64::min);
+    let per = |j: f64| (j - n_held as f64) / n_held as f64;
+    let excess = verdict::Excess {
+        nominal: per(j0_held),
+        remaining: per(final_cost),
+        allowed: per(allowed),
     };
+    let signature = signature::residual_signature(&ev, &held, &final_overrides, excess.remaining);
+    let kind = verdict::kind(!named.is_empty(), &excess, opts.agree_excess);
+    let verdict = verdict::sentence(
+        kind,
+        &named,
+        ambiguous_with.as_deref(),
+        &results,
+        combined.as_ref(),
+        &excess,
+        &signature,
+        opts,
+    );
     Ok(Diagnosis {
         estimation: est.iter().map(|&i| ev.name(i).to_string()).collect(),
         heldout: held.iter().map(|&i| ev.name(i).to_string()).collect(),
@@ -374,9 +567,81 @@ pub fn diagnose(
         named,
         ambiguous_with,
         verdict,
+        verdict_kind: kind,
+        excess,
+        signature,
+        sensors,
+        sensor_findings,
         final_overrides,
         warnings,
     })
+}
+
+/// The causes with every parameter that is a known setting of all
+/// experiments turned into a common deviation from the known values
+/// (issue 11 item 3): a factor (no effect 1; bounds and tolerance divided
+/// by the nominal value) or, for a known 0, an offset.
+fn as_deviations(mut causes: Vec<Cause>, ev: &Evaluator) -> Vec<Cause> {
+    for p in causes.iter_mut().flat_map(|c| c.params.iter_mut()) {
+        if ev.deviation(p.path) == Some(evaluate::Deviation::Scale) {
+            let n = p.no_effect;
+            p.lo /= n;
+            p.hi /= n;
+            p.start /= n;
+            p.no_effect = 1.0;
+            p.tolerance = match p.tolerance {
+                Tolerance::Relative(f) => Tolerance::Absolute(f),
+                Tolerance::Absolute(a) => Tolerance::Absolute(a / n.abs()),
+            };
+        } else if ev.deviation(p.path) == Some(evaluate::Deviation::Offset) {
+            let n = p.no_effect;
+            p.lo -= n;
+            p.hi -= n;
+            p.start -= n;
+            p.no_effect = 0.0;
+            p.log = false; // an offset may be negative
+        }
+    }
+    causes
+}
+
+/// The causes of `model` (those of `opts.only`) with `opts.tolerances`
+/// applied; a tolerance for a path no cause frees (nor `offset.CHANNEL`)
+/// is refused, naming the paths that have one.
+fn with_tolerances(model: &dyn Model, opts: &DiagnoseOptions) -> Result<Vec<Cause>, String> {
+    let mut causes: Vec<Cause> = model
+        .causes()
+        .into_iter()
+        .filter(|c| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == c.name)))
+        .collect();
+    if causes.is_empty() {
+        return Err(format!(
+            "model `{}` has no causes to fit (or none matched)",
+            model.name()
+        ));
+    }
+    let all = model.causes();
+    for (path, tol) in &opts.tolerances {
+        if path.starts_with("offset.") {
+            continue;
+        }
+        if !all.iter().any(|c| c.params.iter().any(|p| p.path == path)) {
+            let known: Vec<&str> = all.iter().flat_map(|c| c.params.iter().map(|p| p.path)).collect();
+            return Err(format!(
+                "--tolerance {path}: no cause of `{}` frees this parameter; tolerances apply to {} (and offset.CHANNEL for a sensor's accuracy)",
+                model.name(),
+                known.join(", ")
+            ));
+        }
+        for p in causes
+            .iter_mut()
+            .flat_map(|c| c.params.iter_mut())
+            .filter(|p| p.path == path)
+        {
+            p.tolerance = *tol;
+        }
+    }
+    Ok(causes)
 }
 
 /// The estimation and held-out experiment indices for `holdout` (default:

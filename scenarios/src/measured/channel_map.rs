@@ -23,6 +23,10 @@ struct RawMap {
     #[serde(default)]
     outputs: BTreeMap<String, Spanned<RawSpec>>,
     options: Option<RawOptions>,
+    #[serde(default)]
+    settings: BTreeMap<String, Spanned<RawSpec>>,
+    #[serde(default)]
+    experiments: BTreeMap<String, BTreeMap<String, Spanned<f64>>>,
 }
 
 #[derive(Deserialize)]
@@ -202,6 +206,35 @@ fn parse(text: &str, origin: &str) -> Result<ChannelMap, String> {
         ));
     }
 
+    let mut settings = Vec::new();
+    for (path, s) in &raw.settings {
+        let c = spec("setting", path, s)?;
+        settings.push(super::SettingSpec {
+            path: c.name,
+            column: c.column,
+            unit: c.unit,
+        });
+    }
+    let mut experiment_settings = Vec::new();
+    for (name, table) in &raw.experiments {
+        let mut values = Vec::new();
+        for (path, v) in table {
+            if !v.get_ref().is_finite() {
+                return Err(at(
+                    text,
+                    origin,
+                    v.span(),
+                    format!(
+                        "experiments.\"{name}\".\"{path}\" = {} is not a finite number",
+                        v.get_ref()
+                    ),
+                ));
+            }
+            values.push((path.clone(), *v.get_ref()));
+        }
+        experiment_settings.push((name.clone(), values));
+    }
+
     let mut gaps = GapPolicy::Error;
     let mut outliers = OutlierPolicy::Error;
     let mut min_duration = DEFAULT_MIN_DURATION;
@@ -248,6 +281,8 @@ fn parse(text: &str, origin: &str) -> Result<ChannelMap, String> {
         gaps,
         outliers,
         min_duration,
+        settings,
+        experiment_settings,
     })
 }
 
@@ -338,7 +373,7 @@ pub fn check_channel_map(map: &ChannelMap, model: &ModelChannels) -> Result<(), 
             }
         }
     }
-    Ok(())
+    super::settings::check(map, model).map_err(|e| format!("channel map: {e}"))
 }
 
 /// The map derived from column names when no map file is given: time `t`
@@ -405,5 +440,7 @@ pub fn default_channel_map(columns: &[String], model: &ModelChannels) -> Result<
         gaps: GapPolicy::Error,
         outliers: OutlierPolicy::Error,
         min_duration: DEFAULT_MIN_DURATION,
+        settings: Vec::new(),
+        experiment_settings: Vec::new(),
     })
 }

@@ -14,6 +14,7 @@
 mod channel_map;
 mod read;
 pub mod sanity;
+mod settings;
 mod units;
 mod validate;
 
@@ -26,6 +27,7 @@ pub use channel_map::{
     check_channel_map, default_channel_map, edit_distance, nearest, parse_channel_map,
     DEFAULT_EXPERIMENT_COLUMN, DEFAULT_MIN_DURATION, DEFAULT_TIME_COLUMN,
 };
+pub use settings::{ParamInfo, SettingSpec};
 pub use units::{conversion, supported_units, to_si, units_for, Conversion};
 pub use validate::{MAX_GAP_SECONDS, MAX_GAP_STEPS, MAX_RESAMPLE_GROWTH};
 
@@ -57,6 +59,10 @@ pub struct ChannelMap {
     pub outliers: OutlierPolicy,
     /// Shortest accepted experiment, s.
     pub min_duration: f64,
+    /// Known settings read from columns, constant within each experiment.
+    pub settings: Vec<SettingSpec>,
+    /// Known settings per experiment name: (parameter path, value in the parameter's unit).
+    pub experiment_settings: Vec<(String, Vec<(String, f64)>)>,
 }
 
 impl ChannelMap {
@@ -106,6 +112,9 @@ pub struct Experiment {
     pub outputs: Vec<(String, Vec<f64>)>,
     /// `false`: sample excluded from residuals (Mask policy); same length as `time`.
     pub mask: Vec<bool>,
+    /// Known settings of this experiment (parameter path, SI value), from
+    /// the channel map's `[settings]` and `[experiments."NAME"]`.
+    pub settings: Vec<(String, f64)>,
 }
 
 impl Experiment {
@@ -159,6 +168,8 @@ pub struct ModelChannels {
     pub max_step: Option<f64>,
     /// The model's name, for messages (empty: unnamed).
     pub model: String,
+    /// The model's parameters, to check known settings (empty: any path).
+    pub parameters: Vec<ParamInfo>,
 }
 
 impl ModelChannels {
@@ -171,6 +182,7 @@ impl ModelChannels {
             ranges: Vec::new(),
             max_step: None,
             model: String::new(),
+            parameters: Vec::new(),
         }
     }
 
@@ -199,6 +211,16 @@ impl ModelChannels {
             ranges,
             max_step: model.max_sample_step(),
             model: model.name().to_string(),
+            parameters: model
+                .parameters()
+                .into_iter()
+                .map(|e| ParamInfo {
+                    path: e.path,
+                    unit: e.info.unit.to_string(),
+                    min: e.info.min,
+                    max: e.info.max,
+                })
+                .collect(),
         }
     }
 

@@ -1306,3 +1306,132 @@ fn measured_messages_are_one_line_for_names_with_line_breaks() {
         ],
     );
 }
+
+// ------------------------------------------------- known settings (issue 11)
+
+/// The map of the brief with a `load` column as the known payload mass and
+/// `extra` appended (an `[experiments]` table, say).
+fn settings_map(unit: &str, extra: &str) -> ChannelMap {
+    let text = format!(
+        "{}\n[settings.\"geometry.mass\"]\ncolumn = \"load\"\nunit = \"{unit}\"\n{extra}",
+        map_text("error")
+    );
+    parse_channel_map(&text, "test.toml").unwrap()
+}
+
+/// A model that knows `geometry.mass` [kg] in [0, 1e5] and `supply.pressure` [Pa].
+fn model_with_params() -> ModelChannels {
+    let mut m = model();
+    m.model = "boom".into();
+    m.parameters = vec![
+        ParamInfo {
+            path: "geometry.mass".into(),
+            unit: "kg".into(),
+            min: 0.0,
+            max: 1e5,
+        },
+        ParamInfo {
+            path: "supply.pressure".into(),
+            unit: "Pa".into(),
+            min: 0.0,
+            max: 1e8,
+        },
+    ];
+    m
+}
+
+/// `rows` with a `load` column: `load(experiment, row)`.
+fn csv_with_load(rows: &[Vec<String>], load: impl Fn(&str, usize) -> String) -> String {
+    let mut s = String::from("exp,t,cmd,stroke_mm,p_piston,p_rod,load\n");
+    let mut k = 0;
+    let mut last = String::new();
+    for r in rows {
+        if r[0] != last {
+            k = 0;
+            last = r[0].clone();
+        }
+        s.push_str(&r.join(","));
+        s.push(',');
+        s.push_str(&load(&r[0], k));
+        s.push('\n');
+        k += 1;
+    }
+    s
+}
+
+#[test]
+fn known_settings_per_experiment_from_a_column_and_a_table() {
+    let r = rows(&[("a", 300), ("b", 300)]);
+    let p = write(
+        "settings_ok.csv",
+        &csv_with_load(&r, |e, _| if e == "a" { "3.0".into() } else { "5.0".into() }),
+    );
+    let map = settings_map("t", "[experiments.\"b\"]\n\"supply.pressure\" = 2.1e7\n");
+    let set = load_measured(&p, Some(&map), &model_with_params()).unwrap();
+    assert_eq!(
+        set.experiments[0].settings,
+        vec![("geometry.mass".to_string(), 3000.0)]
+    );
+    assert_eq!(
+        set.experiments[1].settings,
+        vec![
+            ("geometry.mass".to_string(), 5000.0),
+            ("supply.pressure".to_string(), 2.1e7)
+        ]
+    );
+}
+
+#[test]
+fn known_settings_refused_with_a_clear_message() {
+    let r = rows(&[("a", 300), ("b", 300)]);
+    let varies = write(
+        "settings_varies.csv",
+        &csv_with_load(&r, |_, k| if k < 100 { "3000".into() } else { "3100".into() }),
+    );
+    let e = load_measured(&varies, Some(&settings_map("kg", "")), &model_with_params()).unwrap_err();
+    has(
+        &e,
+        &[
+            "experiment a",
+            "geometry.mass",
+            "column `load`",
+            "varies within the experiment",
+            "3000",
+            "3100",
+        ],
+    );
+
+    let ok = csv_with_load(&r, |_, _| "3000".into());
+    let p = write("settings_bad.csv", &ok);
+    for (map, parts) in [
+        (settings_map("bar", ""), vec!["geometry.mass", "bar"]),
+        (
+            settings_map("kg", "[experiments.\"c\"]\n\"geometry.mass\" = 1.0\n"),
+            vec!["[experiments.\"c\"]", "no such experiment", "a, b"],
+        ),
+        (
+            settings_map("kg", "[experiments.\"a\"]\n\"geometry.mass\" = 1.0\n"),
+            vec!["given both", "geometry.mass"],
+        ),
+        (
+            settings_map("kg", "[experiments.\"a\"]\n\"geometry.mas\" = 1.0\n"),
+            vec!["geometry.mas", "not a parameter", "did you mean `geometry.mass`"],
+        ),
+        (
+            settings_map("kg", "[experiments.\"a\"]\n\"supply.pressure\" = -5.0\n"),
+            vec!["supply.pressure", "outside the parameter's range"],
+        ),
+    ] {
+        let e = load_measured(&p, Some(&map), &model_with_params()).unwrap_err();
+        assert!(!e.contains('\n'), "one line: {e}");
+        has(&e, &parts);
+    }
+    // A load column of 2e6 t is out of range once converted to kg.
+    let huge = write("settings_huge.csv", &csv_with_load(&r, |_, _| "2000".into()));
+    let e = load_measured(&huge, Some(&settings_map("t", "")), &model_with_params()).unwrap_err();
+    has(&e, &["geometry.mass", "outside the parameter's range"]);
+    // A missing column is named with the columns there are.
+    let plain = write("settings_missing.csv", &csv(&r));
+    let e = load_measured(&plain, Some(&settings_map("kg", "")), &model_with_params()).unwrap_err();
+    has(&e, &["column `load`", "not found", "available columns"]);
+}

@@ -49,6 +49,9 @@ const UNITS: &[UnitDef] = &[
     u("L/min", "m^3/s", "volume flow", 1.0e-3 / 60.0),
     u("l/min", "m^3/s", "volume flow", 1.0e-3 / 60.0),
     u("K", "K", "temperature", 1.0),
+    u("kg", "kg", "mass", 1.0),
+    u("g", "kg", "mass", 1.0e-3),
+    u("t", "kg", "mass", 1.0e3),
     UnitDef {
         name: "degC",
         si: "K",

@@ -75,7 +75,7 @@ struct Series<'a> {
     values: Vec<f64>,
 }
 
-fn missing_column(file: &str, table: &Table, column: &str, what: &str) -> String {
+pub(crate) fn missing_column(file: &str, table: &Table, column: &str, what: &str) -> String {
     let names = table.column_names();
     let hint = nearest(column, names.iter().map(String::as_str))
         .map(|c| format!(" (did you mean `{c}`?)"))
@@ -250,8 +250,9 @@ pub(crate) fn experiments(
     }
 
     let runs = split(table, map, file, stem)?;
+    let settings = super::settings::per_experiment(table, map, model, file, &runs)?;
     let mut out = Vec::new();
-    for (name, range) in runs {
+    for ((name, range), settings) in runs.into_iter().zip(settings) {
         let ctx = Ctx {
             table,
             map,
@@ -260,7 +261,9 @@ pub(crate) fn experiments(
             name: &name,
             start: range.start,
         };
-        out.push(ctx.experiment(range, &time_raw, time_conv, &series, warnings)?);
+        let mut e = ctx.experiment(range, &time_raw, time_conv, &series, warnings)?;
+        e.settings = settings;
+        out.push(e);
     }
     Ok(out)
 }
@@ -406,6 +409,7 @@ impl Ctx<'_> {
             inputs,
             outputs,
             mask,
+            settings: Vec::new(),
         })
     }
 

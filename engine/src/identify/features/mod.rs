@@ -13,7 +13,6 @@
 //! of the Hann spectrum only as a fallback; see that function for accuracy.
 
 use super::spectrum::{cross_sums, parabolic_vertex};
-use std::f64::consts::PI;
 
 mod oscillation;
 mod whiteness;

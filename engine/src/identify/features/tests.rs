@@ -1,5 +1,6 @@
 //! Tests of the parent module.
 use super::*;
+use std::f64::consts::PI;
 
 /// Deterministic Gaussian generator (splitmix64 + Box–Muller).
 struct Rng(u64);

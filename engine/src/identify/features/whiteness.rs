@@ -47,38 +47,14 @@ pub fn ljung_box(r: &[f64], lags: usize) -> (f64, f64) {
     (q, chi2_sf(q, h as f64))
 }
 
-/// ln Γ(x) for x > 0 (Lanczos, g = 7, 9 terms; relative error ≈ 1e-15).
-pub fn ln_gamma(x: f64) -> f64 {
-    const G: f64 = 7.0;
-    const C: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        // Reflection Γ(x)Γ(1-x) = π / sin(πx).
-        return (PI / (PI * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = C[0];
-    let t = x + G + 0.5;
-    for (i, c) in C.iter().enumerate().skip(1) {
-        a += c / (x + i as f64);
-    }
-    0.5 * (2.0 * PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-}
+/// ln Γ(x) for x > 0 (statrs).
+pub use statrs::function::gamma::ln_gamma;
 
-/// Regularized upper incomplete gamma Q(a, x) = Γ(a, x)/Γ(a), a > 0, x ≥ 0:
-/// series for P when x < a + 1, else Lentz continued fraction
-/// (Numerical Recipes `gammq`), converged to 1e-15 relative.
-pub fn gamma_q(a: f64, x: f64) -> f64 {
-    if a.is_nan() || a <= 0.0 || x.is_nan() {
+/// Chi-square survival function P(χ²_k > x) = Q(k/2, x/2), Q the
+/// regularised upper incomplete gamma function (statrs); 1 for x <= 0, 0
+/// for x = inf, NaN for NaN or k <= 0.
+pub fn chi2_sf(x: f64, k: f64) -> f64 {
+    if x.is_nan() || k.is_nan() || k <= 0.0 || k.is_infinite() {
         return f64::NAN;
     }
     if x <= 0.0 {
@@ -87,53 +63,7 @@ pub fn gamma_q(a: f64, x: f64) -> f64 {
     if x.is_infinite() {
         return 0.0;
     }
-    let ln_pre = a * x.ln() - x - ln_gamma(a);
-    if x < a + 1.0 {
-        // P(a,x) = e^{-x} x^a / Γ(a+1) Σ x^n / ((a+1)...(a+n))
-        let mut ap = a;
-        let mut del = 1.0 / a;
-        let mut sum = del;
-        for _ in 0..10_000 {
-            ap += 1.0;
-            del *= x / ap;
-            sum += del;
-            if del.abs() < sum.abs() * 1e-16 {
-                break;
-            }
-        }
-        1.0 - sum * ln_pre.exp()
-    } else {
-        // Continued fraction for Q (modified Lentz).
-        const TINY: f64 = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / TINY;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..10_000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < TINY {
-                d = TINY;
-            }
-            c = b + an / c;
-            if c.abs() < TINY {
-                c = TINY;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-16 {
-                break;
-            }
-        }
-        ln_pre.exp() * h
-    }
-}
-
-/// Chi-square survival function P(χ²_k > x) = Q(k/2, x/2).
-pub fn chi2_sf(x: f64, k: f64) -> f64 {
-    gamma_q(0.5 * k, 0.5 * x)
+    statrs::function::gamma::checked_gamma_ur(0.5 * k, 0.5 * x).unwrap_or(f64::NAN)
 }
 
 /// Normalized cross-correlation ρ_ab(k) = Σ_i (a_{i+k} - ā)(b_i - b̄) /

@@ -1,0 +1,185 @@
+//! Issue 11: the diagnosis through model-form error. The plant is the boom
+//! integrated with a five times finer mechanical step (1 ms against the
+//! diagnosed model's 5 ms; the hydraulic substeps are finer with it), so
+//! the "measured" data differ from the model as a rig's would even with
+//! nothing planted: the lowering's limit cycle drifts in phase (15 bar rms
+//! in p2 with psi = 3, README). The three default experiments (full, low
+//! and high strokes, 5000 kg); sensor noise 1 bar and 0.5 mm, no offsets
+//! (the issue's rig). The per-experiment loads (3000, 4000, 5000 kg, known
+//! to the diagnosis as settings) are tested on the model-step plant: with
+//! the finer plant and three loads the model-form error alone already
+//! reads as *unexplained* (README, "Diagnosis on data the model did not
+//! make").
+
+mod common;
+
+use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis, VerdictKind};
+use scenarios::measured::Experiment;
+use scenarios::synth::{default_experiments, synthesize, PlantSpec};
+
+/// The known loads of the three experiments [kg].
+const LOADS: [f64; 3] = [3000.0, 4000.0, 5000.0];
+
+/// Plant data: `effects` planted in every experiment; each experiment's
+/// true load is `LOADS[i] * load_factor`, its known load `LOADS[i]`.
+/// `disturb` adds an effect outside the model to the measured channels.
+/// `loads`: whether the experiments run at `LOADS` (else all at 5000 kg,
+/// nothing known); `plant_dt` the plant's step [s].
+fn data(
+    effects: &[(&str, f64)],
+    loads: Option<f64>,
+    plant_dt: f64,
+    seed: u64,
+    disturb: impl Fn(&mut Experiment),
+) -> Vec<Experiment> {
+    let model = scenarios::models::find("boom").unwrap();
+    let mut experiments = default_experiments();
+    if let Some(load_factor) = loads {
+        for (e, m) in experiments.iter_mut().zip(LOADS) {
+            e.settings.push(("geometry.mass".into(), m * load_factor));
+        }
+    }
+    let spec = PlantSpec {
+        effects: effects.iter().map(|(p, v)| (p.to_string(), *v)).collect(),
+        noise: vec![
+            ("x".into(), 5e-4),
+            ("p1".into(), 1e5),
+            ("p2".into(), 1e5),
+            ("p3".into(), 1e5),
+        ],
+        offsets: vec![],
+        seed,
+        sample_dt: 0.01,
+        plant_dt,
+        experiments,
+    };
+    let mut d = synthesize(model, &spec).expect("plant runs");
+    for (e, m) in d.iter_mut().zip(LOADS) {
+        if loads.is_some() {
+            e.settings = vec![("geometry.mass".into(), m)];
+        }
+        disturb(e);
+    }
+    d
+}
+
+/// The finer plant's step [s], and the diagnosed model's own.
+const FINE: f64 = 1e-3;
+const OWN: f64 = 5e-3;
+
+fn run(d: &[Experiment]) -> Diagnosis {
+    let model = scenarios::models::find("boom").unwrap();
+    let settings = d.iter().map(|e| e.settings.clone()).collect();
+    diagnose(model, d, settings, &DiagnoseOptions::default()).expect("diagnosis runs")
+}
+
+fn summary(d: &Diagnosis) -> String {
+    common::summary(d, 4)
+}
+
+/// Nothing planted: the model-form error alone. The nominal model misses
+/// by many noise variances (the limit cycle's phase), but moving
+/// parameters within their tolerances brings it to the noise: *agrees*,
+/// nothing named (before issue 11: "bulk_modulus and payload_cog and
+/// sensor_offset: 3 effects").
+#[test]
+fn nothing_planted_agrees() {
+    let d = run(&data(&[], None, FINE, 21, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+    assert!(
+        d.named.is_empty() && d.sensor_findings.is_empty(),
+        "{}",
+        summary(&d)
+    );
+    // The model-form error is real: well above the noise before the tolerances.
+    assert!(d.excess.nominal > 2.0, "{}", summary(&d));
+}
+
+/// A planted bulk modulus (6e8 against 1e9) through the model-form error:
+/// named first and alone, the planted value inside its interval.
+#[test]
+fn planted_bulk_modulus_is_named_alone() {
+    let d = run(&data(&[("fluid.bulk_modulus", 6e8)], None, FINE, 22, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Explained, "{}", summary(&d));
+    assert_eq!(d.named, ["bulk_modulus"], "{}", summary(&d));
+    let p = &d.causes[0].params[0];
+    assert!(p.interval.0 <= 6e8 && 6e8 <= p.interval.1, "{}", summary(&d));
+}
+
+/// Three experiments at 3000, 4000 and 5000 kg, each load known; every
+/// true load is 3 % above the known one. The payload cause is fitted as a
+/// common scale on the known loads (not one mass replacing them) and
+/// named, the scale 1.03 inside its interval (model-step plant).
+#[test]
+fn a_common_load_error_is_fitted_as_a_scale() {
+    let d = run(&data(&[], Some(1.03), OWN, 23, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(
+        d.named.first().map(String::as_str),
+        Some("payload_mass"),
+        "{}",
+        summary(&d)
+    );
+    let p = d.causes.iter().find(|c| c.name == "payload_mass").unwrap().params[0].clone();
+    assert_eq!(p.deviation, Some("scale"));
+    assert!(p.interval.0 <= 1.03 && 1.03 <= p.interval.1, "{p:?}");
+}
+
+/// The known loads themselves: right, the model-step plant agrees and
+/// nothing is named (a payload cause fitted as one mass for all three
+/// experiments could not).
+#[test]
+fn known_loads_per_experiment_agree() {
+    let d = run(&data(&[], Some(1.0), OWN, 25, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+    assert!(d.excess.nominal < 0.2, "{}", summary(&d));
+}
+
+/// An effect outside the library: a second load swinging on a rope adds a
+/// 0.6 Hz force to the cylinder, seen as 4 bar in p2 (the piston side
+/// carries the load) throughout. No cause explains it: *unexplained*,
+/// and the residual signature points at p2 with a spectral peak at 0.6 Hz
+/// (beside the limit cycle's 3.3 Hz of the model-form error).
+#[test]
+fn an_effect_outside_the_library_is_unexplained() {
+    let sway = |e: &mut Experiment| {
+        let t0 = e.time[0];
+        let times = e.time.clone();
+        if let Some((_, p2)) = e.outputs.iter_mut().find(|(n, _)| n == "p2") {
+            for (v, t) in p2.iter_mut().zip(&times) {
+                *v += 4e5 * (2.0 * std::f64::consts::PI * 0.6 * (t - t0)).sin();
+            }
+        }
+    };
+    let d = run(&data(&[], None, FINE, 24, sway));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Unexplained, "{}", summary(&d));
+    let top = &d.signature.channels[0];
+    assert_eq!(top.channel, "p2", "{:?}", d.signature);
+    // The residual spectrum's resolution over a 17 s record is ~0.06 Hz.
+    assert!(
+        top.peaks.iter().any(|(f, _)| (f - 0.6).abs() < 0.1),
+        "{:?}",
+        top.peaks
+    );
+    assert!(d.verdict.contains("p2 carries"), "{}", d.verdict);
+}
+
+/// The target this diagnosis does not reach yet (issue 11 item 5): the
+/// finer plant at three known loads with nothing planted should agree.
+/// Measured: *unexplained*, nominal excess 20.4 noise variances per
+/// sample, 4.2 within the tolerances; the residual is the lowering's
+/// limit cycle (p2 at 3.3 Hz), whose phase drifts differently at each
+/// load. Sample-by-sample costs cannot absorb a phase drift; comparing
+/// the limit cycle's features (frequency, amplitude, mean) would.
+/// `cargo test --release -p scenarios --test diagnose_model_form -- --ignored`.
+#[test]
+#[ignore = "fails: limit-cycle phase drift across loads exceeds the tolerances (issue 11 item 5 open)"]
+fn finer_plant_at_three_loads_agrees() {
+    let d = run(&data(&[], Some(1.0), FINE, 26, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+}
