@@ -1,8 +1,10 @@
 //! Offshore cranes: the single-boom crane of seed 000 paper III (more to come:
 //! knuckle-boom, heave-compensated crane, sea states).
 
+pub mod ahc;
 pub mod boom;
 pub mod knuckle;
+pub mod sea;
 
 /// Declared sensor accuracy (±, SI) of the offshore cranes' replay outputs
 /// (issue 11): a fitted offset inside it is no finding. Assumptions:
@@ -15,4 +17,35 @@ pub fn sensor_accuracy(channel: &str) -> Option<f64> {
         'x' => Some(1e-4),
         _ => None,
     }
+}
+
+/// The first pressure of `axes` ((name, pressures [Pa])) that is not finite
+/// or beyond `max_pressure` [Pa], as the divergence of a cycle at `time` [s].
+pub fn check_pressures(
+    axes: &[(&str, &[f64])],
+    max_pressure: f64,
+    time: f64,
+) -> Result<(), engine::sim::ModelError> {
+    for (name, p) in axes {
+        if let Some(bad) = p.iter().find(|v| !v.is_finite() || v.abs() > max_pressure) {
+            return Err(engine::sim::ModelError::Diverged {
+                time,
+                reason: format!(
+                    "{name} pressure {bad:.4e} Pa beyond numerics.max_pressure = {max_pressure:.3e} Pa"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A model's default parameters with `overrides` applied.
+pub fn with_overrides<P: engine::params::Parameters + Default>(
+    overrides: &[(String, f64)],
+) -> Result<P, engine::sim::ModelError> {
+    let mut prm = P::default();
+    for (path, value) in overrides {
+        prm.set(path, *value)?;
+    }
+    Ok(prm)
 }

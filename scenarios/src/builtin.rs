@@ -28,6 +28,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "knuckle-sea-states",
         include_str!("../builtin/knuckle-sea-states.toml"),
     ),
+    ("ahc-sea-states", include_str!("../builtin/ahc-sea-states.toml")),
 ];
 
 /// (name, TOML text) of every built-in optimisation file (`cranesim

@@ -2,12 +2,13 @@
 
 use engine::sim::Model;
 use harvester::model::{C22_MODEL, C2_MODEL};
+use offshore::ahc::AhcModel;
 use offshore::boom::BoomModel;
 use offshore::knuckle::KnuckleModel;
 
 /// Every model.
 pub fn all() -> Vec<&'static dyn Model> {
-    vec![&BoomModel, &KnuckleModel, &C2_MODEL, &C22_MODEL]
+    vec![&BoomModel, &KnuckleModel, &AhcModel, &C2_MODEL, &C22_MODEL]
 }
 
 /// The model called `name`, or an error listing the known ones.

@@ -6,7 +6,8 @@
 //! Numerics).
 
 use super::circuit::{Flows, Subsystem, P2, P3};
-use engine::hydraulics::{Cavitation, SpoolDynamics, SpoolState, SpoolStepCoefficients};
+use engine::hydraulics::{Cavitation, Cylinder, SpoolDynamics, SpoolState, SpoolStepCoefficients};
+use engine::mechanics::{JointId, Mechanism, TwoPointElement, TwoPointKinematics};
 use engine::sim::LinearlyImplicitEuler;
 
 /// Energies of one axis over a run [J].
@@ -82,8 +83,7 @@ impl<const N: usize> Axis<N> {
         pt: f64,
     ) -> bool {
         let h = self.h;
-        let cyl = sys.cylinder();
-        let (ap, ar) = (cyl.piston_area(), cyl.rod_side_area());
+        let (ap, ar) = sys.areas();
         for k in 0..self.substeps {
             let x_end = x + v_half * ((k + 1) as f64 * h);
             self.spool.step_with(u_ref, &self.spool_k);
@@ -123,5 +123,50 @@ impl<const N: usize> Axis<N> {
     /// Total time any volume of the axis sat at the vapour pressure [s].
     pub fn cavitation_time(&self) -> f64 {
         self.cavitation.iter().map(|c| c.time).sum()
+    }
+}
+
+/// The loads a cylinder put on the multibody for one step.
+#[derive(Clone, Copy, Debug)]
+pub struct CylinderLoad {
+    /// Hydraulic force [N], positive pushing apart.
+    pub hydraulic: f64,
+    /// End-stop force [N].
+    pub end_stop: f64,
+    /// The friction's damping on the joint the cylinder drives [N m s/rad].
+    pub joint_damping: f64,
+}
+
+/// Applies a cylinder's hydraulic and end-stop forces at stroke `x` [m]
+/// with the chamber pressures `chambers` (piston, rod) [Pa] along the
+/// element `element` at its kinematics, and its friction as implicit
+/// damping of `joint`, the joint it drives: c = F_f(v)/|v| (F_f/v0 inside
+/// the linear region of paper III eq. 8), c (dl/dq)^2 on the joint.
+/// Explicit, its 2e6 N s/m linear region destabilises the light
+/// intermediate jib of the knuckle crane (a limit cycle at 4 steps'
+/// period); implicit it is unconditionally stable and reproduces the law.
+pub fn apply_cylinder(
+    mech: &mut Mechanism,
+    (element, kin): (&TwoPointElement, &TwoPointKinematics),
+    cyl: &Cylinder,
+    chambers: (f64, f64),
+    x: f64,
+    joint: JointId,
+) -> CylinderLoad {
+    let v = kin.rate;
+    let hydraulic = cyl.hydraulic_force(chambers.0, chambers.1);
+    let end_stop = cyl.end_stop_force(x, v);
+    element.apply(mech, kin, hydraulic + end_stop);
+    let speed = v.abs().max(cyl.friction.v0);
+    let c = cyl.friction_force(speed, hydraulic).abs() / speed;
+    let lever = kin
+        .direction
+        .dot(mech.joint_lever(joint, element.body_b, element.local_b));
+    let joint_damping = c * lever * lever;
+    mech.set_joint_damping(joint, joint_damping);
+    CylinderLoad {
+        hydraulic,
+        end_stop,
+        joint_damping,
     }
 }

@@ -18,8 +18,8 @@
 
 use super::params::{InnerSubsystem, PcSubsystem};
 use engine::hydraulics::{
-    blackbox_cbv_flow, cbv_flow, dcv_flows, uncompensated_dcv_flows, CbvFlow, ConstantPressureSupply,
-    Cylinder, DcvFlows, Fluid,
+    blackbox_cbv_flow, cbv_flow, dcv_flows, uncompensated_dcv_flows, BlackBoxCbv, CbvFlow,
+    ConstantPressureSupply, DcvFlows, DirectionalValve, Fluid,
 };
 
 /// Index of the piston chamber pressure p2 in every sub-system's state.
@@ -55,8 +55,10 @@ impl<const N: usize> Flows<N> {
 
 /// A hydraulic sub-system: its states and their rates.
 pub trait Subsystem<const N: usize> {
-    /// The cylinder.
-    fn cylinder(&self) -> &Cylinder;
+    /// Volume displaced per unit of the actuator's coordinate from the
+    /// piston-side (p2) and the rod-side (p3) chamber: the piston and rod-side
+    /// areas of a cylinder [m^2], D / 2 pi twice for a motor [m^3/rad].
+    fn areas(&self) -> (f64, f64);
     /// Flows at pressures `p` [Pa], spool position `u` [-], stroke `x` [m]
     /// and stroke rate `v` [m/s].
     fn flows(&self, p: &[f64; N], u: f64, x: f64, v: f64) -> Flows<N>;
@@ -73,8 +75,9 @@ pub struct InnerCircuit<'a> {
 }
 
 impl Subsystem<3> for InnerCircuit<'_> {
-    fn cylinder(&self) -> &Cylinder {
-        &self.sub.cylinder
+    fn areas(&self) -> (f64, f64) {
+        let c = &self.sub.cylinder;
+        (c.piston_area(), c.rod_side_area())
     }
 
     #[inline]
@@ -119,38 +122,78 @@ pub struct PcCircuit<'a> {
 }
 
 impl Subsystem<4> for PcCircuit<'_> {
-    fn cylinder(&self) -> &Cylinder {
-        &self.sub.cylinder
+    fn areas(&self) -> (f64, f64) {
+        let c = &self.sub.cylinder;
+        (c.piston_area(), c.rod_side_area())
     }
 
     #[inline]
     fn flows(&self, p: &[f64; 4], u: f64, x: f64, v: f64) -> Flows<4> {
-        let (ps, pt) = (self.supply.pressure, self.supply.tank_pressure);
         let s = self.sub;
-        // Port A -> p4, port B -> p1; LS and compensator paper IV eq. 10-11.
-        let dcv = dcv_flows(u, ps, pt, p[3], p[0], &s.dcv);
-        // CBV1 holds the piston side, piloted by the rod line p4; CBV2 the
-        // rod side, piloted by the piston line p1 (paper IV eq. 30-33).
-        let cbv1 = blackbox_cbv_flow(p[0], p[1], p[3], &s.cbv);
-        let cbv2 = blackbox_cbv_flow(p[3], p[2], p[0], &s.cbv);
         let cyl = &s.cylinder;
         let (v2, v3) = cyl.chamber_volumes(x);
-        let beta = self.fluid.bulk_modulus;
         let line = s.mounting.line_volume;
-        let c = [line / beta, v2 / beta, v3 / beta, line / beta];
+        let volumes = [line, v2, v3, line];
         let q_leak = cyl.leakage_flow(p[1], p[2]);
-        let rates = [
-            (dcv.q_b - cbv1.q) / c[0],
-            (cbv1.q - v * cyl.piston_area() - q_leak) / c[1],
-            (cbv2.q + v * cyl.rod_side_area() + q_leak) / c[2],
-            (dcv.q_a - cbv2.q) / c[3],
-        ];
-        Flows {
-            rates,
-            capacitance: c,
-            dcv,
-            cbv: [cbv1, cbv2],
+        pc_flows(
+            PcValves {
+                dcv: &s.dcv,
+                cbv: &s.cbv,
+                supply: self.supply,
+            },
+            p,
+            u,
+            volumes.map(|v| v / self.fluid.bulk_modulus),
+            (v * cyl.piston_area(), v * cyl.rod_side_area()),
             q_leak,
-        }
+        )
+    }
+}
+
+/// The valves of a pressure-compensated sub-system and its supply.
+#[derive(Clone, Copy)]
+pub struct PcValves<'a> {
+    /// The DCV (port A feeds p4, port B p1).
+    pub dcv: &'a DirectionalValve,
+    /// The black-box CBVs of both lines.
+    pub cbv: &'a BlackBoxCbv,
+    /// The supply.
+    pub supply: &'a ConstantPressureSupply,
+}
+
+/// The flows of a pressure-compensated sub-system (paper IV Fig. 3, eq.
+/// 30-33) at pressures `p` [Pa] (p1 line B, p2 and p3 the actuator's
+/// chambers, p4 line A), spool `u`, capacitances `c` [m^3/Pa], the volume
+/// flows the actuator's motion draws from p2 and pushes into p3
+/// `displaced` [m^3/s], and the internal leakage p2 -> p3 `q_leak` [m^3/s].
+/// Shared by the jib cylinders and (model `ahc`) the winch motor.
+#[inline]
+pub fn pc_flows(
+    valves: PcValves,
+    p: &[f64; 4],
+    u: f64,
+    c: [f64; 4],
+    displaced: (f64, f64),
+    q_leak: f64,
+) -> Flows<4> {
+    let (ps, pt) = (valves.supply.pressure, valves.supply.tank_pressure);
+    // Port A -> p4, port B -> p1; LS and compensator paper IV eq. 10-11.
+    let dcv = dcv_flows(u, ps, pt, p[3], p[0], valves.dcv);
+    // CBV1 holds the piston side, piloted by the rod line p4; CBV2 the
+    // rod side, piloted by the piston line p1 (paper IV eq. 30-33).
+    let cbv1 = blackbox_cbv_flow(p[0], p[1], p[3], valves.cbv);
+    let cbv2 = blackbox_cbv_flow(p[3], p[2], p[0], valves.cbv);
+    let rates = [
+        (dcv.q_b - cbv1.q) / c[0],
+        (cbv1.q - displaced.0 - q_leak) / c[1],
+        (cbv2.q + displaced.1 + q_leak) / c[2],
+        (dcv.q_a - cbv2.q) / c[3],
+    ];
+    Flows {
+        rates,
+        capacitance: c,
+        dcv,
+        cbv: [cbv1, cbv2],
+        q_leak,
     }
 }

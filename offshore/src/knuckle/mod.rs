@@ -44,11 +44,7 @@ pub struct KnuckleModel;
 
 /// The parameters with `overrides` applied.
 pub fn with_overrides(overrides: &[(String, f64)]) -> Result<KnuckleParams, ModelError> {
-    let mut prm = KnuckleParams::default();
-    for (path, value) in overrides {
-        prm.set(path, *value)?;
-    }
-    Ok(prm)
+    crate::with_overrides(overrides)
 }
 
 impl Model for KnuckleModel {

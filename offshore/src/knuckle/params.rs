@@ -14,6 +14,8 @@ use engine::hydraulics::{
 };
 use engine::parameters;
 
+pub use crate::sea::Sea;
+
 parameters! {
     /// Structural flexibility (paper IV §3.2-3.3, Tables 2-3, §5.3).
     pub struct Structure {
@@ -172,24 +174,6 @@ parameters! {
     pub struct MetricSettings {
         /// Cut-off of the zero-phase low-pass giving the steady pressure level (paper III eq. 30)
         lowpass_cutoff: "Hz" = 0.3, [0.01, 100.0], "assumption: below the 0.65-1.9 Hz crane mode of paper V Fig. 7, above the 2 s ramps";
-    }
-}
-
-parameters! {
-    /// The sea state the crane's vessel rides (issue 10; `engine::waves`).
-    pub struct Sea {
-        /// Significant wave height Hs; 0: calm water, the base fixed (bit for bit the fixed crane)
-        hs: "m" = 0.0, [0.0, 20.0], "assumption: paper IV's crane stands on a fixed test rig";
-        /// Peak period Tp
-        tp: "s" = 8.0, [2.0, 30.0], "assumption: a typical North Sea operating sea (DNV-RP-C205 Hs-Tp scatter)";
-        /// JONSWAP peak enhancement gamma (spectrum 0)
-        gamma: "-" = 3.3, [1.0, 10.0], "DNV-RP-C205 §3.5.5 (mean JONSWAP value 3.3)";
-        /// Spectrum: 0 JONSWAP, 1 Pierson-Moskowitz
-        spectrum: "-" = 0.0, [0.0, 1.0], "choice: JONSWAP, the usual design spectrum for fetch-limited seas";
-        /// Mean direction the waves travel to, vessel frame (0: from astern towards the bow)
-        heading: "rad" = 0.0, [-3.15, 3.15], "assumption: head or following seas";
-        /// cos-2s spreading exponent s; 0: long-crested
-        spreading: "-" = 0.0, [0.0, 100.0], "assumption: long-crested (the largest heave and pitch); wind seas s ~ 2-10 (DNV-RP-C205 §3.5.8)";
     }
 }
 

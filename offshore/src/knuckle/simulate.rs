@@ -4,7 +4,7 @@
 //! hydraulics sub-stepped along the stroke the mechanics took), optionally
 //! on a moving base (`engine::mechanics::base_motion`).
 
-use super::axis::Axis;
+use super::axis::{apply_cylinder, Axis};
 use super::channels::{channel_infos, Ch};
 use super::circuit::{InnerCircuit, PcCircuit, Subsystem};
 use super::drive::sequence_duration;
@@ -12,14 +12,14 @@ use super::drive::{Commander, Drive};
 use super::mechanism::{build, KnuckleMechanism, GRAVITY};
 use super::metrics::{collect_metrics, Samples};
 use super::params::KnuckleParams;
+use crate::sea::sea_and_vessel;
 use engine::hydraulics::Cylinder;
 use engine::mechanics::{
     apply_base_motion, base_work, statics, BaseMotion, BodyId, BodyMotion, Mechanism, Vec3,
 };
-use engine::sim::ModelStream;
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
-use engine::waves::{SeaRealisation, SpectrumKind, Spreading, WaveSpectrum};
+use engine::waves::SeaRealisation;
 
 /// Smallest distance of a starting stroke from either end [m]. Near an end
 /// the short oil column (0.5 l dead volume) is stiff: beside the light
@@ -64,47 +64,10 @@ pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
 
 /// Runs the paper IV test sequence on a fixed base.
 pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
-    match sea_and_vessel(prm, sequence_duration(prm), opts) {
+    match sea_and_vessel(&prm.sea, &prm.vessel, sequence_duration(prm), opts) {
         None => simulate_with(prm, Drive::Sequence, None, opts),
         Some((sea, vessel)) => run(prm, Drive::Sequence, Some(&vessel), Some((&sea, &vessel)), opts),
     }
-}
-
-/// The sea state of `prm.sea` realised for a record of `duration` [s] from
-/// the cycle's own stream (`opts.random_stream`, (0, 0) outside a batch),
-/// and the vessel's response; `None` in calm water (`sea.hs` = 0).
-pub fn sea_and_vessel(
-    prm: &KnuckleParams,
-    duration: f64,
-    opts: &RunOptions,
-) -> Option<(SeaRealisation, VesselMotion)> {
-    let s = &prm.sea;
-    if s.hs <= 0.0 {
-        return None;
-    }
-    let kind = if s.spectrum >= 0.5 {
-        SpectrumKind::PiersonMoskowitz
-    } else {
-        SpectrumKind::Jonswap { gamma: s.gamma }
-    };
-    let spreading = if s.spreading > 0.0 {
-        Spreading::Cos2s {
-            heading: s.heading,
-            s: s.spreading,
-        }
-    } else {
-        Spreading::LongCrested { heading: s.heading }
-    };
-    let (seed, cycle) = opts.random_stream.unwrap_or((0, 0));
-    let mut stream = ModelStream::new(seed, cycle);
-    let sea = SeaRealisation::new(
-        &WaveSpectrum::new(s.hs, s.tp, kind),
-        spreading,
-        duration,
-        &mut || stream.uniform(),
-    );
-    let vessel = VesselMotion::new(&prm.vessel, &sea);
-    Some((sea, vessel))
 }
 
 /// Initial strokes [m] of cylinders 1-3.
@@ -148,7 +111,7 @@ pub fn at_rest(
 
 /// Chamber pressures (piston, rod) [Pa] that hold the force `f` [N] with the
 /// other chamber at tank pressure.
-fn holding_pressures(cyl: &Cylinder, f: f64) -> (f64, f64) {
+pub fn holding_pressures(cyl: &Cylinder, f: f64) -> (f64, f64) {
     if f >= 0.0 {
         (f / cyl.piston_area(), 0.0)
     } else {
@@ -311,26 +274,16 @@ fn run(
         let chambers = [inner.chambers(), inter.chambers(), outer.chambers()];
         let mut friction_damping = [0.0; 3];
         for i in 0..3 {
-            let (x, v) = (lengths[i] - l0[i], kin[i].rate);
-            let f_h = cyls[i].hydraulic_force(chambers[i].0, chambers[i].1);
-            let f_end = cyls[i].end_stop_force(x, v);
-            km.cylinders[i].apply(&mut km.mech, &kin[i], f_h + f_end);
-            // Friction as implicit damping of the jib joint the cylinder
-            // drives: c = F_f(v)/|v| (F_f/v0 inside the linear region of
-            // paper III eq. 8), c (dl/dq)^2 on the joint. Explicit, its
-            // 2e6 N s/m linear region destabilises the light intermediate
-            // jib (a limit cycle at 4 steps' period); implicit it is
-            // unconditionally stable and reproduces the law.
-            let speed = v.abs().max(cyls[i].friction.v0);
-            let c = cyls[i].friction_force(speed, f_h).abs() / speed;
-            let lever = kin[i].direction.dot(km.mech.joint_lever(
+            let load = apply_cylinder(
+                &mut km.mech,
+                (&km.cylinders[i], &kin[i]),
+                cyls[i],
+                chambers[i],
+                lengths[i] - l0[i],
                 km.jib_joints[i],
-                km.cylinders[i].body_b,
-                km.cylinders[i].local_b,
-            ));
-            friction_damping[i] = c * lever * lever;
-            km.mech.set_joint_damping(km.jib_joints[i], friction_damping[i]);
-            samples.forces[i] = (f_h, 0.0, f_end);
+            );
+            friction_damping[i] = load.joint_damping;
+            samples.forces[i] = (load.hydraulic, 0.0, load.end_stop);
         }
         let base_loads = base_now.map(|b| {
             let loads = apply_base_motion(&mut km.mech, &b, g_world);
@@ -369,24 +322,15 @@ fn run(
                 reason: "singular hydraulic Jacobian".into(),
             });
         }
-        for (name, p) in [
-            ("inner", &inner.p[..]),
-            ("intermediate", &inter.p[..]),
-            ("outer", &outer.p[..]),
-        ] {
-            if let Some(bad) = p
-                .iter()
-                .find(|v| !v.is_finite() || v.abs() > prm.numerics.max_pressure)
-            {
-                return Err(ModelError::Diverged {
-                    time: t + dt,
-                    reason: format!(
-                        "{name} jib pressure {bad:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
-                        prm.numerics.max_pressure
-                    ),
-                });
-            }
-        }
+        crate::check_pressures(
+            &[
+                ("inner jib", &inner.p[..]),
+                ("intermediate jib", &inter.p[..]),
+                ("outer jib", &outer.p[..]),
+            ],
+            prm.numerics.max_pressure,
+            t + dt,
+        )?;
         kin = next;
     }
     let axes = [

@@ -1,0 +1,300 @@
+//! Parameters of the heave-compensated offshore crane of seed 001 (model
+//! `ahc`), each declared once with unit, default, range and source. Dotted
+//! paths: `geometry.boom_length`, `winch.motor_displacement`,
+//! `rope.stiffness`, `ahc.mode`, `sea.hs`, ...
+//!
+//! Seed 001 gives the actuators (main and elbow derrick cylinders: stroke
+//! 1710 mm, piston 220 mm, rod 180 mm, §3.6-3.7; DCVs 140 l/min behind 30 bar
+//! compensators; a pressure-compensated pump of 140 cm^3 at 1800 rpm and
+//! 300 bar, §3.5), the D-H kinematics (§4.3) and the control ideas (§4-5).
+//! Its dimensions (Appendix A) survive only as figure captions, and it gives
+//! no masses, winch or rope data: those are assumptions, each stated where
+//! declared, for a crane of about 14 m outreach lifting 3 t. The boom and
+//! jib circuits reuse the knuckle crane's pressure-compensated sub-system
+//! (DCV + a black-box CBV on each line, seed 000 paper IV) with the seed 001
+//! data as group defaults; [`SOURCES`] states the source of every value that
+//! differs from the engine struct's own default.
+
+use crate::knuckle::params::{Mounting, PcSubsystem};
+use crate::sea::Sea;
+use engine::hydraulics::{BlackBoxCbv, ConstantPressureSupply, Cylinder, DirectionalValve, Fluid};
+use engine::parameters;
+
+parameters! {
+    /// Link lengths of the D-H model (seed 001 §4.3, Table "D-H table") and the masses.
+    pub struct Geometry {
+        /// L1: boom foot above the crane's foundation on deck
+        pedestal_height: "m" = 3.5, [0.5, 30.0], "assumption: seed 001 Appendix A (dimensions) did not survive extraction";
+        /// L2: main boom, foot pin to jib pin
+        boom_length: "m" = 10.0, [2.0, 60.0], "assumption: seed 001 Appendix A lost; with the 1710 mm cylinders a crane of ~14 m outreach";
+        /// L3: jib, jib pin to the tip sheave
+        jib_length: "m" = 7.0, [1.0, 60.0], "assumption: seed 001 Appendix A lost";
+        /// Main boom mass (uniform, centre of gravity at L2/2)
+        boom_mass: "kg" = 3000.0, [10.0, 1.0e6], "assumption: a steel box boom of ~300 kg/m";
+        /// Jib mass (uniform, centre of gravity at L3/2)
+        jib_mass: "kg" = 2000.0, [10.0, 1.0e6], "assumption: ~285 kg/m, lighter than the boom";
+    }
+}
+
+parameters! {
+    /// Working pose the cylinders hold (D-H joint angles of seed 001 §4.3, slew theta1 = 0: the boom points forward along the vessel).
+    pub struct Pose {
+        /// theta2: main boom above the horizontal
+        boom_angle: "rad" = 0.698_131_700_797_731_8, [-0.0581, 1.5261], "assumption: 40 deg; range the base-boom joint's -3.33..87.44 deg of seed 001 §4.3";
+        /// theta3: jib relative to the boom (negative: folded down)
+        jib_angle: "rad" = -1.221_730_476_396_030_7, [-2.094, -0.831], "assumption: -70 deg; range what the assumed jib cylinder triangle reaches (seed 001's 180.9..333.7 deg needs a linkage)";
+    }
+}
+
+parameters! {
+    /// The winch and its hydraulic motor (seed 001 §4.1: primary winch control through a DCV; no data given).
+    pub struct Winch {
+        /// Motor displacement per revolution
+        motor_displacement: "m^3" = 350.0e-6, [1.0e-6, 1.0e-2], "assumption: holds the 3 t payload at ~160 bar with the gear and drum below";
+        /// Gear ratio motor : drum
+        gear_ratio: "-" = 10.0, [1.0, 1000.0], "assumption: a planetary winch gear";
+        /// Drum radius to the rope's centre (one layer)
+        drum_radius: "m" = 0.3, [0.05, 3.0], "assumption: ~30 rope diameters of a 20 mm rope";
+        /// Inertia of motor, gear and drum reduced to the motor shaft
+        inertia: "kg*m^2" = 0.65, [1.0e-3, 1.0e4], "assumption: motor 0.05 kg m^2 + a 60 kg m^2 drum / 10^2";
+        /// Viscous friction of motor and gear at the motor shaft
+        viscous_friction: "N*m*s/rad" = 0.5, [0.0, 1.0e4], "assumption: ~2 % of the motor's torque at its 50 rad/s compensating speed";
+        /// Oil volume of each hose from the DCV to the CBV on the motor (the motor's own chambers: `winch::chamber_volume`)
+        line_volume: "m^3" = 1.5e-3, [1.0e-5, 0.1], "assumption: ~5 m of 20 mm hose";
+        /// Cross-port leakage coefficient of the motor
+        leakage: "m^3/(s*Pa)" = 1.0e-13, [0.0, 1.0e-8], "assumption: ~0.1 l/min at 160 bar, a tight piston motor";
+        groups {
+            /// Pressure-compensated DCV of the winch (positive command hoists)
+            dcv: DirectionalValve = winch_dcv();
+            /// Black-box CBVs on both motor lines (seed 000 paper IV law)
+            cbv: BlackBoxCbv;
+        }
+    }
+}
+
+parameters! {
+    /// The wire rope from the winch over the tip sheave to the payload: an elastic rope that can go slack.
+    pub struct Rope {
+        /// Axial stiffness EA of the rope
+        axial_stiffness: "N" = 1.9e7, [1.0e4, 1.0e10], "assumption: a 20 mm steel wire rope, metallic area 0.6 x pi d^2/4 at E = 1e11 Pa";
+        /// Rope from the winch to the tip sheave (stretches with the hanging part)
+        fixed_length: "m" = 17.0, [0.0, 200.0], "assumption: along the boom and jib, L2 + L3";
+        /// Hanging length below the tip sheave at the start (unstretched)
+        initial_length: "m" = 15.0, [0.5, 3000.0], "assumption: the payload ~9 m below the deck at the default pose";
+        /// Damping ratio of the payload's bounce on the rope
+        damping_ratio: "-" = 0.05, [0.0, 1.0], "assumption: internal friction of a stranded rope, a few per cent";
+    }
+}
+
+parameters! {
+    /// The payload (hook block included), a point mass on the rope.
+    pub struct Payload {
+        /// Mass of payload and hook block
+        mass: "kg" = 3000.0, [1.0, 1.0e6], "assumption: a 3 t lift (seed 001 gives no safe working load)";
+    }
+}
+
+parameters! {
+    /// Heave compensation (seed 001 §4) and the vessel-motion sensor.
+    pub struct Compensation {
+        /// 0 off (winch brake on: the payload rides the vessel), 1 primary winch control (seed 001 §4.1)
+        mode: "-" = 1.0, [0.0, 1.0], "seed 001 §4.1 (primary winch control); 2 secondary winch and 3 crane-kinematic are to come (issue 10)";
+        /// Proportional gain from rope-speed error to valve command
+        kp: "s/m" = 0.0, [0.0, 1.0e3], "measured (Hs 2 m, 40 s, no noise): with kp > 0 the loop on the drum speed meets the winch's ~80 rad/s drum mode and the result depends on the step (kp 0.5: payload heave 0.067/0.076/0.164 m at dt 2.5/1.25/0.625 ms); kp 0 converges";
+        /// Integral gain (on the rope-speed error: a proportional gain on the payout's error)
+        ki: "1/m" = 1.0, [0.0, 1.0e4], "measured (as kp): payload heave 0.072/0.075/0.080 m at dt 2.5/1.25/0.625 ms, against 0.135 m with the feedforward alone; seed 001 §4.1 uses PI";
+        /// Rope speed at full valve command (the feedforward's scale)
+        full_speed: "m/s" = 2.0, [0.01, 100.0], "from the winch data: 200 l/min / 350 cm^3 x 2 pi / 10 x 0.3 m = 1.8 m/s at the DCV's rated flow";
+        /// Standard deviation of the motion sensor's vertical-velocity noise (white, per 100 Hz reading, `control::SENSOR_INTERVAL`)
+        sensor_noise: "m/s" = 0.005, [0.0, 10.0], "assumption: an MRU's heave-rate noise of ~5 mm/s";
+        /// First-order lag of the motion sensor
+        sensor_lag: "s" = 0.02, [0.0, 5.0], "assumption: an MRU's filter delay of ~20 ms";
+    }
+}
+
+parameters! {
+    /// The run.
+    pub struct Cycle {
+        /// Simulated time
+        duration: "s" = 120.0, [1.0, 1.0e5], "issue 10 (a 120 s sea-state cycle)";
+        /// Time before the metrics start (start-up of the controller and the payload's bounce)
+        settle_time: "s" = 10.0, [0.0, 1.0e4], "assumption: ~ten periods of the slowest start-up transient (the rope bounce at ~3 Hz, the PI at 0.5 s)";
+    }
+}
+
+parameters! {
+    /// Time stepping (engine::sim scheme).
+    pub struct Numerics {
+        /// Mechanical (rapier) step
+        dt: "s" = 2.5e-3, [1.0e-5, 1.0e-2], "convergence test: halving changes payload_heave_rms by < 1 % (tested)";
+        /// Hydraulic substeps per mechanical step (linearly implicit Euler)
+        substeps: "-" = 2.0, [1.0, 1000.0], "as the knuckle crane (1.25 ms implicit substeps)";
+        /// Sanity bound on any pressure; beyond it the cycle is recorded as diverged
+        max_pressure: "Pa" = 1.0e9, [1.0e6, 1.0e12], "assumption: 10x above any rating, only catches blow-ups";
+        /// Sanity bound on the payload's speed relative to the crane
+        max_velocity: "m/s" = 50.0, [0.01, 1.0e4], "assumption: far above any heave or sway speed, only catches blow-ups";
+    }
+}
+
+parameters! {
+    /// The heave-compensated offshore crane of seed 001.
+    pub struct AhcParams {
+        groups {
+            /// Link lengths and masses
+            geometry: Geometry;
+            /// Working pose
+            pose: Pose;
+            /// Main derrick (boom) cylinder sub-system (seed 001 §3.6)
+            boom: PcSubsystem = derrick_subsystem(boom_mounting());
+            /// Elbow derrick (jib) cylinder sub-system (seed 001 §3.7)
+            jib: PcSubsystem = derrick_subsystem(jib_mounting());
+            /// Winch
+            winch: Winch;
+            /// Wire rope
+            rope: Rope;
+            /// Payload
+            payload: Payload;
+            /// Pressure-compensated pump, taken as a constant-pressure supply at its 300 bar cut-off
+            supply: ConstantPressureSupply = pump_supply();
+            /// Hydraulic fluid
+            fluid: Fluid;
+            /// Heave compensation
+            ahc: Compensation;
+            /// The run
+            cycle: Cycle;
+            /// Time stepping
+            numerics: Numerics;
+            /// Sea state
+            sea: Sea = operating_sea();
+            /// The vessel's RAOs and the crane's position on deck
+            vessel: engine::vessel::VesselRao;
+        }
+    }
+}
+
+/// Bar in Pa.
+const BAR: f64 = 1.0e5;
+
+/// Flow coefficient [m^3/(s Pa^0.5)] of an edge passing `lpm` l/min at the
+/// compensator's 30 bar (seed 001 §3.5-3.7: compensator set point 30 bar).
+fn cv_for(lpm: f64) -> f64 {
+    lpm * 1.0e-3 / 60.0 / (30.0 * BAR).sqrt()
+}
+
+/// A PC DCV of `lpm` l/min behind a 30 bar compensator (seed 001 §3.5-3.7),
+/// every edge zero-lapped (seed 001 §3.4, Fig. 3.4.5: "linear dependency,
+/// identical edges", lap condition y0 = 0 %).
+fn pc_valve(lpm: f64) -> DirectionalValve {
+    let cv = cv_for(lpm);
+    DirectionalValve {
+        cv_pa: cv,
+        cv_pb: cv,
+        cv_at: cv,
+        cv_bt: cv,
+        ol_pb: 0.0,
+        ol_pa: 0.0,
+        ul_at: 0.0,
+        ul_bt: 0.0,
+        p0: 30.0 * BAR,
+        ..DirectionalValve::default()
+    }
+}
+
+fn winch_dcv() -> DirectionalValve {
+    pc_valve(200.0)
+}
+
+/// Boom cylinder: base 0.6 m ahead of and 1.6 m below the boom foot, rod eye
+/// 2.4 m along the boom; pin to pin 2.315 m at theta2 = -3.33 deg, so the
+/// 1.71 m stroke spans the seed's -3.33..87.4 deg ([`super::geometry`]).
+fn boom_mounting() -> Mounting {
+    Mounting {
+        min_length: 2.315,
+        mass: 1200.0,
+        line_volume: 2.0e-3,
+    }
+}
+
+/// Jib cylinder: base 2.5 m behind the jib pin on the boom, rod eye 1.8 m
+/// along the jib; pin to pin 2.234 m at theta3 = -120 deg.
+fn jib_mounting() -> Mounting {
+    Mounting {
+        min_length: 2.234,
+        mass: 1200.0,
+        line_volume: 2.0e-3,
+    }
+}
+
+fn derrick_subsystem(mounting: Mounting) -> PcSubsystem {
+    let piston = 0.22;
+    PcSubsystem {
+        mounting,
+        cylinder: Cylinder {
+            piston_diameter: piston,
+            rod_diameter: 0.18,
+            stroke: 1.71,
+            dead_volume_piston: 0.5e-3,
+            dead_volume_rod: 0.5e-3,
+            end_stop_stiffness: 1.0e9,
+            end_stop_damping: 1.0e7,
+            friction: engine::hydraulics::CylinderFriction {
+                fs: std::f64::consts::PI / 4.0 * piston * piston * BAR,
+                cp: 0.02,
+                ..Default::default()
+            },
+            ..Cylinder::default()
+        },
+        dcv: pc_valve(140.0),
+        cbv: BlackBoxCbv::default(),
+    }
+}
+
+fn pump_supply() -> ConstantPressureSupply {
+    ConstantPressureSupply {
+        pressure: 300.0 * BAR,
+        tank_pressure: 0.0,
+    }
+}
+
+/// Hs 2 m, Tp 8 s: the offshore crane's default is a working sea.
+fn operating_sea() -> Sea {
+    Sea {
+        hs: 2.0,
+        ..Sea::default()
+    }
+}
+
+/// Geometric flow of the pump at full displacement [m^3/s]: 140 cm^3 x
+/// 1800 rpm (seed 001 §3.5), 252 l/min; the constant-pressure supply holds
+/// only while the demand stays below it (metric `pump_flow_peak`).
+pub const PUMP_MAX_FLOW: f64 = 140.0e-6 * 1800.0 / 60.0;
+
+/// Sources of the values that differ from the engine structs' own defaults
+/// (path, source); `cranesim params ahc` shows these.
+pub const SOURCES: &[(&str, &str)] = &[
+    ("boom.mounting.min_length", "assumption: seed 001 Appendix A lost; the triangle of super::geometry reaching the seed's -3.33..87.4 deg"),
+    ("boom.mounting.mass", "assumption: a 220 mm cylinder of 1.71 m stroke, ~1.2 t"),
+    ("boom.mounting.line_volume", "assumption: ~10 m of 16 mm hose per line"),
+    ("jib.mounting.min_length", "assumption: seed 001 Appendix A lost; the triangle of super::geometry"),
+    ("jib.mounting.mass", "assumption: as the boom cylinder"),
+    ("jib.mounting.line_volume", "assumption: as the boom cylinder"),
+    ("boom.cylinder.piston_diameter", "seed 001 §3.6 (220 mm)"),
+    ("boom.cylinder.rod_diameter", "seed 001 §3.6 (180 mm)"),
+    ("boom.cylinder.stroke", "seed 001 §3.6 (1710 mm)"),
+    ("boom.cylinder.friction.fs", "assumption: seed 000 paper IV §4.3's rule F_s = A_p x 1 bar"),
+    ("jib.cylinder.piston_diameter", "seed 001 §3.7 (220 mm)"),
+    ("jib.cylinder.rod_diameter", "seed 001 §3.7 (180 mm)"),
+    ("jib.cylinder.stroke", "seed 001 §3.7 (1710 mm)"),
+    ("jib.cylinder.friction.fs", "assumption: seed 000 paper IV §4.3's rule F_s = A_p x 1 bar"),
+    ("supply.pressure", "seed 001 §3.5 (pressure-compensated pump, maximum pressure 300 bar)"),
+    ("sea.hs", "assumption: a working sea for an offshore lift, Hs 2 m"),
+];
+
+/// Source of the DCVs' edges: seed 001 §3.5-3.7 (140 l/min for the derrick
+/// cylinders behind a 30 bar compensator); the winch's 200 l/min is an
+/// assumption (the seed gives none; below the pump's 252 l/min).
+pub const DCV_SOURCE: &str = "seed 001 §3.4-3.7: zero-lapped edges, 140 l/min (derricks) behind a 30 bar compensator; winch 200 l/min is an assumption";
+
+/// Source of the derrick cylinders' end stops and dead volumes.
+pub const END_STOP_SOURCE: &str =
+    "assumption: 1e9 N/m, 1e7 N s/m and 0.5 l dead volumes, as the knuckle crane's cylinders of similar size";

@@ -1,0 +1,316 @@
+//! One run of the heave-compensated crane: rapier multibody (boom, jib,
+//! payload on the rope) + the boom, jib and winch hydraulics, stepped by the
+//! scheme of `engine::sim` (mechanics with the cylinder and rope forces of
+//! the step's start; then the drum; then each axis's hydraulics sub-stepped
+//! along the motion just taken), on the vessel of `sea.*` through the
+//! moving base (`engine::mechanics::base_motion`).
+
+use super::channels::{channel_infos, Ch};
+use super::control::{Mode, MotionSensor, WinchController};
+use super::mechanism::{build, AhcMechanism, GRAVITY};
+use super::metrics::{collect, RunSummary, Samples};
+use super::params::AhcParams;
+use super::rope::{stiffness, tension};
+use super::validate;
+use super::winch::{Drum, WinchAxis, WinchCircuit};
+use crate::knuckle::axis::{apply_cylinder, Axis};
+use crate::knuckle::circuit::{PcCircuit, Subsystem};
+use crate::knuckle::simulate::holding_pressures;
+use crate::sea::sea_and_vessel;
+use engine::mechanics::{apply_base_motion, statics, BaseState, Vec3};
+use engine::sim::{CycleOutput, ModelError, ModelStream, Recorder, RunOptions};
+use engine::vessel::VesselMotion;
+use engine::waves::SeaRealisation;
+
+/// Key mixed into the scenario seed for the motion sensor's noise, so the
+/// noise is a stream of its own beside the sea state's ("SENSOR" in ASCII).
+const SENSOR_STREAM_KEY: u64 = 0x5345_4e53_4f52;
+
+/// Runs the crane for `cycle.duration` in the sea of `sea.*` with the
+/// compensation of `ahc.mode`; with compensation on, also the same sea
+/// with it off, for `compensation_ratio`.
+pub fn simulate(prm: &AhcParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
+    validate(prm)?;
+    let sea = sea_and_vessel(&prm.sea, &prm.vessel, prm.cycle.duration, opts);
+    let sea = sea.as_ref().map(|(s, v)| (s, v));
+    let mode = Mode::of(&prm.ahc);
+    let (summary, recording) = run(prm, mode, sea, opts)?;
+    let reference = if mode == Mode::Off {
+        None
+    } else {
+        let quiet = RunOptions {
+            record_interval: None,
+            ..opts.clone()
+        };
+        Some(run(prm, Mode::Off, sea, &quiet)?.0)
+    };
+    Ok(CycleOutput {
+        metrics: collect(&summary, reference.as_ref()),
+        recording,
+    })
+}
+
+/// A world point's vertical velocity [m/s]: base point `p` [m] moving at
+/// `v` [m/s] relative to the base.
+fn world_vertical_velocity(b: &BaseState, p: Vec3, v: Vec3) -> f64 {
+    (b.velocity + b.angular_velocity.cross(b.rotation.mul_vec3(p)) + b.rotation.mul_vec3(v)).y
+}
+
+/// The crane at rest in the pose of `pose.*` under the apparent gravity
+/// `gravity` [m/s^2, base frame], the rope hanging along it; returns the
+/// mechanism, the cylinder forces [N] and the rope's static tension [N].
+pub fn at_rest(prm: &AhcParams, gravity: Vec3) -> Result<(AhcMechanism, [f64; 2], f64), ModelError> {
+    let mut am = build(prm);
+    am.mech.set_gravity(gravity);
+    let g = gravity.length();
+    let l0 = prm.rope.initial_length;
+    let t0 = prm.payload.mass * g;
+    am.set_pose(
+        prm.pose.boom_angle,
+        prm.pose.jib_angle,
+        gravity / g,
+        l0 + t0 / stiffness(&prm.rope, l0),
+    );
+    let lengths = am.cylinders.map(|c| c.kinematics(&am.mech).length);
+    let f = statics::settle(&mut am.mech, &am.cylinders, &lengths, &am.derrick_joints)
+        .map_err(|e| ModelError::Invalid(format!("ahc crane at pose.*: {e}")))?;
+    Ok((am, [f[0], f[1]], t0))
+}
+
+/// One run with compensation `mode`; `sea` the realised sea and the
+/// vessel's motion (`None`: calm water, a fixed base).
+pub fn run(
+    prm: &AhcParams,
+    mode: Mode,
+    sea: Option<(&SeaRealisation, &VesselMotion)>,
+    opts: &RunOptions,
+) -> Result<(RunSummary, engine::sim::Recording), ModelError> {
+    let dt = prm.numerics.dt;
+    let substeps = prm.numerics.substeps.round().max(1.0) as usize;
+    let h = dt / substeps as f64;
+    let g_world = Vec3::new(0.0, -GRAVITY, 0.0);
+    let vessel = sea.map(|(_, v)| v);
+    let g0 = vessel.map_or(g_world, |v| {
+        let s = v.base_state(0.0);
+        s.to_base(g_world - s.acceleration)
+    });
+    let (mut am, forces, t0) = at_rest(prm, g0)?;
+    let cyls = [&prm.boom.cylinder, &prm.jib.cylinder];
+    let l_min = [prm.boom.mounting.min_length, prm.jib.mounting.min_length];
+    let pp = [0, 1].map(|i| holding_pressures(cyls[i], forces[i]));
+    let mut axes = [0, 1].map(|i| {
+        let spool = if i == 0 {
+            &prm.boom.dcv.spool
+        } else {
+            &prm.jib.dcv.spool
+        };
+        Axis::new([0.0, pp[i].0, pp[i].1, 0.0], spool, h, substeps)
+    });
+    let circuits = [&prm.boom, &prm.jib].map(|sub| PcCircuit {
+        sub,
+        supply: &prm.supply,
+        fluid: &prm.fluid,
+    });
+    let winch = &prm.winch;
+    let winch_c = WinchCircuit {
+        winch,
+        supply: &prm.supply,
+        fluid: &prm.fluid,
+    };
+    let p_hoist = t0 * Drum::rope_per_radian(winch) / winch_c.per_radian();
+    let mut winch_axis = WinchAxis::new(
+        winch,
+        [0.0, p_hoist, 0.0, 0.0],
+        prm.rope.initial_length,
+        h,
+        substeps,
+    );
+    let (seed, cycle) = opts.random_stream.unwrap_or((0, 0));
+    let mut sensor = MotionSensor::new(&prm.ahc, ModelStream::new(seed ^ SENSOR_STREAM_KEY, cycle));
+    let mut controller = WinchController::default();
+    let (ps, pt, pv) = (
+        prm.supply.pressure,
+        prm.supply.tank_pressure,
+        prm.fluid.vapour_pressure,
+    );
+
+    let steps = (prm.cycle.duration / dt).round() as usize;
+    let mut rec = Recorder::new(
+        channel_infos(),
+        opts.record_interval.unwrap_or(1.0),
+        opts.record_interval.is_some(),
+    );
+    let world = |b: &Option<BaseState>, p: Vec3| b.as_ref().map_or(p, |b| b.point_to_world(p));
+    let base0 = vessel.map(|v| v.base_state(0.0));
+    let (tip0, payload0) = (
+        world(&base0, am.mech.point(am.tip.0, am.tip.1)),
+        world(&base0, am.mech.point(am.payload, Vec3::ZERO)),
+    );
+    let mut samples = Samples::new(prm.cycle.settle_time);
+    let mut kin = am.cylinders.map(|c| c.kinematics(&am.mech));
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
+        let base = vessel.map(|v| v.base_state(t));
+        let tip = am.mech.point(am.tip.0, am.tip.1);
+        let payload = am.mech.point(am.payload, Vec3::ZERO);
+        let (tip_w, payload_w) = (world(&base, tip), world(&base, payload));
+        // What the motion reference unit gives: the vessel's motion carried
+        // to the tip sheave's current position as a point of the hull (the
+        // crane's own elastic motion under the rope is not the sea's, and
+        // feeding it back through the winch would close a loop over the
+        // crane's compliance).
+        let tip_rate = base
+            .as_ref()
+            .map_or(0.0, |b| world_vertical_velocity(b, tip, Vec3::ZERO));
+        let measured = sensor.sample(tip_rate, dt);
+        let u_winch = match mode {
+            Mode::Off => 0.0,
+            Mode::PrimaryWinch => {
+                controller.command(&prm.ahc, measured, winch_axis.drum.payout_rate(winch), dt)
+            }
+        };
+        let rope_kin = am.rope.kinematics(&am.mech);
+        let rope_t = tension(
+            &prm.rope,
+            prm.payload.mass,
+            rope_kin.length,
+            rope_kin.rate,
+            winch_axis.drum.payout,
+            winch_axis.drum.payout_rate(winch),
+        );
+        let lengths = kin.map(|k| k.length);
+        // The sway: the payload's horizontal distance from the plumb line
+        // through the sheave (world frame).
+        let sway = {
+            let d = payload_w - tip_w;
+            d.x.hypot(d.z)
+        };
+        let winch_q = winch_c
+            .flows(
+                &winch_axis.p,
+                winch_axis.spool.position,
+                0.0,
+                winch_axis.drum.speed,
+            )
+            .dcv
+            .q_p;
+        let derrick_q: f64 = (0..2)
+            .map(|i| {
+                let x = lengths[i] - l_min[i];
+                circuits[i]
+                    .flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
+                    .dcv
+                    .q_p
+            })
+            .sum();
+        if rec.due(t) {
+            let mut row = [0.0; Ch::Count as usize];
+            if let Some((s, v)) = sea {
+                row[Ch::WAVE_ELEVATION as usize] = s.elevation(t);
+                row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
+            }
+            row[Ch::TIP_Z as usize] = tip_w.y - tip0.y;
+            row[Ch::PAYLOAD_Z as usize] = payload_w.y - payload0.y;
+            row[Ch::PAYLOAD_SWAY as usize] = sway;
+            row[Ch::ROPE_TENSION as usize] = rope_t;
+            row[Ch::PAYOUT as usize] = winch_axis.drum.payout;
+            row[Ch::PAYOUT_RATE as usize] = winch_axis.drum.payout_rate(winch);
+            row[Ch::TIP_RATE_MEASURED as usize] = measured;
+            row[Ch::U_WINCH as usize] = u_winch;
+            for (k, ch) in [Ch::P1_WINCH, Ch::P2_WINCH, Ch::P3_WINCH, Ch::P4_WINCH]
+                .into_iter()
+                .enumerate()
+            {
+                row[ch as usize] = winch_axis.p[k];
+            }
+            row[Ch::Q_WINCH as usize] = winch_q;
+            row[Ch::P2_BOOM as usize] = axes[0].p[1];
+            row[Ch::P3_BOOM as usize] = axes[0].p[2];
+            row[Ch::P2_JIB as usize] = axes[1].p[1];
+            row[Ch::P3_JIB as usize] = axes[1].p[2];
+            row[Ch::X_BOOM as usize] = lengths[0];
+            row[Ch::X_JIB as usize] = lengths[1];
+            rec.push(t, &row);
+        }
+        samples.sample(
+            t,
+            super::metrics::Sample {
+                tip_z: tip_w.y,
+                payload_z: payload_w.y,
+                sway,
+                tension: rope_t,
+                winch_flow: winch_q,
+                pump_flow: winch_q + derrick_q,
+                winch_pressure: winch_axis.p[1].max(winch_axis.p[2]),
+            },
+            dt,
+        );
+
+        // Mechanics over [t, t + dt] with the forces at t.
+        am.mech.clear_forces();
+        for i in 0..2 {
+            apply_cylinder(
+                &mut am.mech,
+                (&am.cylinders[i], &kin[i]),
+                cyls[i],
+                axes[i].chambers(),
+                lengths[i] - l_min[i],
+                am.derrick_joints[i],
+            );
+        }
+        am.rope.apply(&mut am.mech, &rope_kin, -rope_t);
+        if let Some(b) = &base {
+            apply_base_motion(&mut am.mech, b, g_world);
+        }
+        am.mech.step();
+        let next = am.cylinders.map(|c| c.kinematics(&am.mech));
+        let payload_speed = am.mech.body_motion(am.payload).velocity.length();
+        if !payload_speed.is_finite() || payload_speed > prm.numerics.max_velocity {
+            return Err(ModelError::Diverged {
+                time: t + dt,
+                reason: format!(
+                    "payload speed {payload_speed:.4e} m/s beyond numerics.max_velocity = {} m/s",
+                    prm.numerics.max_velocity
+                ),
+            });
+        }
+
+        // The hydraulics along the motion just taken; the winch with the
+        // payload's distance frozen at its new value.
+        let mut ok = true;
+        for i in 0..2 {
+            let dx = next[i].length - lengths[i];
+            ok &= axes[i].step(&circuits[i], 0.0, lengths[i] - l_min[i], dx / dt, pv, ps, pt);
+        }
+        let rope_next = am.rope.kinematics(&am.mech);
+        ok &= winch_axis.step(
+            &winch_c,
+            u_winch,
+            (rope_next.length, rope_next.rate),
+            &prm.rope,
+            prm.payload.mass,
+            pv,
+            mode == Mode::Off,
+        );
+        if !ok {
+            return Err(ModelError::Diverged {
+                time: t,
+                reason: "singular hydraulic Jacobian".into(),
+            });
+        }
+        crate::check_pressures(
+            &[
+                ("boom", &axes[0].p[..]),
+                ("jib", &axes[1].p[..]),
+                ("winch", &winch_axis.p[..]),
+            ],
+            prm.numerics.max_pressure,
+            t + dt,
+        )?;
+        kin = next;
+    }
+    let energy = axes[0].energy.supply + axes[1].energy.supply + winch_axis.energy.supply;
+    let summary = samples.finish(energy, winch_axis.energy.shaft_work);
+    Ok((summary, rec.finish()))
+}

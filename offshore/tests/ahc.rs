@@ -1,0 +1,144 @@
+//! The heave-compensated crane of seed 001 (model `ahc`, issue 10 items 3-4):
+//! statics, kinematics, what compensation off and on do to the payload,
+//! determinism and the step's convergence.
+
+use engine::mechanics::Vec3;
+use engine::sim::RunOptions;
+use engine::vessel::VesselMotion;
+use engine::waves::{SeaRealisation, WaveComponent};
+use offshore::ahc::control::Mode;
+use offshore::ahc::geometry::dh_tip;
+use offshore::ahc::simulate::{at_rest, run};
+use offshore::ahc::{simulate, AhcParams};
+
+/// Standard gravity [m/s^2] (ISO 80000-3).
+const G: f64 = 9.80665;
+
+/// One regular head-sea wave of amplitude `a` [m] and period `period` [s].
+fn regular_wave(a: f64, period: f64) -> SeaRealisation {
+    let omega = 2.0 * std::f64::consts::PI / period;
+    SeaRealisation {
+        components: vec![WaveComponent {
+            omega,
+            amplitude: a,
+            phase: 0.0,
+            direction: 0.0,
+            wavenumber: omega * omega / G,
+        }],
+        bin_width: 0.0,
+    }
+}
+
+fn metric(out: &engine::sim::CycleOutput, name: &str) -> f64 {
+    out.metric(name).unwrap_or_else(|| panic!("no metric {name}"))
+}
+
+/// The D-H kinematic equations of seed 001 §4.3 place the tip sheave where
+/// the multibody has it (slew 0: D-H x is the model's x, D-H z its y).
+#[test]
+fn the_multibody_tip_is_the_dh_tip() {
+    let prm = AhcParams::default();
+    let (am, _, _) = at_rest(&prm, Vec3::new(0.0, -G, 0.0)).unwrap();
+    let tip = am.mech.point(am.tip.0, am.tip.1);
+    let dh = dh_tip(&prm.geometry, [0.0, prm.pose.boom_angle, prm.pose.jib_angle]);
+    assert!((tip.x - dh[0]).abs() < 1e-9 && (tip.y - dh[2]).abs() < 1e-9 && tip.z.abs() < 1e-9);
+    assert!(dh[1].abs() < 1e-12);
+}
+
+/// Calm water, winch braked: the crane starts in static equilibrium (the
+/// cylinder forces of `statics::settle`, the rope stretched by m g / k), so
+/// nothing moves: the payload stays within 1 um over 20 s.
+#[test]
+fn in_calm_water_the_crane_rests() {
+    let mut prm = AhcParams::default();
+    prm.sea.hs = 0.0;
+    prm.cycle.duration = 20.0;
+    let opts = RunOptions::recording(Some(0.1));
+    let (_, rec) = run(&prm, Mode::Off, None, &opts).unwrap();
+    let z = rec.channel("payload_z").unwrap();
+    let worst = z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(worst < 1e-6, "payload moved {worst} m");
+    let t = rec.channel("rope_tension").unwrap();
+    assert!((t[0] - prm.payload.mass * G).abs() < 1e-6 * t[0]);
+}
+
+/// Compensation off in a long regular wave (16 s, far below the pendulum's
+/// 7.8 s and the rope's 0.3 s): the payload rides the tip sheave, its heave
+/// within 3 % of the sheave's (the sway's second-order lift is the rest).
+#[test]
+fn uncompensated_the_payload_follows_the_vessel() {
+    let mut prm = AhcParams::default();
+    prm.cycle.duration = 60.0;
+    prm.cycle.settle_time = 10.0;
+    let sea = regular_wave(1.0, 16.0);
+    let vessel = VesselMotion::new(&prm.vessel, &sea);
+    let (s, _) = run(
+        &prm,
+        Mode::Off,
+        Some((&sea, &vessel)),
+        &RunOptions::recording(None),
+    )
+    .unwrap();
+    let ratio = s.payload_heave_rms / s.tip_heave_rms;
+    assert!(
+        s.tip_heave_rms > 0.3,
+        "the vessel hardly moved the tip: {}",
+        s.tip_heave_rms
+    );
+    assert!((ratio - 1.0).abs() < 0.03, "payload / tip heave {ratio}");
+}
+
+/// Primary winch compensation (seed 001 §4.1) in the default sea (Hs 2 m,
+/// Tp 8 s): the payload's heave falls at least five-fold against the same
+/// sea with the winch braked (measured 0.07 over 60 s, README), without
+/// the rope going slack, within the pump's flow.
+#[test]
+fn primary_winch_compensation_holds_the_payload() {
+    let mut prm = AhcParams::default();
+    prm.cycle.duration = 60.0;
+    let out = simulate(&prm, &RunOptions::recording(None)).unwrap();
+    let ratio = metric(&out, "compensation_ratio");
+    assert!(ratio < 0.2, "compensation_ratio {ratio}");
+    assert!(metric(&out, "payload_heave_off_rms") > 0.5);
+    assert_eq!(metric(&out, "rope_slack_time"), 0.0);
+    assert!(metric(&out, "pump_flow_margin") < 1.0);
+}
+
+/// A cycle's sea and sensor noise come from (seed, cycle) only: the same
+/// pair gives the same metrics, another cycle another sea.
+#[test]
+fn a_cycle_depends_on_its_seed_and_index_only() {
+    let mut prm = AhcParams::default();
+    prm.cycle.duration = 20.0;
+    prm.cycle.settle_time = 5.0;
+    let with = |c| RunOptions {
+        random_stream: Some((7, c)),
+        ..RunOptions::recording(None)
+    };
+    let a = simulate(&prm, &with(3)).unwrap();
+    let b = simulate(&prm, &with(3)).unwrap();
+    let c = simulate(&prm, &with(4)).unwrap();
+    assert_eq!(a.metrics, b.metrics);
+    assert_ne!(
+        metric(&a, "payload_heave_off_rms"),
+        metric(&c, "payload_heave_off_rms")
+    );
+}
+
+/// Halving the step (2.5 -> 1.25 ms) changes the compensated and the
+/// uncompensated heave by less than 5 % (DESIGN.md Numerics; measured 3 %
+/// and 0.1 %: the compensated residual of ~7 cm holds the winch's fast
+/// drum mode, which the implicit substeps damp a little more at the
+/// coarser step).
+#[test]
+fn halving_the_step_changes_the_heave_little() {
+    let mut prm = AhcParams::default();
+    prm.cycle.duration = 40.0;
+    let coarse = simulate(&prm, &RunOptions::recording(None)).unwrap();
+    prm.numerics.dt /= 2.0;
+    let fine = simulate(&prm, &RunOptions::recording(None)).unwrap();
+    for m in ["payload_heave_rms", "payload_heave_off_rms"] {
+        let (c, f) = (metric(&coarse, m), metric(&fine, m));
+        assert!((c / f - 1.0).abs() < 0.05, "{m}: {c} at 2.5 ms, {f} at 1.25 ms");
+    }
+}
