@@ -29,6 +29,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../builtin/knuckle-sea-states.toml"),
     ),
     ("ahc-sea-states", include_str!("../builtin/ahc-sea-states.toml")),
+    (
+        "offshore-sea-states",
+        include_str!("../builtin/offshore-sea-states.toml"),
+    ),
 ];
 
 /// (name, TOML text) of every built-in optimisation file (`cranesim

@@ -17,16 +17,28 @@ pub enum Mode {
     Off,
     /// Primary winch control (seed 001 §4.1).
     PrimaryWinch,
+    /// Secondary-side winch control (seed 001 §4.2, `super::secondary`).
+    SecondaryWinch,
+    /// Crane-kinematic compensation (seed 001 §4.3, `super::kinematic`),
+    /// the winch braked.
+    CraneKinematic,
 }
 
 impl Mode {
-    /// The mode of `ahc.mode` (0 off, 1 primary winch).
+    /// The mode of `ahc.mode` (0 off, 1 primary winch, 2 secondary winch,
+    /// 3 crane-kinematic), rounded to the nearest.
     pub fn of(c: &Compensation) -> Self {
-        if c.mode >= 0.5 {
-            Mode::PrimaryWinch
-        } else {
-            Mode::Off
+        match c.mode.round() as i64 {
+            i64::MIN..=0 => Mode::Off,
+            1 => Mode::PrimaryWinch,
+            2 => Mode::SecondaryWinch,
+            _ => Mode::CraneKinematic,
         }
+    }
+
+    /// Whether the winch's brake holds the drum.
+    pub fn winch_braked(self) -> bool {
+        matches!(self, Mode::Off | Mode::CraneKinematic)
     }
 }
 
@@ -104,6 +116,16 @@ impl WinchController {
             self.integral += e * dt;
         }
         u.clamp(-1.0, 1.0)
+    }
+
+    /// Rope-speed set point [m/s, positive paying out] for a speed-
+    /// controlled drive (the secondary winch): the same PI correction as
+    /// [`Self::command`], in speed, `payout_ref + full_speed (kp e + ki int
+    /// e)`, so the gains of `ahc.*` mean the same loop for both drives.
+    pub fn set_point(&mut self, c: &Compensation, payout_ref: f64, payout_rate: f64, dt: f64) -> f64 {
+        let e = payout_ref - payout_rate;
+        self.integral += e * dt;
+        payout_ref + c.full_speed * (c.kp * e + c.ki * self.integral)
     }
 }
 

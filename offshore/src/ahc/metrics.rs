@@ -14,6 +14,8 @@ pub struct Sample {
     pub payload_z: f64,
     /// Payload's horizontal distance from the sheave's plumb line [m].
     pub sway: f64,
+    /// Its world-horizontal components (x, z) [m].
+    pub sway_offset: [f64; 2],
     /// Rope tension [N].
     pub tension: f64,
     /// Winch DCV's supply flow [m^3/s].
@@ -27,6 +29,16 @@ pub struct Sample {
 /// Collects the samples after the settling time.
 pub struct Samples {
     settle_time: f64,
+    /// Sway below which the initial sway counts as decayed (initial / e) [m].
+    decay_threshold: f64,
+    /// Last time the sway was above `decay_threshold` [s].
+    last_above: f64,
+    /// End of the last sample's step [s].
+    end: f64,
+    /// The pendulum's angular frequency [rad/s].
+    omega: f64,
+    /// The previous sample's sway offset [m].
+    last_offset: Option<[f64; 2]>,
     tip: Vec<f64>,
     payload: Vec<f64>,
     sway_sq: f64,
@@ -48,6 +60,10 @@ pub struct RunSummary {
     pub tip_heave_rms: f64,
     /// Rms of the payload's sway [m].
     pub sway_rms: f64,
+    /// Time after which the sway's envelope stayed below 1/e of
+    /// `cycle.initial_sway` [s] (NaN: no initial sway, or still above it in
+    /// the run's last second).
+    pub sway_decay_time: f64,
     /// Highest and lowest rope tension [N].
     pub tension: (f64, f64),
     /// Time the rope was slack [s].
@@ -76,10 +92,20 @@ fn rms_and_peak(x: &[f64]) -> (f64, f64) {
 }
 
 impl Samples {
-    /// Starts collecting at `settle_time` [s].
-    pub fn new(settle_time: f64) -> Self {
+    /// Starts collecting at `settle_time` [s]; `initial_sway` [m] the
+    /// decay test's start (0: none). The sway's amplitude is judged by the
+    /// linear pendulum's envelope sqrt(s^2 + (s'/omega)^2) of the offset s
+    /// (per horizontal direction), with `omega` [rad/s] the pendulum's
+    /// sqrt(g/L): it is smooth where the offset itself passes zero twice a
+    /// period, so the decay time does not jump by half periods.
+    pub fn new(settle_time: f64, initial_sway: f64, omega: f64) -> Self {
         Self {
             settle_time,
+            omega,
+            last_offset: None,
+            decay_threshold: initial_sway / std::f64::consts::E,
+            last_above: f64::NAN,
+            end: 0.0,
             tip: Vec::new(),
             payload: Vec::new(),
             sway_sq: 0.0,
@@ -93,6 +119,17 @@ impl Samples {
 
     /// Adds the sample at `t` [s] for a step `dt` [s].
     pub fn sample(&mut self, t: f64, s: Sample, dt: f64) {
+        self.end = t + dt;
+        let o = s.sway_offset;
+        let prev = self.last_offset.unwrap_or(o);
+        let rate = [(o[0] - prev[0]) / dt, (o[1] - prev[1]) / dt];
+        self.last_offset = Some(o);
+        let envelope =
+            (o[0] * o[0] + o[1] * o[1] + (rate[0] * rate[0] + rate[1] * rate[1]) / (self.omega * self.omega))
+                .sqrt();
+        if envelope > self.decay_threshold {
+            self.last_above = t + dt;
+        }
         if t < self.settle_time {
             return;
         }
@@ -117,6 +154,11 @@ impl Samples {
             payload_heave_peak,
             tip_heave_rms,
             sway_rms: (self.sway_sq / self.payload.len().max(1) as f64).sqrt(),
+            sway_decay_time: if self.decay_threshold > 0.0 && self.last_above < self.end - 1.0 {
+                self.last_above
+            } else {
+                f64::NAN
+            },
             tension: self.tension,
             slack_time: self.slack_time,
             winch_flow_peak: self.winch_flow_peak,
@@ -143,6 +185,7 @@ pub fn declarations() -> Vec<Metric> {
         m("compensation_ratio", "-", "payload_heave_rms over that of the same sea state with compensation off (ahc.mode = 0); 1 with it off"),
         m("payload_heave_off_rms", "m", "payload_heave_rms of the same sea state with compensation off"),
         m("payload_sway_rms", "m", "rms of the payload's horizontal distance from the plumb line through the tip sheave"),
+        m("sway_decay_time", "s", "with cycle.initial_sway > 0: time after which the sway stays below 1/e of it (the envelope sqrt(s^2 + (s'/omega)^2) of the linear pendulum; left out (null): no initial sway, or still above it in the run's last second)"),
         m("rope_tension_peak", "N", "highest rope tension"),
         m("rope_tension_min", "N", "lowest rope tension (0: the rope went slack)"),
         m("rope_slack_time", "s", "time the rope was slack"),
@@ -154,6 +197,10 @@ pub fn declarations() -> Vec<Metric> {
         m("winch_shaft_work", "J", "work of the oil on the winch motor's shaft over the run"),
     ]
 }
+
+/// Metrics left out where they do not apply: no ratio in calm water, no
+/// decay time without an initial sway or when it did not decay.
+const MAY_NOT_APPLY: [&str; 2] = ["compensation_ratio", "sway_decay_time"];
 
 /// The metric values of `s`, with `off` the same sea with compensation off
 /// (`None`: this run is the one with compensation off).
@@ -171,6 +218,7 @@ pub fn collect(s: &RunSummary, off: Option<&RunSummary>) -> Vec<Metric> {
         },
         off_rms,
         s.sway_rms,
+        s.sway_decay_time,
         s.tension.0,
         s.tension.1,
         s.slack_time,
@@ -181,9 +229,12 @@ pub fn collect(s: &RunSummary, off: Option<&RunSummary>) -> Vec<Metric> {
         s.pump_energy,
         s.winch_shaft_work,
     ];
+    // Metrics that do not apply to the run are left out (the batch runner
+    // writes null; a NaN it would take for a diverged run).
     declarations()
         .into_iter()
         .zip(values)
+        .filter(|(m, value)| !(value.is_nan() && MAY_NOT_APPLY.contains(&m.name)))
         .map(|(m, value)| Metric { value, ..m })
         .collect()
 }

@@ -9,20 +9,23 @@
 //!   cylinder triangles;
 //! * [`mechanism`]: the rapier multibody (payload on a Cardan slider);
 //! * [`rope`], [`winch`]: the rope that only pulls, the drum and its circuit;
-//! * [`control`]: heave compensation by primary winch control (§4.1);
+//! * [`control`]: the modes, the motion sensor, primary winch control (§4.1);
+//! * [`secondary`]: secondary-side winch control (§4.2);
+//! * [`kinematic`]: crane-kinematic compensation (§4.3) and anti-sway (§5);
 //! * [`simulate`], [`metrics`], [`channels`].
 //!
-//! Not yet (issue 10): the slew ring (held at theta1 = 0), secondary winch
-//! control (§4.2), crane-kinematic compensation (§4.3), anti-sway (§5),
-//! payload landing.
+//! Not yet (issue 10): the slew ring (held at theta1 = 0), anti-sway across
+//! the crane's plane (needs the slew), payload landing.
 
 pub mod channels;
 pub mod control;
 pub mod geometry;
+pub mod kinematic;
 pub mod mechanism;
 pub mod metrics;
 pub mod params;
 pub mod rope;
+pub mod secondary;
 pub mod simulate;
 pub mod winch;
 

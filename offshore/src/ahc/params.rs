@@ -73,6 +73,18 @@ parameters! {
 }
 
 parameters! {
+    /// Secondary-side winch control (seed 001 §4.2): a variable-displacement motor on the constant-pressure line.
+    pub struct SecondaryControl {
+        /// Full displacement of the secondary unit (its swash plate between -1 and +1 of it)
+        max_displacement: "m^3" = 350.0e-6, [1.0e-6, 1.0e-2], "assumption: the size of the primary winch's motor (winch.motor_displacement); at 300 bar it holds 3 t at half swash";
+        /// Time constant of the swash plate's servo following its command
+        swash_time_constant: "s" = 0.05, [1.0e-4, 5.0], "assumption: secondary units' swash-plate servos settle in ~0.1-0.2 s (about three time constants)";
+        /// Bandwidth of the drum's speed loop (secondary::SecondaryWinch::command)
+        speed_bandwidth: "rad/s" = 10.0, [0.01, 1000.0], "assumption: half the swash plate's 20 rad/s, below the drum-on-rope mode of ~29 rad/s";
+    }
+}
+
+parameters! {
     /// The wire rope from the winch over the tip sheave to the payload: an elastic rope that can go slack.
     pub struct Rope {
         /// Axial stiffness EA of the rope
@@ -98,7 +110,7 @@ parameters! {
     /// Heave compensation (seed 001 §4) and the vessel-motion sensor.
     pub struct Compensation {
         /// 0 off (winch brake on: the payload rides the vessel), 1 primary winch control (seed 001 §4.1)
-        mode: "-" = 1.0, [0.0, 1.0], "seed 001 §4.1 (primary winch control); 2 secondary winch and 3 crane-kinematic are to come (issue 10)";
+        mode: "-" = 1.0, [0.0, 3.0], "seed 001 §4.1 (1 primary winch control), §4.2 (2 secondary-side winch control, `secondary.*`), §4.3 (3 crane-kinematic: the derrick cylinders hold the tip sheave still; the winch braked)";
         /// Proportional gain from rope-speed error to valve command
         kp: "s/m" = 0.0, [0.0, 1.0e3], "measured (Hs 2 m, 40 s, no noise): with kp > 0 the loop on the drum speed meets the winch's ~80 rad/s drum mode and the result depends on the step (kp 0.5: payload heave 0.067/0.076/0.164 m at dt 2.5/1.25/0.625 ms); kp 0 converges";
         /// Integral gain (on the rope-speed error: a proportional gain on the payout's error)
@@ -109,6 +121,14 @@ parameters! {
         sensor_noise: "m/s" = 0.005, [0.0, 10.0], "assumption: an MRU's heave-rate noise of ~5 mm/s";
         /// First-order lag of the motion sensor
         sensor_lag: "s" = 0.02, [0.0, 5.0], "assumption: an MRU's filter delay of ~20 ms";
+        /// Crane-kinematic mode: proportional return of the tip sheave to its starting height and reach
+        tip_gain: "1/s" = 1.0, [0.0, 100.0], "assumption: a 1 s time constant, ten times slower than the derrick valves' response, so the return does not fight the velocity feedforward";
+        /// Crane-kinematic mode: proportional return of the tip sheave to its starting reach (slower than the pendulum, so anti-sway's tip motion is not undone)
+        reach_gain: "1/s" = 0.1, [0.0, 100.0], "assumption: a 10 s time constant, beyond the 7.8 s rope pendulum";
+        /// Anti-sway (seed 001 §5): the tip sheave moves toward the payload's in-plane offset at this rate per metre of offset (0 off); damps the pendulum with zeta = gain / (2 sqrt(g/L))
+        anti_sway: "1/s" = 0.0, [0.0, 10.0], "seed 001 §5 ('make the crane tip move to the load sway direction'); off by default, 0.5 gives zeta ~0.3 on the 15 m rope";
+        /// Crane-kinematic mode: |sin theta3| below which the Jacobian's inverse is damped (kinematic::joint_rates)
+        singular_sine: "-" = 0.1, [1.0e-3, 1.0], "assumption: damping within ~6 deg of the stretched or folded jib (seed 001 §4.3 names the singularity, not its handling)";
     }
 }
 
@@ -117,6 +137,8 @@ parameters! {
     pub struct Cycle {
         /// Simulated time
         duration: "s" = 120.0, [1.0, 1.0e5], "issue 10 (a 120 s sea-state cycle)";
+        /// Payload displaced in the crane's plane (along the boom) at the start, for `sway_decay_time` (0: hanging plumb)
+        initial_sway: "m" = 0.0, [0.0, 50.0], "issue 10 item 5 (a decay test); 0 by default";
         /// Time before the metrics start (start-up of the controller and the payload's bounce)
         settle_time: "s" = 10.0, [0.0, 1.0e4], "assumption: ~ten periods of the slowest start-up transient (the rope bounce at ~3 Hz, the PI at 0.5 s)";
     }
@@ -150,6 +172,8 @@ parameters! {
             jib: PcSubsystem = derrick_subsystem(jib_mounting());
             /// Winch
             winch: Winch;
+            /// Secondary-side winch control (ahc.mode = 2)
+            secondary: SecondaryControl;
             /// Wire rope
             rope: Rope;
             /// Payload

@@ -7,12 +7,14 @@
 
 use super::channels::{channel_infos, Ch};
 use super::control::{Mode, MotionSensor, WinchController};
+use super::kinematic::{TipController, TipState};
 use super::mechanism::{build, AhcMechanism, GRAVITY};
 use super::metrics::{collect, RunSummary, Samples};
 use super::params::AhcParams;
 use super::rope::{stiffness, tension};
+use super::secondary::SecondaryWinch;
 use super::validate;
-use super::winch::{Drum, WinchAxis, WinchCircuit};
+use super::winch::{Drum, WinchAxis, WinchCircuit, WinchEnergy};
 use crate::knuckle::axis::{apply_cylinder, Axis};
 use crate::knuckle::circuit::{PcCircuit, Subsystem};
 use crate::knuckle::simulate::holding_pressures;
@@ -50,6 +52,53 @@ pub fn simulate(prm: &AhcParams, opts: &RunOptions) -> Result<CycleOutput, Model
     })
 }
 
+/// The winch's drive: the valve-fed motor (modes 0, 1, 3) or the
+/// secondary-controlled unit (mode 2); one per run, so the variants'
+/// sizes do not matter.
+#[allow(clippy::large_enum_variant)]
+enum WinchDrive {
+    Valve(WinchAxis),
+    Secondary(SecondaryWinch),
+}
+
+impl WinchDrive {
+    fn drum(&self) -> &Drum {
+        match self {
+            WinchDrive::Valve(a) => &a.drum,
+            WinchDrive::Secondary(s) => &s.drum,
+        }
+    }
+
+    fn energy(&self) -> WinchEnergy {
+        match self {
+            WinchDrive::Valve(a) => a.energy,
+            WinchDrive::Secondary(s) => s.energy,
+        }
+    }
+
+    /// Pressures p1-p4 [Pa]; for the secondary unit the constant-pressure
+    /// line on the hoist side and the return on the lowering side.
+    fn pressures(&self, supply: &engine::hydraulics::ConstantPressureSupply) -> [f64; 4] {
+        match self {
+            WinchDrive::Valve(a) => a.p,
+            WinchDrive::Secondary(_) => [
+                supply.pressure,
+                supply.pressure,
+                supply.tank_pressure,
+                supply.tank_pressure,
+            ],
+        }
+    }
+
+    /// Flow drawn from the supply [m^3/s] (negative: pumped back).
+    fn supply_flow(&self, c: &WinchCircuit) -> f64 {
+        match self {
+            WinchDrive::Valve(a) => c.flows(&a.p, a.spool.position, 0.0, a.drum.speed).dcv.q_p,
+            WinchDrive::Secondary(s) => s.flow,
+        }
+    }
+}
+
 /// A world point's vertical velocity [m/s]: base point `p` [m] moving at
 /// `v` [m/s] relative to the base.
 fn world_vertical_velocity(b: &BaseState, p: Vec3, v: Vec3) -> f64 {
@@ -74,6 +123,13 @@ pub fn at_rest(prm: &AhcParams, gravity: Vec3) -> Result<(AhcMechanism, [f64; 2]
     let lengths = am.cylinders.map(|c| c.kinematics(&am.mech).length);
     let f = statics::settle(&mut am.mech, &am.cylinders, &lengths, &am.derrick_joints)
         .map_err(|e| ModelError::Invalid(format!("ahc crane at pose.*: {e}")))?;
+    if prm.cycle.initial_sway > 0.0 {
+        // The decay test's start: the pendulum swung out along the boom.
+        let swing = (prm.cycle.initial_sway / l0).min(1.0).asin();
+        let j = am.sway_joints[0];
+        let angle = am.mech.joint_angle(j) + swing;
+        am.mech.set_joint_angles(&[(j, angle)]);
+    }
     Ok((am, [f[0], f[1]], t0))
 }
 
@@ -118,13 +174,24 @@ pub fn run(
         fluid: &prm.fluid,
     };
     let p_hoist = t0 * Drum::rope_per_radian(winch) / winch_c.per_radian();
-    let mut winch_axis = WinchAxis::new(
-        winch,
-        [0.0, p_hoist, 0.0, 0.0],
-        prm.rope.initial_length,
-        h,
-        substeps,
-    );
+    let mut drive = if mode == Mode::SecondaryWinch {
+        WinchDrive::Secondary(SecondaryWinch::new(
+            winch,
+            &prm.supply,
+            prm.rope.initial_length,
+            t0,
+            h,
+            substeps,
+        ))
+    } else {
+        WinchDrive::Valve(WinchAxis::new(
+            winch,
+            [0.0, p_hoist, 0.0, 0.0],
+            prm.rope.initial_length,
+            h,
+            substeps,
+        ))
+    };
     let (seed, cycle) = opts.random_stream.unwrap_or((0, 0));
     let mut sensor = MotionSensor::new(&prm.ahc, ModelStream::new(seed ^ SENSOR_STREAM_KEY, cycle));
     let mut controller = WinchController::default();
@@ -146,8 +213,16 @@ pub fn run(
         world(&base0, am.mech.point(am.tip.0, am.tip.1)),
         world(&base0, am.mech.point(am.payload, Vec3::ZERO)),
     );
-    let mut samples = Samples::new(prm.cycle.settle_time);
+    let mut samples = Samples::new(
+        prm.cycle.settle_time,
+        prm.cycle.initial_sway,
+        (GRAVITY / prm.rope.initial_length).sqrt(),
+    );
     let mut kin = am.cylinders.map(|c| c.kinematics(&am.mech));
+    let tip_home = am.mech.point(am.tip.0, am.tip.1);
+    let tip_controller = TipController {
+        home: [tip_home.x, tip_home.y],
+    };
     for n in 0..steps {
         let t = n as f64 * dt;
         opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
@@ -164,37 +239,54 @@ pub fn run(
             .as_ref()
             .map_or(0.0, |b| world_vertical_velocity(b, tip, Vec3::ZERO));
         let measured = sensor.sample(tip_rate, dt);
-        let u_winch = match mode {
-            Mode::Off => 0.0,
-            Mode::PrimaryWinch => {
-                controller.command(&prm.ahc, measured, winch_axis.drum.payout_rate(winch), dt)
-            }
-        };
+        let drum = *drive.drum();
         let rope_kin = am.rope.kinematics(&am.mech);
         let rope_t = tension(
             &prm.rope,
             prm.payload.mass,
             rope_kin.length,
             rope_kin.rate,
-            winch_axis.drum.payout,
-            winch_axis.drum.payout_rate(winch),
+            drum.payout,
+            drum.payout_rate(winch),
         );
+        let u_winch = match (&drive, mode) {
+            (_, Mode::Off | Mode::CraneKinematic) => 0.0,
+            (WinchDrive::Secondary(sw), _) => {
+                let payout_ref = controller.set_point(&prm.ahc, measured, drum.payout_rate(winch), dt);
+                sw.command(winch, &prm.secondary, &prm.supply, payout_ref, rope_t)
+            }
+            (WinchDrive::Valve(_), _) => controller.command(&prm.ahc, measured, drum.payout_rate(winch), dt),
+        };
+        let u_derrick = if mode == Mode::CraneKinematic || prm.ahc.anti_sway > 0.0 {
+            let theta = am.derrick_joints.map(|j| am.mech.joint_angle(j));
+            let state = TipState {
+                heave_rate: measured,
+                rise: tip_w.y - tip0.y,
+                reach_error: tip.x - tip_controller.home[0],
+                lift: tip.y - tip_controller.home[1],
+                sway: payload.x - tip.x,
+            };
+            tip_controller.commands(
+                &prm.ahc,
+                &prm.geometry,
+                [&prm.boom, &prm.jib],
+                &state,
+                mode == Mode::CraneKinematic,
+                theta,
+            )
+        } else {
+            [0.0; 2]
+        };
         let lengths = kin.map(|k| k.length);
         // The sway: the payload's horizontal distance from the plumb line
         // through the sheave (world frame).
-        let sway = {
+        let offset = {
             let d = payload_w - tip_w;
-            d.x.hypot(d.z)
+            [d.x, d.z]
         };
-        let winch_q = winch_c
-            .flows(
-                &winch_axis.p,
-                winch_axis.spool.position,
-                0.0,
-                winch_axis.drum.speed,
-            )
-            .dcv
-            .q_p;
+        let sway = offset[0].hypot(offset[1]);
+        let winch_q = drive.supply_flow(&winch_c);
+        let winch_p = drive.pressures(&prm.supply);
         let derrick_q: f64 = (0..2)
             .map(|i| {
                 let x = lengths[i] - l_min[i];
@@ -214,15 +306,15 @@ pub fn run(
             row[Ch::PAYLOAD_Z as usize] = payload_w.y - payload0.y;
             row[Ch::PAYLOAD_SWAY as usize] = sway;
             row[Ch::ROPE_TENSION as usize] = rope_t;
-            row[Ch::PAYOUT as usize] = winch_axis.drum.payout;
-            row[Ch::PAYOUT_RATE as usize] = winch_axis.drum.payout_rate(winch);
+            row[Ch::PAYOUT as usize] = drum.payout;
+            row[Ch::PAYOUT_RATE as usize] = drum.payout_rate(winch);
             row[Ch::TIP_RATE_MEASURED as usize] = measured;
             row[Ch::U_WINCH as usize] = u_winch;
             for (k, ch) in [Ch::P1_WINCH, Ch::P2_WINCH, Ch::P3_WINCH, Ch::P4_WINCH]
                 .into_iter()
                 .enumerate()
             {
-                row[ch as usize] = winch_axis.p[k];
+                row[ch as usize] = winch_p[k];
             }
             row[Ch::Q_WINCH as usize] = winch_q;
             row[Ch::P2_BOOM as usize] = axes[0].p[1];
@@ -239,10 +331,11 @@ pub fn run(
                 tip_z: tip_w.y,
                 payload_z: payload_w.y,
                 sway,
+                sway_offset: offset,
                 tension: rope_t,
                 winch_flow: winch_q,
                 pump_flow: winch_q + derrick_q,
-                winch_pressure: winch_axis.p[1].max(winch_axis.p[2]),
+                winch_pressure: winch_p[1].max(winch_p[2]),
             },
             dt,
         );
@@ -281,18 +374,40 @@ pub fn run(
         let mut ok = true;
         for i in 0..2 {
             let dx = next[i].length - lengths[i];
-            ok &= axes[i].step(&circuits[i], 0.0, lengths[i] - l_min[i], dx / dt, pv, ps, pt);
+            ok &= axes[i].step(
+                &circuits[i],
+                u_derrick[i],
+                lengths[i] - l_min[i],
+                dx / dt,
+                pv,
+                ps,
+                pt,
+            );
         }
         let rope_next = am.rope.kinematics(&am.mech);
-        ok &= winch_axis.step(
-            &winch_c,
-            u_winch,
-            (rope_next.length, rope_next.rate),
-            &prm.rope,
-            prm.payload.mass,
-            pv,
-            mode == Mode::Off,
-        );
+        let rope_next = (rope_next.length, rope_next.rate);
+        match &mut drive {
+            WinchDrive::Valve(a) => {
+                ok &= a.step(
+                    &winch_c,
+                    u_winch,
+                    rope_next,
+                    &prm.rope,
+                    prm.payload.mass,
+                    pv,
+                    mode.winch_braked(),
+                );
+            }
+            WinchDrive::Secondary(sw) => sw.step(
+                winch,
+                &prm.secondary,
+                &prm.supply,
+                u_winch,
+                rope_next,
+                &prm.rope,
+                prm.payload.mass,
+            ),
+        }
         if !ok {
             return Err(ModelError::Diverged {
                 time: t,
@@ -303,14 +418,15 @@ pub fn run(
             &[
                 ("boom", &axes[0].p[..]),
                 ("jib", &axes[1].p[..]),
-                ("winch", &winch_axis.p[..]),
+                ("winch", &drive.pressures(&prm.supply)[..]),
             ],
             prm.numerics.max_pressure,
             t + dt,
         )?;
         kin = next;
     }
-    let energy = axes[0].energy.supply + axes[1].energy.supply + winch_axis.energy.supply;
-    let summary = samples.finish(energy, winch_axis.energy.shaft_work);
+    let winch_energy = drive.energy();
+    let energy = axes[0].energy.supply + axes[1].energy.supply + winch_energy.supply;
+    let summary = samples.finish(energy, winch_energy.shaft_work);
     Ok((summary, rec.finish()))
 }
