@@ -17,6 +17,7 @@ mod compare;
 mod diagnose;
 mod measure;
 mod models;
+mod operability;
 mod optimize;
 mod outputs;
 mod plots;
@@ -81,6 +82,8 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// The operability map of a sea-state study: the share of cycles within a metric's limit over two columns (default Hs and Tp), as SVG and a table
+    Operability(crate::operability::OperabilityArgs),
     /// Optimise a design with the Complex-RF method (paper III §5.2): an optimisation file (TOML) or a built-in (paper3-dcv, paper3-cbv-dcv).
     Optimize {
         /// The optimisation file.
@@ -205,6 +208,7 @@ fn main() -> ExitCode {
             force,
         } => optimize::run(&file, out, best, plot, force),
         Command::Summarize { file, json } => summarize::run(&file, json),
+        Command::Operability(args) => operability::run(args),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Report(args) => batch_report::run(args),
         Command::Sensitivity(args) => sensitivity::run(args),

@@ -8,9 +8,11 @@
 //! differs in the pedestal's and inner jib's damping, which no cause in the
 //! run covers.
 //!
-//! CI runs the diagnosis over the three dynamic causes of paper IV §5.3;
-//! `cargo test --release --test knuckle_diagnose -- --ignored` over all
-//! eight (3 min on this machine; the same verdict, README).
+//! CI runs the diagnosis over the two causes planted (its run took 4 min
+//! with the three dynamic causes of paper IV §5.3 on this 2-core machine
+//! under load, the longest test of the suite); `cargo test --release --test
+//! knuckle_diagnose -- --ignored` runs it over the three and over all
+//! eight (the same verdict, README).
 
 mod common;
 
@@ -99,6 +101,12 @@ fn check(d: &serde_json::Value) {
 
 #[test]
 fn calibration_step_three_recovers_stiffness_and_bulk_modulus() {
+    check(&diagnose(&["structural_stiffness", "bulk_modulus"]));
+}
+
+#[test]
+#[ignore]
+fn calibration_step_three_with_the_dynamic_causes() {
     check(&diagnose(&[
         "structural_stiffness",
         "bulk_modulus",

@@ -231,3 +231,59 @@ fn anti_sway_damps_the_pendulum() {
         "1/e after {weak} s at k = 0.25, {strong} s at k = 1"
     );
 }
+
+/// Landing in calm water (issue 10 item 6): lowered at 0.3 m/s onto a
+/// surface 3 m below, the payload touches at the lowering speed (within
+/// 3 %: the PI's tracking), never lifts off, and once the set-down's slack
+/// is paid out it rests on the pad, the rope slack and the contact carrying
+/// its weight (within 1 %).
+#[test]
+fn in_calm_water_the_payload_lands_at_the_lowering_speed_and_rests() {
+    let mut prm = AhcParams::default();
+    prm.sea.hs = 0.0;
+    prm.cycle.duration = 40.0;
+    prm.ahc.mode = 0.0;
+    prm.landing.depth = 3.0;
+    let out = simulate(&prm, &RunOptions::recording(Some(0.5))).unwrap();
+    let v = metric(&out, "landing_velocity");
+    assert!(
+        (v / prm.landing.lowering_speed - 1.0).abs() < 0.03,
+        "touched at {v} m/s"
+    );
+    assert_eq!(metric(&out, "relift_count"), 0.0);
+    let force = out.recording.channel("contact_force").unwrap();
+    let tension = out.recording.channel("rope_tension").unwrap();
+    let weight = prm.payload.mass * G;
+    let rest = force[force.len() - 1];
+    assert!(
+        (rest / weight - 1.0).abs() < 0.01,
+        "resting on {rest} N against {weight} N"
+    );
+    assert_eq!(tension[tension.len() - 1], 0.0);
+}
+
+/// Landing in the default sea (Hs 2 m, 60 s): lowered at constant speed
+/// without compensation the vessel's heave lifts the payload off the pad
+/// again and again and slams it down (measured 13 re-lifts, 151 kN peak);
+/// primary winch compensation sets it down once at about its weight
+/// (measured 0 re-lifts, 36 kN, the weight being 29 kN). Asserted: no
+/// re-lift with compensation, several without, and less than half the
+/// peak force.
+#[test]
+fn compensation_lowers_the_landing_force() {
+    let land = |mode| {
+        simulate_with(|p| {
+            p.cycle.duration = 60.0;
+            p.ahc.mode = mode;
+            p.landing.depth = 3.0;
+        })
+    };
+    let (off, on) = (land(0.0), land(1.0));
+    let (f_off, f_on) = (
+        metric(&off, "landing_peak_force"),
+        metric(&on, "landing_peak_force"),
+    );
+    assert!(f_on < 0.5 * f_off, "peak {f_on} N compensated against {f_off} N");
+    assert_eq!(metric(&on, "relift_count"), 0.0);
+    assert!(metric(&off, "relift_count") >= 3.0);
+}

@@ -33,6 +33,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "offshore-sea-states",
         include_str!("../builtin/offshore-sea-states.toml"),
     ),
+    (
+        "offshore-landing",
+        include_str!("../builtin/offshore-landing.toml"),
+    ),
 ];
 
 /// (name, TOML text) of every built-in optimisation file (`cranesim

@@ -19,6 +19,9 @@
 use rapier3d_f64::na;
 use rapier3d_f64::prelude::*;
 
+mod contact;
+pub use contact::{ContactId, SurfaceId, Touch};
+
 /// 3-vector of rapier's math (glam `DVec3`), SI units.
 pub type Vec3 = rapier3d_f64::math::Vector;
 

@@ -18,6 +18,10 @@ pub mod two_point;
 pub use base_motion::{apply_base_motion, base_work, BaseLoad, BaseMotion, BaseState};
 pub use flexible::{FlexibleMember, Segment, SegmentChain, SegmentedMember};
 pub use mechanism::{
-    BodyId, BodyMotion, BodySpec, JointId, JointKind, JointSpec, Mechanism, MechanismBuilder, Vec3,
+    BodyId, BodyMotion, BodySpec, ContactId, JointId, JointKind, JointSpec, Mechanism, MechanismBuilder,
+    SurfaceId, Touch, Vec3,
 };
 pub use two_point::{TwoPointElement, TwoPointKinematics};
+
+/// Rotation of rapier's math (base frame to world in [`BaseState`]).
+pub use rapier3d_f64::math::Rotation;

@@ -25,4 +25,5 @@ engine::channels! {
     P3_JIB = "p3_jib", "Pa", "jib cylinder: rod chamber";
     X_BOOM = "x_boom", "m", "boom cylinder length, pin to pin";
     X_JIB = "x_jib", "m", "jib cylinder length, pin to pin";
+    CONTACT_FORCE = "contact_force", "N", "force between payload and landing surface (0 without a landing site or a touch)";
 }

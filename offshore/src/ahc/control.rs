@@ -35,11 +35,6 @@ impl Mode {
             _ => Mode::CraneKinematic,
         }
     }
-
-    /// Whether the winch's brake holds the drum.
-    pub fn winch_braked(self) -> bool {
-        matches!(self, Mode::Off | Mode::CraneKinematic)
-    }
 }
 
 /// The motion sensor: readings every [`SENSOR_INTERVAL`] of the true

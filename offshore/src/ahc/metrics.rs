@@ -78,6 +78,19 @@ pub struct RunSummary {
     pub pump_energy: f64,
     /// Work of the oil on the winch motor's shaft [J] (whole run).
     pub winch_shaft_work: f64,
+    /// The landing (`None`: no landing site).
+    pub landing: Option<LandingSummary>,
+}
+
+/// What a landing gave.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LandingSummary {
+    /// Approach speed at the first touch [m/s] (NaN: it never touched).
+    pub velocity: f64,
+    /// Highest contact force [N].
+    pub peak_force: f64,
+    /// Lift-offs after the first touch.
+    pub relifts: u32,
 }
 
 /// Rms about the mean and the largest deviation from it.
@@ -166,6 +179,7 @@ impl Samples {
             winch_pressure_peak: self.winch_pressure_peak,
             pump_energy,
             winch_shaft_work,
+            landing: None,
         }
     }
 }
@@ -195,12 +209,22 @@ pub fn declarations() -> Vec<Metric> {
         m("pump_flow_margin", "-", "pump_flow_peak over the pump's 4.2e-3 m^3/s; above 1 the constant-pressure supply is an overestimate"),
         m("pump_energy", "J", "energy delivered by the supply (p_s q_p - p_T q_T) to the boom, jib and winch circuits over the run"),
         m("winch_shaft_work", "J", "work of the oil on the winch motor's shaft over the run"),
+        m("landing_velocity", "m/s", "with landing.depth > 0: the payload's approach speed to the surface at the first touch (left out if it never touched)"),
+        m("landing_peak_force", "N", "with landing.depth > 0: highest force between payload and surface"),
+        m("relift_count", "-", "with landing.depth > 0: times the payload lifted off the surface by more than 1 cm after the first touch (bounces, re-lifts by the heave)"),
     ]
 }
 
 /// Metrics left out where they do not apply: no ratio in calm water, no
-/// decay time without an initial sway or when it did not decay.
-const MAY_NOT_APPLY: [&str; 2] = ["compensation_ratio", "sway_decay_time"];
+/// decay time without an initial sway or when it did not decay, no landing
+/// metrics without a landing site (or a touch).
+const MAY_NOT_APPLY: [&str; 5] = [
+    "compensation_ratio",
+    "sway_decay_time",
+    "landing_velocity",
+    "landing_peak_force",
+    "relift_count",
+];
 
 /// The metric values of `s`, with `off` the same sea with compensation off
 /// (`None`: this run is the one with compensation off).
@@ -228,6 +252,9 @@ pub fn collect(s: &RunSummary, off: Option<&RunSummary>) -> Vec<Metric> {
         s.pump_flow_peak / PUMP_MAX_FLOW,
         s.pump_energy,
         s.winch_shaft_work,
+        s.landing.map_or(f64::NAN, |l| l.velocity),
+        s.landing.map_or(f64::NAN, |l| l.peak_force),
+        s.landing.map_or(f64::NAN, |l| l.relifts as f64),
     ];
     // Metrics that do not apply to the run are left out (the batch runner
     // writes null; a NaN it would take for a diverged run).

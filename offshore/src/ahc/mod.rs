@@ -12,15 +12,17 @@
 //! * [`control`]: the modes, the motion sensor, primary winch control (§4.1);
 //! * [`secondary`]: secondary-side winch control (§4.2);
 //! * [`kinematic`]: crane-kinematic compensation (§4.3) and anti-sway (§5);
+//! * [`landing`]: lowering the payload onto a surface (rapier colliders);
 //! * [`simulate`], [`metrics`], [`channels`].
 //!
 //! Not yet (issue 10): the slew ring (held at theta1 = 0), anti-sway across
-//! the crane's plane (needs the slew), payload landing.
+//! the crane's plane (needs the slew).
 
 pub mod channels;
 pub mod control;
 pub mod geometry;
 pub mod kinematic;
+pub mod landing;
 pub mod mechanism;
 pub mod metrics;
 pub mod params;

@@ -85,6 +85,24 @@ parameters! {
 }
 
 parameters! {
+    /// Payload landing (issue 10 item 6): lowering onto a surface fixed in the world (seabed or a fixed platform's deck), `ahc::landing`.
+    pub struct Landing {
+        /// Height of the payload's bottom above the surface at the start (0: no landing)
+        depth: "m" = 0.0, [0.0, 1000.0], "issue 10 item 6; 0 by default (no landing)";
+        /// Speed at which the winch lowers the payload after cycle.settle_time
+        lowering_speed: "m/s" = 0.3, [0.01, 5.0], "assumption: a careful set-down speed of a few decimetres per second";
+        /// Rope paid out beyond the touchdown's (slack given once the payload rests)
+        set_down: "m" = 1.0, [0.0, 100.0], "assumption: a metre of slack, more than the compensated heave's residual";
+        /// Stiffness of what the payload lands on (rubber pads, a mudmat on soil)
+        pad_stiffness: "N/m" = 3.0e6, [1.0e3, 1.0e10], "assumption: ~5 Hz for the 3 t payload, rubber landing pads";
+        /// Damping of what the payload lands on
+        pad_damping: "N*s/m" = 2.0e4, [0.0, 1.0e9], "assumption: damping ratio ~0.1 with the 3 t payload on the default pad";
+        /// Radius of the payload's contact sphere (its bottom below the rope's end)
+        payload_radius: "m" = 0.5, [0.01, 10.0], "assumption: a 1 m payload";
+    }
+}
+
+parameters! {
     /// The wire rope from the winch over the tip sheave to the payload: an elastic rope that can go slack.
     pub struct Rope {
         /// Axial stiffness EA of the rope
@@ -178,6 +196,8 @@ parameters! {
             rope: Rope;
             /// Payload
             payload: Payload;
+            /// Payload landing
+            landing: Landing;
             /// Pressure-compensated pump, taken as a constant-pressure supply at its 300 bar cut-off
             supply: ConstantPressureSupply = pump_supply();
             /// Hydraulic fluid

@@ -8,6 +8,7 @@
 use super::channels::{channel_infos, Ch};
 use super::control::{Mode, MotionSensor, WinchController};
 use super::kinematic::{TipController, TipState};
+use super::landing::LandingSite;
 use super::mechanism::{build, AhcMechanism, GRAVITY};
 use super::metrics::{collect, RunSummary, Samples};
 use super::params::AhcParams;
@@ -174,6 +175,10 @@ pub fn run(
         fluid: &prm.fluid,
     };
     let p_hoist = t0 * Drum::rope_per_radian(winch) / winch_c.per_radian();
+    // The winch runs when it compensates or lowers onto a landing site.
+    let landing = prm.landing.depth > 0.0;
+    let winch_compensates = matches!(mode, Mode::PrimaryWinch | Mode::SecondaryWinch);
+    let winch_braked = !(winch_compensates || landing);
     let mut drive = if mode == Mode::SecondaryWinch {
         WinchDrive::Secondary(SecondaryWinch::new(
             winch,
@@ -213,6 +218,16 @@ pub fn run(
         world(&base0, am.mech.point(am.tip.0, am.tip.1)),
         world(&base0, am.mech.point(am.payload, Vec3::ZERO)),
     );
+    let mut site = landing.then(|| {
+        LandingSite::new(
+            &mut am.mech,
+            am.payload,
+            &prm.landing,
+            payload0,
+            base0.as_ref(),
+            prm.rope.initial_length,
+        )
+    });
     let mut samples = Samples::new(
         prm.cycle.settle_time,
         prm.cycle.initial_sway,
@@ -249,13 +264,29 @@ pub fn run(
             drum.payout,
             drum.payout_rate(winch),
         );
-        let u_winch = match (&drive, mode) {
-            (_, Mode::Off | Mode::CraneKinematic) => 0.0,
-            (WinchDrive::Secondary(sw), _) => {
-                let payout_ref = controller.set_point(&prm.ahc, measured, drum.payout_rate(winch), dt);
-                sw.command(winch, &prm.secondary, &prm.supply, payout_ref, rope_t)
+        // The winch's rope-speed set point: the heave feedforward when it
+        // compensates, plus the lowering onto a landing site.
+        let lowering = match &site {
+            Some(s) if t >= prm.cycle.settle_time && drum.payout < s.final_payout => {
+                prm.landing.lowering_speed
             }
-            (WinchDrive::Valve(_), _) => controller.command(&prm.ahc, measured, drum.payout_rate(winch), dt),
+            _ => 0.0,
+        };
+        let payout_ref = if winch_compensates { measured } else { 0.0 } + lowering;
+        let u_winch = match &drive {
+            _ if winch_braked => 0.0,
+            WinchDrive::Secondary(sw) => {
+                let speed = controller.set_point(&prm.ahc, payout_ref, drum.payout_rate(winch), dt);
+                sw.command(winch, &prm.secondary, &prm.supply, speed, rope_t)
+            }
+            WinchDrive::Valve(_) => controller.command(&prm.ahc, payout_ref, drum.payout_rate(winch), dt),
+        };
+        let pad_force = match &mut site {
+            Some(s) => {
+                s.place(&mut am.mech, base.as_ref());
+                s.force(&am.mech, &prm.landing, payload_w.y)
+            }
+            None => Vec3::ZERO,
         };
         let u_derrick = if mode == Mode::CraneKinematic || prm.ahc.anti_sway > 0.0 {
             let theta = am.derrick_joints.map(|j| am.mech.joint_angle(j));
@@ -323,6 +354,7 @@ pub fn run(
             row[Ch::P3_JIB as usize] = axes[1].p[2];
             row[Ch::X_BOOM as usize] = lengths[0];
             row[Ch::X_JIB as usize] = lengths[1];
+            row[Ch::CONTACT_FORCE as usize] = pad_force.length();
             rec.push(t, &row);
         }
         samples.sample(
@@ -353,6 +385,9 @@ pub fn run(
             );
         }
         am.rope.apply(&mut am.mech, &rope_kin, -rope_t);
+        if site.is_some() {
+            am.mech.add_force_at(am.payload, Vec3::ZERO, pad_force);
+        }
         if let Some(b) = &base {
             apply_base_motion(&mut am.mech, b, g_world);
         }
@@ -395,7 +430,7 @@ pub fn run(
                     &prm.rope,
                     prm.payload.mass,
                     pv,
-                    mode.winch_braked(),
+                    winch_braked,
                 );
             }
             WinchDrive::Secondary(sw) => sw.step(
@@ -427,6 +462,11 @@ pub fn run(
     }
     let winch_energy = drive.energy();
     let energy = axes[0].energy.supply + axes[1].energy.supply + winch_energy.supply;
-    let summary = samples.finish(energy, winch_energy.shaft_work);
+    let mut summary = samples.finish(energy, winch_energy.shaft_work);
+    summary.landing = site.map(|s| super::metrics::LandingSummary {
+        velocity: s.landing_velocity,
+        peak_force: s.peak_force,
+        relifts: s.relifts,
+    });
     Ok((summary, rec.finish()))
 }
