@@ -26,7 +26,7 @@ pub enum Mode {
 
 impl Mode {
     /// The mode of `ahc.mode` (0 off, 1 primary winch, 2 secondary winch,
-    /// 3 crane-kinematic), rounded to the nearest.
+    /// 3 crane-kinematic; `super::validate` refuses fractions).
     pub fn of(c: &Compensation) -> Self {
         match c.mode.round() as i64 {
             i64::MIN..=0 => Mode::Off,

@@ -67,6 +67,12 @@ pub fn validate(prm: &AhcParams) -> Result<(), ModelError> {
             ));
         }
     }
+    if prm.ahc.mode.fract() != 0.0 {
+        return bad(format!(
+            "ahc.mode = {}: must be 0 (off), 1 (primary winch), 2 (secondary winch) or 3 (crane-kinematic)",
+            prm.ahc.mode
+        ));
+    }
     if prm.cycle.settle_time >= prm.cycle.duration {
         return bad(format!(
             "cycle.settle_time = {} s must be shorter than cycle.duration = {} s",
