@@ -76,25 +76,29 @@ fn finds(cause: &str, path: &str, lo: f64, hi: f64) {
 }
 
 macro_rules! planted {
-    ($($test:ident: $cause:literal, $path:literal, $lo:expr, $hi:expr;)*) => {
-        $( #[test] fn $test() { finds($cause, $path, $lo, $hi); } )*
+    ($($(#[$attr:meta])* $test:ident: $cause:literal, $path:literal, $lo:expr, $hi:expr;)*) => {
+        $( #[test] $(#[$attr])* fn $test() { finds($cause, $path, $lo, $hi); } )*
     };
 }
 
+// CI runs one cause of each family (structure, fluid, friction, CBV, valve,
+// payload, sensors); `cargo test --release -p scenarios --test diagnose --
+// --ignored` the other seven (each a whole diagnosis over every cause: the
+// fourteen took most of this binary's ~20 min on 2 cores).
 planted! {
     finds_flexibility: "flexibility", "geometry.bending_compliance", 8e-8, 3e-7;
     finds_bulk_modulus: "bulk_modulus", "fluid.bulk_modulus", 4e8, 8e8;
-    finds_hose_compliance: "hose_compliance", "hoses.compliance", 5e-13, 3e-12;
+    #[ignore] finds_hose_compliance: "hose_compliance", "hoses.compliance", 5e-13, 3e-12;
     finds_friction_static: "friction_static", "cylinder.friction.fs", 2000.0, 6000.0;
-    finds_friction_pressure: "friction_pressure", "cylinder.friction.cp", 0.04, 0.08;
-    finds_friction_stribeck: "friction_stribeck", "cylinder.friction.stribeck_excess", 3000.0, 8000.0;
+    #[ignore] finds_friction_pressure: "friction_pressure", "cylinder.friction.cp", 0.04, 0.08;
+    #[ignore] finds_friction_stribeck: "friction_stribeck", "cylinder.friction.stribeck_excess", 3000.0, 8000.0;
     finds_cbv_pilot_ratio: "cbv_pilot_ratio", "cbv.psi", 1.5, 2.5;
-    finds_cbv_cracking: "cbv_cracking", "cbv.p_crack", 2.05e7, 2.25e7;
-    finds_valve_bandwidth: "valve_bandwidth", "dcv.spool.natural_frequency", 10.0, 20.0;
+    #[ignore] finds_cbv_cracking: "cbv_cracking", "cbv.p_crack", 2.05e7, 2.25e7;
+    #[ignore] finds_valve_bandwidth: "valve_bandwidth", "dcv.spool.natural_frequency", 10.0, 20.0;
     finds_valve_deadband: "valve_deadband", "dcv.command_deadband", 0.05, 0.15;
     finds_payload_mass: "payload_mass", "geometry.mass", 3500.0, 4500.0;
-    finds_payload_cog: "payload_cog", "geometry.cog_distance", 4.2, 4.6;
-    finds_internal_leakage: "internal_leakage", "cylinder.leakage", 1e-12, 5e-12;
+    #[ignore] finds_payload_cog: "payload_cog", "geometry.cog_distance", 4.2, 4.6;
+    #[ignore] finds_internal_leakage: "internal_leakage", "cylinder.leakage", 1e-12, 5e-12;
     finds_sensor_lag: "sensor_lag", "sensors.lag", 0.02, 0.08;
 }
 
