@@ -81,12 +81,13 @@ macro_rules! planted {
     };
 }
 
-// CI runs one cause of each family (structure, fluid, friction, CBV, valve,
-// payload, sensors); `cargo test --release -p scenarios --test diagnose --
-// --ignored` the other seven (each a whole diagnosis over every cause: the
-// fourteen took most of this binary's ~20 min on 2 cores).
+// CI runs three planted causes (fluid, friction, CBV) besides the offset,
+// no-effect, two-effect and two confusion tests: each is a whole diagnosis
+// over every cause, and with seven planted causes this binary alone took
+// 823 s of a 47 min CI on 2 cores. `cargo test --release -p scenarios
+// --test diagnose -- --ignored` runs the other thirteen.
 planted! {
-    finds_flexibility: "flexibility", "geometry.bending_compliance", 8e-8, 3e-7;
+    #[ignore] finds_flexibility: "flexibility", "geometry.bending_compliance", 8e-8, 3e-7;
     finds_bulk_modulus: "bulk_modulus", "fluid.bulk_modulus", 4e8, 8e8;
     #[ignore] finds_hose_compliance: "hose_compliance", "hoses.compliance", 5e-13, 3e-12;
     finds_friction_static: "friction_static", "cylinder.friction.fs", 2000.0, 6000.0;
@@ -95,11 +96,11 @@ planted! {
     finds_cbv_pilot_ratio: "cbv_pilot_ratio", "cbv.psi", 1.5, 2.5;
     #[ignore] finds_cbv_cracking: "cbv_cracking", "cbv.p_crack", 2.05e7, 2.25e7;
     #[ignore] finds_valve_bandwidth: "valve_bandwidth", "dcv.spool.natural_frequency", 10.0, 20.0;
-    finds_valve_deadband: "valve_deadband", "dcv.command_deadband", 0.05, 0.15;
-    finds_payload_mass: "payload_mass", "geometry.mass", 3500.0, 4500.0;
+    #[ignore] finds_valve_deadband: "valve_deadband", "dcv.command_deadband", 0.05, 0.15;
+    #[ignore] finds_payload_mass: "payload_mass", "geometry.mass", 3500.0, 4500.0;
     #[ignore] finds_payload_cog: "payload_cog", "geometry.cog_distance", 4.2, 4.6;
     #[ignore] finds_internal_leakage: "internal_leakage", "cylinder.leakage", 1e-12, 5e-12;
-    finds_sensor_lag: "sensor_lag", "sensors.lag", 0.02, 0.08;
+    #[ignore] finds_sensor_lag: "sensor_lag", "sensors.lag", 0.02, 0.08;
 }
 
 /// A sensor offset is estimated with every fit and reported as a finding
@@ -180,6 +181,7 @@ fn flexibility_is_not_bulk_modulus() {
 }
 
 #[test]
+#[ignore]
 fn static_friction_is_not_deadband() {
     told_apart(
         ("cylinder.friction.fs", 4000.0),
@@ -203,6 +205,7 @@ fn valve_lag_is_not_sensor_lag() {
 /// same data; with motion (the default experiments) they are told apart
 /// (`finds_payload_mass`, `finds_payload_cog`).
 #[test]
+#[ignore]
 fn says_so_when_experiments_cannot_separate() {
     let model = scenarios::models::find("boom").unwrap();
     let hold = |name: &str, x: f64| ExperimentSpec {
