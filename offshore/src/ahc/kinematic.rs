@@ -76,23 +76,17 @@ pub fn cylinder_levers(theta2: f64, theta3: f64) -> [f64; 2] {
     [boom, jib]
 }
 
-/// DCV command [-1, 1] that moves the cylinder of `sub` at `rate` [m/s]
-/// (positive extending): the pressure-compensated edge passes u C_v
+/// DCV command that moves the cylinder of `sub` at `rate` [m/s] (positive
+/// extending), not yet limited to [-1, 1] ([`TipController::commands`]
+/// scales both back together): the pressure-compensated edge passes u C_v
 /// sqrt(p0) (`engine::hydraulics::dcv_flows`, zero-lapped edges), into the
 /// piston side when extending and the rod side when retracting.
 pub fn valve_command(sub: &PcSubsystem, rate: f64) -> f64 {
-    unclamped_command(sub, rate).clamp(-1.0, 1.0)
-}
-
-/// [`valve_command`] before the clamp to [-1, 1].
-fn unclamped_command(sub: &PcSubsystem, rate: f64) -> f64 {
     let c = &sub.cylinder;
-    let area_piston = std::f64::consts::PI / 4.0 * c.piston_diameter.powi(2);
-    let area_rod = area_piston - std::f64::consts::PI / 4.0 * c.rod_diameter.powi(2);
     if rate >= 0.0 {
-        rate * area_piston / (sub.dcv.cv_pb * sub.dcv.p0.sqrt())
+        rate * c.piston_area() / (sub.dcv.cv_pb * sub.dcv.p0.sqrt())
     } else {
-        rate * area_rod / (sub.dcv.cv_pa * sub.dcv.p0.sqrt())
+        rate * c.rod_side_area() / (sub.dcv.cv_pa * sub.dcv.p0.sqrt())
     }
 }
 
@@ -135,7 +129,7 @@ impl TipController {
         let v = [c.anti_sway * tip.sway - c.reach_gain * tip.reach_error, up];
         let w = joint_rates(g, theta[0], theta[1], v, c.singular_sine);
         let lever = cylinder_levers(theta[0], theta[1]);
-        let u = [0, 1].map(|i| unclamped_command(subs[i], lever[i] * w[i]));
+        let u = [0, 1].map(|i| valve_command(subs[i], lever[i] * w[i]));
         // A saturated valve would break the ratio of the joint rates and
         // move the tip off the demanded direction (a luffing motion that
         // lifts the tip): both commands are scaled back together.

@@ -113,9 +113,7 @@ impl LandingSite {
                 self.touched = true;
                 self.landing_velocity = t.depth_rate;
             }
-            if self.lifted {
-                self.lifted = false;
-            }
+            self.lifted = false;
         } else if self.touched && !self.lifted && payload_z - l.payload_radius - self.top > RELIFT_GAP {
             self.lifted = true;
             self.relifts += 1;

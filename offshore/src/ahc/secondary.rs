@@ -41,10 +41,12 @@ pub struct SecondaryWinch {
 }
 
 impl SecondaryWinch {
-    /// At rest with `payout` [m] of rope and the swash plate holding the
-    /// static `tension` [N]; substeps of `h` [s], `substeps` per step.
+    /// At rest with `payout` [m] of rope and the swash plate of unit `s`
+    /// holding the static `tension` [N]; substeps of `h` [s], `substeps`
+    /// per step.
     pub fn new(
         w: &Winch,
+        s: &SecondaryControl,
         supply: &ConstantPressureSupply,
         payout: f64,
         tension: f64,
@@ -53,7 +55,7 @@ impl SecondaryWinch {
     ) -> Self {
         Self {
             drum: Drum { speed: 0.0, payout },
-            swash: holding_swash(w, supply, tension),
+            swash: holding_swash(s, supply, w, tension),
             energy: WinchEnergy::default(),
             flow: 0.0,
             h,
@@ -84,7 +86,7 @@ impl SecondaryWinch {
         let w_ref = -payout_ref / Drum::rope_per_radian(w);
         let k = s.speed_bandwidth * w.inertia * 2.0 * PI / (s.max_displacement * line_drop(supply));
         let friction = w.viscous_friction * w_ref;
-        let ff = holding_swash_with(s, supply, w, tension)
+        let ff = holding_swash(s, supply, w, tension)
             + friction * 2.0 * PI / (s.max_displacement * line_drop(supply));
         (ff + k * (w_ref - self.drum.speed)).clamp(-1.0, 1.0)
     }
@@ -140,14 +142,9 @@ fn line_drop(supply: &ConstantPressureSupply) -> f64 {
     supply.pressure - supply.tank_pressure
 }
 
-/// Swash plate [-] that holds `tension` [N] with the default unit size.
-fn holding_swash(w: &Winch, supply: &ConstantPressureSupply, tension: f64) -> f64 {
-    holding_swash_with(&SecondaryControl::default(), supply, w, tension)
-}
-
 /// Swash plate [-] whose torque alpha D dp / 2 pi balances the rope's
 /// `tension` [N] at the drum: alpha = 2 pi T r / (i D dp).
-fn holding_swash_with(s: &SecondaryControl, supply: &ConstantPressureSupply, w: &Winch, tension: f64) -> f64 {
+fn holding_swash(s: &SecondaryControl, supply: &ConstantPressureSupply, w: &Winch, tension: f64) -> f64 {
     2.0 * PI * tension * Drum::rope_per_radian(w) / (s.max_displacement * line_drop(supply))
 }
 
@@ -172,7 +169,7 @@ mod tests {
         let t0 = mass * 9.80665;
         let k = |payout| super::super::rope::stiffness(&rope, payout);
         let h = 1.25e-3;
-        let mut sw = SecondaryWinch::new(&w, &supply, 15.0, t0, h, 2);
+        let mut sw = SecondaryWinch::new(&w, &s, &supply, 15.0, t0, h, 2);
         // The payload is held at the static stretch; paying out at 0.5 m/s
         // slackens it, so the distance follows the payout (a payload that
         // keeps the rope's static stretch: lowered at constant speed).

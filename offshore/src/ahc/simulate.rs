@@ -182,6 +182,7 @@ pub fn run(
     let mut drive = if mode == Mode::SecondaryWinch {
         WinchDrive::Secondary(SecondaryWinch::new(
             winch,
+            &prm.secondary,
             &prm.supply,
             prm.rope.initial_length,
             t0,
