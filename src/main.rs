@@ -12,24 +12,8 @@
 //! * `cranesim optimize FILE` — a design optimised with the Complex-RF method;
 //! * `cranesim sensitivity [SCENARIO] [--base-samples N]` — Sobol' indices of every metric.
 
-pub(crate) mod batch_report;
-mod compare;
-mod diagnose;
-mod measure;
-mod models;
-mod operability;
-mod optimize;
-mod outputs;
-mod plots;
-mod report;
-mod run;
-mod sensitivity;
-mod signals;
-mod simulate;
-mod summarize;
-mod text_table;
-
 use clap::{Parser, Subcommand};
+use cranesim::*;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -46,11 +30,11 @@ enum Command {
     /// List the models and built-in scenarios.
     List,
     /// Run a scenario's batch of cycles in parallel, writing one Parquet row per cycle.
-    Run(crate::run::RunArgs),
+    Run(cranesim::run::RunArgs),
     /// Compare a model with measured data, name the cause of the discrepancy, measure the gain.
-    Diagnose(crate::diagnose::DiagnoseArgs),
+    Diagnose(cranesim::diagnose::DiagnoseArgs),
     /// Synthesise measured data from a model with planted effects, sensor noise and offsets.
-    Measure(crate::measure::MeasureArgs),
+    Measure(cranesim::measure::MeasureArgs),
     /// Summarise a results file: rows per status, per metric count, mean, sd, 5/50/95 % quantiles.
     Summarize {
         /// Results file of `cranesim run`.
@@ -60,7 +44,7 @@ enum Command {
         json: bool,
     },
     /// Write one self-contained HTML report of a results file: provenance, outcomes, distributions, sensitivity, time series.
-    Report(crate::batch_report::ReportArgs),
+    Report(cranesim::batch_report::ReportArgs),
     /// Compare two results files of the same model: distributions and differences of means with 95 % intervals.
     Compare {
         /// Results file A (the reference).
@@ -83,7 +67,7 @@ enum Command {
         force: bool,
     },
     /// The operability map of a sea-state study: the share of cycles within a metric's limit over two columns (default Hs and Tp), as SVG and a table
-    Operability(crate::operability::OperabilityArgs),
+    Operability(cranesim::operability::OperabilityArgs),
     /// Optimise a design with the Complex-RF method (paper III §5.2): an optimisation file (TOML) or a built-in (paper3-dcv, paper3-cbv-dcv).
     Optimize {
         /// The optimisation file.
@@ -102,7 +86,7 @@ enum Command {
         force: bool,
     },
     /// First-order and total Sobol' indices of every metric to the scenario's varied parameters (Saltelli design).
-    Sensitivity(crate::sensitivity::SensitivityArgs),
+    Sensitivity(cranesim::sensitivity::SensitivityArgs),
     /// Print a built-in scenario (a starting point for your own file).
     Show {
         /// Built-in scenario name.
@@ -160,30 +144,6 @@ enum Command {
     },
 }
 
-/// `cranesim merge OUT SHARD... [--force]`.
-fn merge_shards(out: &std::path::Path, shards: &[PathBuf], force: bool) -> Result<(), String> {
-    if out.extension().is_none_or(|e| e != "parquet") {
-        return Err(format!(
-            "{}: the merged file must be a .parquet file",
-            out.display()
-        ));
-    }
-    if out.exists() && !force {
-        return Err(format!(
-            "{}: the file exists; pass --force to overwrite it",
-            out.display()
-        ));
-    }
-    let command = std::env::args().collect::<Vec<_>>().join(" ");
-    let rows = scenarios::merge::merge(out, shards, &command)?;
-    println!(
-        "merged {} shard file(s), {rows} rows, into {}",
-        shards.len(),
-        out.display()
-    );
-    Ok(())
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -199,7 +159,7 @@ fn main() -> ExitCode {
             Err(e) => Err(e),
         },
         Command::Show { name } => run::show(&name),
-        Command::Merge { out, shards, force } => merge_shards(&out, &shards, force),
+        Command::Merge { out, shards, force } => merge::run(&out, &shards, force),
         Command::Optimize {
             file,
             out,

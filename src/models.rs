@@ -27,33 +27,45 @@ pub fn print_list() {
 /// `max`, `source`, `description`) and `presets` (`name`, `description`,
 /// `values`: a list of `{path, value}` in the preset's order).
 pub fn print_params(model: &dyn Model, json: bool) {
-    let entries = model.parameters();
-    let presets = model.presets();
     if json {
-        let presets: Vec<_> = presets
-            .iter()
-            .map(|p| {
-                let values: Vec<_> = p
-                    .values
-                    .iter()
-                    .map(|(path, value)| serde_json::json!({"path": path, "value": value}))
-                    .collect();
-                serde_json::json!({"name": p.name, "description": p.description, "values": values})
-            })
-            .collect();
-        let list: Vec<_> = entries
-            .iter()
-            .map(|e| {
-                serde_json::json!({
-                    "path": e.path, "unit": e.info.unit, "default": e.value,
-                    "min": e.info.min, "max": e.info.max, "source": e.info.source, "description": e.info.doc,
-                })
-            })
-            .collect();
-        let all = serde_json::json!({"model": model.name(), "parameters": list, "presets": presets});
+        let all = params_json(model);
         println!("{}", serde_json::to_string_pretty(&all).expect("serialisable"));
         return;
     }
+    print_params_table(model);
+}
+
+/// What `cranesim params MODEL --json` prints: `model`, `parameters` and
+/// `presets` (see [`print_params`]).
+pub fn params_json(model: &dyn Model) -> serde_json::Value {
+    let entries = model.parameters();
+    let presets = model.presets();
+    let presets: Vec<_> = presets
+        .iter()
+        .map(|p| {
+            let values: Vec<_> = p
+                .values
+                .iter()
+                .map(|(path, value)| serde_json::json!({"path": path, "value": value}))
+                .collect();
+            serde_json::json!({"name": p.name, "description": p.description, "values": values})
+        })
+        .collect();
+    let list: Vec<_> = entries
+        .iter()
+        .map(|e| {
+            serde_json::json!({
+                "path": e.path, "unit": e.info.unit, "default": e.value,
+                "min": e.info.min, "max": e.info.max, "source": e.info.source, "description": e.info.doc,
+            })
+        })
+        .collect();
+    serde_json::json!({"model": model.name(), "parameters": list, "presets": presets})
+}
+
+fn print_params_table(model: &dyn Model) {
+    let entries = model.parameters();
+    let presets = model.presets();
     let w = entries.iter().map(|e| e.path.len()).max().unwrap_or(4);
     println!(
         "{:<w$}  {:<14} {:>12}  {:<25} source / description",
@@ -90,11 +102,7 @@ pub fn print_params(model: &dyn Model, json: bool) {
 pub fn print_metrics(model: &dyn Model, json: bool) {
     let metrics = model.metrics();
     if json {
-        let list: Vec<_> = metrics
-            .iter()
-            .map(|m| serde_json::json!({"name": m.name, "unit": m.unit, "description": m.doc}))
-            .collect();
-        let all = serde_json::json!({"model": model.name(), "metrics": list});
+        let all = metrics_json(model);
         println!("{}", serde_json::to_string_pretty(&all).expect("serialisable"));
         return;
     }
@@ -108,4 +116,15 @@ pub fn print_metrics(model: &dyn Model, json: bool) {
         "({} metrics; keep some with `metrics = [...]` in a scenario, all by default)",
         metrics.len()
     );
+}
+
+/// What `cranesim metrics MODEL --json` prints: `{model, metrics: [{name,
+/// unit, description}]}`.
+pub fn metrics_json(model: &dyn Model) -> serde_json::Value {
+    let list: Vec<_> = model
+        .metrics()
+        .iter()
+        .map(|m| serde_json::json!({"name": m.name, "unit": m.unit, "description": m.doc}))
+        .collect();
+    serde_json::json!({"model": model.name(), "metrics": list})
 }

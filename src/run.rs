@@ -68,6 +68,11 @@ pub struct RunArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+    /// Run inside a host process (the Python package): no SIGINT/SIGTERM
+    /// handlers of our own (they would take Ctrl-C from the interpreter) and
+    /// no summary line on stdout. Not a flag of the command line.
+    #[arg(skip)]
+    pub in_process: bool,
 }
 
 /// Default of `--max-failed`: more than half of the rows failed.
@@ -318,7 +323,9 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
     .map(|(k, v)| (k.to_string(), v))
     .collect();
     let stop = Arc::new(AtomicUsize::new(0));
-    crate::signals::install(&stop)?;
+    if !args.in_process {
+        crate::signals::install(&stop)?;
+    }
     let cfg = RunConfig {
         jobs,
         out: out.clone(),
@@ -370,6 +377,9 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
             resume.join(" ")
         );
         return Ok(code as u8);
+    }
+    if args.in_process {
+        return too_many_failed(&out, args.max_failed);
     }
     let counts: Vec<String> = summary.counts.iter().map(|(s, n)| format!("{n} {s}")).collect();
     let resumed = (range.1 - range.0) - summary.simulated;

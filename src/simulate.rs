@@ -1,7 +1,7 @@
 //! `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet [--force]] [--json]`.
 
 use engine::params::ParamError;
-use engine::sim::RunOptions;
+use engine::sim::{CycleOutput, Model, RunOptions};
 use std::path::Path;
 
 /// Parses `path=value` overrides, naming the bad one on error.
@@ -25,6 +25,45 @@ pub fn parse_overrides(set: &[String]) -> Result<Vec<(String, f64)>, String> {
 
 pub use scenarios::set_file::read_set_file;
 
+/// The overrides of one cycle, in the order they apply: the preset's, the
+/// set file's `[set]`, then `set` (a later value of a path wins).
+pub fn overrides(
+    model: &dyn Model,
+    preset: Option<&str>,
+    set_file: Option<&Path>,
+    set: Vec<(String, f64)>,
+) -> Result<Vec<(String, f64)>, String> {
+    let mut overrides = match preset {
+        Some(name) => engine::sim::preset_overrides(model, name)?,
+        None => Vec::new(),
+    };
+    if let Some(f) = set_file {
+        overrides.extend(read_set_file(f)?);
+    }
+    overrides.extend(set);
+    Ok(overrides)
+}
+
+/// A cycle's metrics as (name, unit, value): every metric the model
+/// declares, in its order, `None` where the run left it out as not
+/// applicable, then any the run added beyond the declaration.
+pub fn metric_values(
+    model: &dyn Model,
+    result: &CycleOutput,
+) -> Vec<(&'static str, &'static str, Option<f64>)> {
+    let mut out: Vec<(&'static str, &'static str, Option<f64>)> = model
+        .metrics()
+        .iter()
+        .map(|d| (d.name, d.unit, result.metric(d.name)))
+        .collect();
+    for m in &result.metrics {
+        if !out.iter().any(|(n, _, _)| *n == m.name) {
+            out.push((m.name, m.unit, Some(m.value)));
+        }
+    }
+    out
+}
+
 /// Runs one cycle (the model's defaults, then the preset, then `set`) and
 /// reports it; `out` is the channel file and whether it may be overwritten.
 pub fn run(
@@ -37,14 +76,7 @@ pub fn run(
     json: bool,
 ) -> Result<(), String> {
     let model = crate::models::find(model)?;
-    let mut overrides = match preset {
-        Some(name) => engine::sim::preset_overrides(model, name)?,
-        None => Vec::new(),
-    };
-    if let Some(f) = set_file {
-        overrides.extend(read_set_file(f)?);
-    }
-    overrides.extend(parse_overrides(set)?);
+    let overrides = overrides(model, preset, set_file, parse_overrides(set)?)?;
     if let Some((path, force)) = out {
         engine::output::check_output_file(path, "--out")?;
         crate::outputs::check_parquet_name(path, "--out")?;
@@ -90,18 +122,9 @@ pub fn run(
         // applicable (e.g. a tracking error in open loop) is null.
         let mut obj = serde_json::Map::new();
         let mut units = serde_json::Map::new();
-        for d in model.metrics() {
-            let value = result
-                .metric(d.name)
-                .map_or(serde_json::Value::Null, |v| serde_json::json!(v));
-            obj.insert(d.name.to_string(), value);
-            units.insert(d.name.to_string(), serde_json::json!(d.unit));
-        }
-        for m in &result.metrics {
-            if !obj.contains_key(m.name) {
-                obj.insert(m.name.to_string(), serde_json::json!(m.value));
-                units.insert(m.name.to_string(), serde_json::json!(m.unit));
-            }
+        for (name, unit, value) in metric_values(model, &result) {
+            obj.insert(name.to_string(), serde_json::json!(value));
+            units.insert(name.to_string(), serde_json::json!(unit));
         }
         obj.insert("units".to_string(), serde_json::Value::Object(units));
         println!("{}", serde_json::Value::Object(obj));

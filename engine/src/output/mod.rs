@@ -202,6 +202,12 @@ pub fn write_recording(
     recording: &Recording,
     metadata: &[(String, String)],
 ) -> Result<(), String> {
+    write_batch(path, &recording_batch(recording)?, metadata)
+}
+
+/// `recording` as one Arrow batch: `t` [s], then a Float64 column per
+/// channel, each field carrying its unit and description.
+pub fn recording_batch(recording: &Recording) -> Result<RecordBatch, String> {
     let mut columns = vec![(
         field_with_unit("t", "s", "simulated time", false),
         recording.time.as_slice(),
@@ -212,7 +218,18 @@ pub fn write_recording(
             col.as_slice(),
         ));
     }
-    write_columns(path, &columns, metadata)
+    columns_batch(&columns)
+}
+
+/// Equally long Float64 `columns` (field, values) as one Arrow batch.
+pub fn columns_batch(columns: &[(Field, &[f64])]) -> Result<RecordBatch, String> {
+    let fields: Vec<Field> = columns.iter().map(|(f, _)| f.clone()).collect();
+    let arrays: Vec<ArrayRef> = columns
+        .iter()
+        .map(|(_, v)| Arc::new(Float64Array::from(v.to_vec())) as ArrayRef)
+        .collect();
+    let schema: SchemaRef = Arc::new(Schema::new(fields));
+    RecordBatch::try_new(schema, arrays).map_err(|e| e.to_string())
 }
 
 /// Writes equally long Float64 `columns` (field, values) to `path` as one
@@ -222,15 +239,14 @@ pub fn write_columns(
     columns: &[(Field, &[f64])],
     metadata: &[(String, String)],
 ) -> Result<(), String> {
-    let fields: Vec<Field> = columns.iter().map(|(f, _)| f.clone()).collect();
-    let arrays: Vec<ArrayRef> = columns
-        .iter()
-        .map(|(_, v)| Arc::new(Float64Array::from(v.to_vec())) as ArrayRef)
-        .collect();
-    let schema: SchemaRef = Arc::new(Schema::new(fields));
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())?;
-    let mut file = ParquetFile::create(path, &schema, metadata)?;
-    file.write(&batch)?;
+    write_batch(path, &columns_batch(columns)?, metadata)
+}
+
+/// Writes `batch` to `path` as one Parquet row group (via a temporary file
+/// and rename).
+fn write_batch(path: &Path, batch: &RecordBatch, metadata: &[(String, String)]) -> Result<(), String> {
+    let mut file = ParquetFile::create(path, &batch.schema(), metadata)?;
+    file.write(batch)?;
     file.finish()
 }
 

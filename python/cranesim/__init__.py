@@ -1,0 +1,166 @@
+"""cranesim in Python: the models, one cycle, a Monte-Carlo batch and shard
+merging, run in this process by the same code as the ``cranesim`` command
+line (so the same numbers and the same one-line error messages).
+
+    >>> import cranesim
+    >>> [name for name, _ in cranesim.models()][:2]
+    >>> sim = cranesim.simulate("boom", set={"geometry.mass": 3000})
+    >>> sim.metrics.to_pylist()[0]["supply_energy"]        # J
+    >>> sim.timeseries.column("p_a")                         # Pa, one sample per 0.01 s
+    >>> table = cranesim.run("boom-robustness", cycles=8, jobs=2)
+
+Tables are ``pyarrow.Table``; ``polars.from_arrow(table)`` takes them
+without a copy. Each field's unit is in its metadata (``b"unit"``). Errors
+are :class:`CranesimError` (a ``ValueError``) with the CLI's message. The
+GIL is released while a cycle or a batch runs.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import warnings
+from typing import Iterable, Mapping, NamedTuple, Optional, Tuple, Union
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from . import _cranesim
+from ._cranesim import CranesimError, __version__
+
+__all__ = [
+    "CranesimError",
+    "Simulation",
+    "__version__",
+    "merge",
+    "metrics",
+    "models",
+    "params",
+    "run",
+    "simulate",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class Simulation(NamedTuple):
+    """One simulated cycle."""
+
+    metrics: pa.Table
+    """One row, a float64 column per metric (null where it does not apply)."""
+    timeseries: pa.Table
+    """``t`` [s] and a float64 column per recorded channel."""
+
+
+def models() -> list[tuple[str, str]]:
+    """The models, as (name, description), as ``cranesim list`` shows them."""
+    return _cranesim.models()
+
+
+def params(model: str) -> list[dict]:
+    """The parameters of ``model``: one dict per dotted path with ``path``,
+    ``unit``, ``default``, ``min``, ``max``, ``source``, ``description``
+    (``cranesim params MODEL --json``'s ``parameters``)."""
+    return json.loads(_cranesim.params_json(model))["parameters"]
+
+
+def presets(model: str) -> list[dict]:
+    """The presets of ``model`` (``name``, ``description``, ``values``)."""
+    return json.loads(_cranesim.params_json(model))["presets"]
+
+
+def metrics(model: str) -> list[dict]:
+    """The metrics of ``model`` (``name``, ``unit``, ``description``)."""
+    return json.loads(_cranesim.metrics_json(model))["metrics"]
+
+
+def simulate(
+    model: str,
+    set: Optional[Mapping[str, float]] = None,
+    preset: Optional[str] = None,
+    set_file: Optional[PathLike] = None,
+    record_interval: float = 0.01,
+) -> Simulation:
+    """One cycle of ``model``, as ``cranesim simulate MODEL [--preset P]
+    [--set-file F] [--set path=value]... --out ts.parquet``: the defaults,
+    then the preset, then the file's ``[set]``, then ``set``. Channels are
+    recorded every ``record_interval`` seconds."""
+    m, ts = _cranesim.simulate(
+        model,
+        {str(k): float(v) for k, v in (set or {}).items()},
+        preset,
+        None if set_file is None else os.fspath(set_file),
+        float(record_interval),
+    )
+    return Simulation(pa.table(m), pa.table(ts))
+
+
+def run(
+    scenario: PathLike,
+    cycles: Optional[int] = None,
+    shard: Optional[Tuple[int, int]] = None,
+    jobs: Optional[int] = None,
+    *,
+    seed: Optional[int] = None,
+    out: Optional[PathLike] = None,
+    timeseries: Optional[PathLike] = None,
+    set: Optional[Mapping[str, float]] = None,
+    preset: Optional[str] = None,
+    set_file: Optional[PathLike] = None,
+    resume: bool = False,
+    force: bool = False,
+    max_failed: float = 0.5,
+    progress: bool = False,
+) -> pa.Table:
+    """A Monte-Carlo batch, as ``cranesim run SCENARIO [--cycles N] [--shard
+    K/N] [--jobs J] ...``; returns the results table (one row per cycle and
+    model). ``scenario`` is a built-in name or a scenario file. With ``out``
+    the table is also written there as Parquet (and ``resume=True`` continues
+    an interrupted run of the same arguments); without it a temporary file
+    is used and removed. ``shard=(k, n)`` runs the k-th (1-based) of n
+    disjoint slices. ``progress`` draws the progress bar on stderr. More
+    failed rows than ``max_failed`` (a fraction) give a ``RuntimeWarning``;
+    the table is returned all the same."""
+    if shard is not None:
+        k, n = shard
+        shard = (int(k), int(n))
+    args = dict(
+        cycles=cycles,
+        seed=seed,
+        jobs=jobs,
+        shard=shard,
+        set={str(k): float(v) for k, v in (set or {}).items()},
+        preset=preset,
+        set_file=None if set_file is None else os.fspath(set_file),
+        timeseries=None if timeseries is None else os.fspath(timeseries),
+        resume=resume,
+        force=force,
+        max_failed=float(max_failed),
+        progress=progress,
+    )
+    scenario = os.fspath(scenario)
+    if out is not None:
+        return _run_into(scenario, os.fspath(out), args)
+    with tempfile.TemporaryDirectory(prefix="cranesim-run-") as tmp:
+        return _run_into(scenario, os.path.join(tmp, "results.parquet"), args)
+
+
+def _run_into(scenario: str, out: str, args: dict) -> pa.Table:
+    code, path = _cranesim.run(scenario, out, **args)
+    if code != 0:
+        warnings.warn(
+            f"more rows of {path} failed than max_failed={args['max_failed']} allows "
+            f"(`cranesim summarize {path}` lists the reasons)",
+            RuntimeWarning,
+            stacklevel=3,
+        )
+    # Read into memory, so the table outlives a temporary file.
+    return pq.read_table(path, memory_map=False)
+
+
+def merge(out: PathLike, shards: Iterable[PathLike], force: bool = False) -> int:
+    """``cranesim merge OUT SHARD...``: checks that the shard files are the
+    complete, disjoint slices of one run and writes the table the unsharded
+    run writes; returns the number of rows."""
+    return _cranesim.merge(os.fspath(out), [os.fspath(s) for s in shards], force)
