@@ -108,7 +108,7 @@ def run(
     set: Optional[Mapping[str, float]] = None,
     preset: Optional[str] = None,
     set_file: Optional[PathLike] = None,
-    resume: bool = False,
+    resume: Union[bool, str] = False,
     force: bool = False,
     max_failed: float = 0.5,
     progress: bool = False,
@@ -117,7 +117,9 @@ def run(
     K/N] [--jobs J] ...``; returns the results table (one row per cycle and
     model). ``scenario`` is a built-in name or a scenario file. With ``out``
     the table is also written there as Parquet (and ``resume=True`` continues
-    an interrupted run of the same arguments); without it a temporary file
+    an interrupted run of the same arguments, ``resume="auto"`` when an
+    earlier attempt left parts or the finished file: a task re-run after its
+    worker died); without it a temporary file
     is used and removed. ``shard=(k, n)`` runs the k-th (1-based) of n
     disjoint slices. ``progress`` draws the progress bar on stderr. More
     failed rows than ``max_failed`` (a fraction) give a ``RuntimeWarning``;
@@ -134,7 +136,7 @@ def run(
         preset=preset,
         set_file=None if set_file is None else os.fspath(set_file),
         timeseries=None if timeseries is None else os.fspath(timeseries),
-        resume=resume,
+        resume=resume if resume == "auto" else ("yes" if resume else "no"),
         force=force,
         max_failed=float(max_failed),
         progress=progress,

@@ -137,7 +137,7 @@ fn simulate(
 /// code is 0, or 3 when more rows failed than `max_failed` allows (the file
 /// is written all the same).
 #[pyfunction]
-#[pyo3(signature = (scenario, out, cycles=None, seed=None, jobs=None, shard=None, set=None, preset=None, set_file=None, timeseries=None, resume=false, force=false, max_failed=0.5, progress=false))]
+#[pyo3(signature = (scenario, out, cycles=None, seed=None, jobs=None, shard=None, set=None, preset=None, set_file=None, timeseries=None, resume="no", force=false, max_failed=0.5, progress=false))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -151,11 +151,19 @@ fn run(
     preset: Option<String>,
     set_file: Option<PathBuf>,
     timeseries: Option<PathBuf>,
-    resume: bool,
+    resume: &str,
     force: bool,
     max_failed: f64,
     progress: bool,
 ) -> PyResult<(u8, PathBuf)> {
+    // `auto`: resume when an earlier attempt left parts or the finished
+    // file (a task re-run after its worker died), as `--shard auto` does.
+    let resume = match resume {
+        "yes" => true,
+        "no" => false,
+        "auto" => scenarios::parts::partial_dir(&out).exists() || out.exists(),
+        other => return Err(err(format!("resume `{other}`: True, False or \"auto\""))),
+    };
     let mut set: Vec<(String, f64)> = set.unwrap_or_default().into_iter().collect();
     set.sort_by(|a, b| a.0.cmp(&b.0));
     let args = cranesim::run::RunArgs {

@@ -1,0 +1,148 @@
+"""The Python package against the command line (issue 14 item 5): the same
+numbers (bit for bit), the same error messages, the GIL released.
+
+Run by tests/python_package.rs with CRANESIM_BIN set to the binary cargo
+built; needs `pip install ./python` (scripts/test does it).
+"""
+
+import json
+import os
+import subprocess
+import threading
+import time
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+import cranesim
+
+BIN = os.environ.get("CRANESIM_BIN", "cranesim")
+
+
+def cli(*args, ok=True):
+    p = subprocess.run([BIN, *args], capture_output=True, text=True)
+    if ok:
+        assert p.returncode == 0, p.stderr
+    return p
+
+
+def test_models_and_params_match_the_cli():
+    listed = cli("list").stdout
+    for name, description in cranesim.models():
+        assert name in listed and description in listed
+    for model in ("boom", "ahc"):
+        want = json.loads(cli("params", model, "--json").stdout)
+        assert cranesim.params(model) == want["parameters"]
+        assert cranesim.presets(model) == want["presets"]
+        assert cranesim.metrics(model) == json.loads(cli("metrics", model, "--json").stdout)["metrics"]
+
+
+def test_simulate_gives_the_cli_numbers(tmp_path):
+    set_ = {"geometry.mass": 3500.0, "cbv.psi": 4.0}
+    ts_file = tmp_path / "ts.parquet"
+    args = [f"--set={k}={v}" for k, v in set_.items()]
+    want = json.loads(cli("simulate", "boom", *args, "--json", "--out", str(ts_file)).stdout)
+    sim = cranesim.simulate("boom", set=set_)
+    row = sim.metrics.to_pylist()[0]
+    units = want.pop("units")
+    assert row == want  # floats equal bit for bit (JSON round-trips f64)
+    for name, unit in units.items():
+        assert sim.metrics.schema.field(name).metadata[b"unit"] == unit.encode()
+    assert sim.timeseries.equals(pq.read_table(ts_file))
+
+
+def test_simulate_with_a_preset_and_an_absent_metric():
+    # The preset first, then `set`; a metric that does not apply (no swing
+    # set, so no sway decay time) is null on both sides, not NaN.
+    want = json.loads(
+        cli("simulate", "ahc", "--preset", "uncompensated", "--set", "cycle.duration=15", "--json").stdout
+    )
+    want.pop("units")
+    got = cranesim.simulate("ahc", preset="uncompensated", set={"cycle.duration": 15}).metrics.to_pylist()[0]
+    assert got == want
+    assert got["sway_decay_time"] is None
+
+
+def _data(table):
+    """The table's columns and values, without the file's metadata (which
+    records the command that wrote it)."""
+    return pa.Table.from_arrays(table.columns, names=table.column_names)
+
+
+def test_run_and_shards_give_the_cli_table(tmp_path):
+    whole = tmp_path / "cli.parquet"
+    cli("run", "boom-robustness", "--cycles", "6", "--jobs", "2", "--quiet", "--out", str(whole))
+    want = pq.read_table(whole)
+    got = cranesim.run("boom-robustness", cycles=6, jobs=2)
+    assert _data(got).equals(_data(want))
+    # Sharded in Python, merged in Python: the unsharded CLI table.
+    shards = [
+        tmp_path / f"s{k}.parquet" for k in (1, 2, 3)
+    ]
+    for k, path in enumerate(shards, start=1):
+        part = cranesim.run("boom-robustness", cycles=6, shard=(k, 3), jobs=1, out=path)
+        assert part.num_rows == 2
+    merged = tmp_path / "merged.parquet"
+    assert cranesim.merge(merged, shards) == 6
+    assert _data(pq.read_table(merged)).equals(_data(want))
+    # resume="auto" on a finished file leaves it as it is.
+    again = cranesim.run("boom-robustness", cycles=6, shard=(1, 3), jobs=1, out=shards[0], resume="auto")
+    assert again.equals(pq.read_table(shards[0]))
+
+
+def _cli_error(*args):
+    p = cli(*args, ok=False)
+    assert p.returncode != 0
+    return p.stderr.strip().removeprefix("error: ")
+
+
+def test_errors_are_the_cli_messages(tmp_path):
+    cases = [
+        (lambda: cranesim.simulate("crane9"), ("simulate", "crane9")),
+        (lambda: cranesim.simulate("boom", set={"cbv.psi": -1}), ("simulate", "boom", "--set", "cbv.psi=-1")),
+        (lambda: cranesim.simulate("boom", preset="nope"), ("simulate", "boom", "--preset", "nope")),
+        (lambda: cranesim.params("crane9"), ("params", "crane9")),
+        (
+            lambda: cranesim.run("boom-robustness", cycles=4, shard=(5, 4)),
+            ("run", "boom-robustness", "--cycles", "4", "--shard", "5/4"),
+        ),
+        (lambda: cranesim.run("no-such-scenario"), ("run", "no-such-scenario")),
+        (
+            lambda: cranesim.merge(tmp_path / "m.parquet", [tmp_path / "absent.parquet"]),
+            ("merge", str(tmp_path / "m.parquet"), str(tmp_path / "absent.parquet")),
+        ),
+    ]
+    for call, args in cases:
+        with pytest.raises(cranesim.CranesimError) as e:
+            call()
+        assert isinstance(e.value, ValueError)
+        assert str(e.value) == _cli_error(*args), args
+
+
+def test_the_gil_is_released_while_simulating():
+    """A Python thread counts while another simulates: with the GIL held
+    through the cycle the counter would stand still."""
+    counts = []
+    done = threading.Event()
+
+    def count():
+        n = 0
+        while not done.is_set():
+            n += 1
+            if n % 1000 == 0:
+                counts.append((time.perf_counter(), n))
+
+    t = threading.Thread(target=count, daemon=True)
+    t.start()
+    try:
+        time.sleep(0.05)
+        start = time.perf_counter()
+        cranesim.simulate("boom", set={"cycle.hold_time": 20})
+        end = time.perf_counter()
+    finally:
+        done.set()
+        t.join()
+    during = [n for (when, n) in counts if start < when < end]
+    assert end - start > 0.1, "the cycle is too short to tell"
+    assert len(during) > 10, f"the counter advanced {len(during)} times during a {end - start:.2f} s cycle"
