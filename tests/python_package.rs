@@ -1,8 +1,12 @@
 //! The Python package (issue 14 item 5) against this build's binary:
 //! `python/tests/test_cranesim.py` (pytest) compares `cranesim.simulate`,
 //! `run`, `merge`, the parameter listings and the error messages with the
-//! command line's, and checks that the GIL is released while simulating.
-//! Needs `pip install ./python pytest` (`scripts/test` does it).
+//! command line's, and checks that the GIL is released while simulating;
+//! `python/tests/test_dask.py` runs `examples/dask/run_shards.py` on a real
+//! Dask scheduler with two workers on localhost, one of them killed inside a
+//! shard, and compares the merged table with the single-machine run.
+//! Needs `pip install ./python pytest "dask[distributed]"` (`scripts/test`
+//! does it).
 
 use std::process::Command;
 
@@ -11,19 +15,19 @@ fn python() -> String {
 }
 
 #[test]
-fn python_package_gives_the_command_line_numbers_and_messages() {
+fn python_package_and_dask_driver_give_the_command_line_tables() {
     let root = env!("CARGO_MANIFEST_DIR");
     let check = Command::new(python())
-        .args(["-c", "import cranesim, pytest, pyarrow"])
+        .args(["-c", "import cranesim, pytest, pyarrow, distributed"])
         .output();
     assert!(
         check.as_ref().is_ok_and(|o| o.status.success()),
-        "the Python package is not installed: pip install ./python pytest ({})",
+        "the Python package is not installed: pip install ./python pytest \"dask[distributed]\" ({})",
         check.map(|o| String::from_utf8_lossy(&o.stderr).into_owned()).unwrap_or_default()
     );
     let o = Command::new(python())
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
-        .arg(format!("{root}/python/tests/test_cranesim.py"))
+        .arg(format!("{root}/python/tests"))
         .env("CRANESIM_BIN", env!("CARGO_BIN_EXE_cranesim"))
         .output()
         .unwrap();

@@ -111,6 +111,7 @@ def run(
     resume: Union[bool, str] = False,
     force: bool = False,
     max_failed: float = 0.5,
+    checkpoint_interval: Optional[float] = None,
     progress: bool = False,
 ) -> pa.Table:
     """A Monte-Carlo batch, as ``cranesim run SCENARIO [--cycles N] [--shard
@@ -121,7 +122,8 @@ def run(
     earlier attempt left parts or the finished file: a task re-run after its
     worker died); without it a temporary file
     is used and removed. ``shard=(k, n)`` runs the k-th (1-based) of n
-    disjoint slices. ``progress`` draws the progress bar on stderr. More
+    disjoint slices. ``checkpoint_interval`` [s]: save finished cycles
+    at least this often (``--checkpoint-interval``). ``progress`` draws the progress bar on stderr. More
     failed rows than ``max_failed`` (a fraction) give a ``RuntimeWarning``;
     the table is returned all the same."""
     if shard is not None:
@@ -141,6 +143,8 @@ def run(
         max_failed=float(max_failed),
         progress=progress,
     )
+    if checkpoint_interval is not None:
+        args["checkpoint_interval"] = float(checkpoint_interval)
     scenario = os.fspath(scenario)
     if out is not None:
         return _run_into(scenario, os.fspath(out), args)

@@ -137,7 +137,7 @@ fn simulate(
 /// code is 0, or 3 when more rows failed than `max_failed` allows (the file
 /// is written all the same).
 #[pyfunction]
-#[pyo3(signature = (scenario, out, cycles=None, seed=None, jobs=None, shard=None, set=None, preset=None, set_file=None, timeseries=None, resume="no", force=false, max_failed=0.5, progress=false))]
+#[pyo3(signature = (scenario, out, cycles=None, seed=None, jobs=None, shard=None, set=None, preset=None, set_file=None, timeseries=None, resume="no", force=false, max_failed=0.5, checkpoint_interval=scenarios::runner::CHECKPOINT_SECONDS, progress=false))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -154,6 +154,7 @@ fn run(
     resume: &str,
     force: bool,
     max_failed: f64,
+    checkpoint_interval: f64,
     progress: bool,
 ) -> PyResult<(u8, PathBuf)> {
     // `auto`: resume when an earlier attempt left parts or the finished
@@ -181,7 +182,7 @@ fn run(
         set_file,
         force,
         max_failed,
-        checkpoint_interval: scenarios::runner::CHECKPOINT_SECONDS,
+        checkpoint_interval,
         sample_only: false,
         quiet: !progress,
         in_process: true,
