@@ -23,7 +23,9 @@ fn python_package_and_dask_driver_give_the_command_line_tables() {
     assert!(
         check.as_ref().is_ok_and(|o| o.status.success()),
         "the Python package is not installed: pip install ./python pytest \"dask[distributed]\" ({})",
-        check.map(|o| String::from_utf8_lossy(&o.stderr).into_owned()).unwrap_or_default()
+        check
+            .map(|o| String::from_utf8_lossy(&o.stderr).into_owned())
+            .unwrap_or_default()
     );
     let o = Command::new(python())
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])

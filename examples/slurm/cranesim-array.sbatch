@@ -8,6 +8,8 @@
 #SBATCH --cpus-per-task=2
 #SBATCH --time=02:00:00
 #SBATCH --requeue
+# Append, so a re-queued task's log keeps the attempt it resumes.
+#SBATCH --open-mode=append
 #SBATCH --output=cranesim-%A_%a.log
 set -euo pipefail
 scenario=${1:?usage: cranesim-array.sbatch SCENARIO OUTDIR [run options]}
