@@ -95,5 +95,17 @@ fn missing_duplicated_and_foreign_shards_are_refused() {
         e.contains("output is also one of the shards") || e.contains("--force"),
         "{e}"
     );
+    // A truncated shard (a copy cut in half, as a full disk or a killed
+    // copy leaves it) is named; nothing is written.
+    let cut = d.join("cut.parquet");
+    let bytes = std::fs::read(&shards[1]).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let e = err(&merge(&[&out, &shards[0], &cut, &shards[2]]));
+    assert!(e.contains("cut.parquet") && e.contains("not a readable Parquet file"), "{e}");
+    // A shard of another split (2/2 among thirds) does not fit.
+    let half = d.join("half.parquet");
+    run(&half, &["--shard", "2/2"]);
+    let e = err(&merge(&[&out, &shards[0], &shards[1], &half]));
+    assert!(e.contains("half.parquet"), "{e}");
     assert!(!out.exists(), "nothing written on error");
 }
