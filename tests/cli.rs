@@ -124,3 +124,22 @@ fn simulate_writes_parquet_channels_with_units() {
     assert_eq!(rows, 2200, "22 s at 0.01 s");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `cranesim list | head -1`: the reader goes away; the binary ends by
+/// SIGPIPE, quietly, rather than panicking on a closed stdout.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cranesim"))
+        .args(["params", "knuckle"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader closes before anything is read
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    const SIGPIPE: i32 = 13; // Linux
+    assert_eq!(o.status.signal(), Some(SIGPIPE), "{:?}", o.status);
+}

@@ -101,7 +101,10 @@ fn missing_duplicated_and_foreign_shards_are_refused() {
     let bytes = std::fs::read(&shards[1]).unwrap();
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
     let e = err(&merge(&[&out, &shards[0], &cut, &shards[2]]));
-    assert!(e.contains("cut.parquet") && e.contains("not a readable Parquet file"), "{e}");
+    assert!(
+        e.contains("cut.parquet") && e.contains("not a readable Parquet file"),
+        "{e}"
+    );
     // A shard of another split (2/2 among thirds) does not fit.
     let half = d.join("half.parquet");
     run(&half, &["--shard", "2/2"]);
