@@ -1,6 +1,7 @@
 //! `cranesim merge` (issue 14 item 1) through the real binary: three shards
 //! of a run merge into the unsharded run's table; a missing, duplicated or
-//! foreign shard is a one-line error naming it.
+//! foreign shard (another seed, scenario text, version or split) or a
+//! truncated file is a one-line error naming it, and nothing is written.
 
 mod common;
 
@@ -110,5 +111,73 @@ fn missing_duplicated_and_foreign_shards_are_refused() {
     run(&half, &["--shard", "2/2"]);
     let e = err(&merge(&[&out, &shards[0], &shards[1], &half]));
     assert!(e.contains("half.parquet"), "{e}");
+    assert!(!out.exists(), "nothing written on error");
+}
+
+/// Shards of another scenario text or another cranesim version are not
+/// merged: each is named with the key that differs.
+#[test]
+fn shards_of_another_scenario_or_version_are_refused() {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    use parquet::arrow::ArrowWriter;
+    use parquet::file::metadata::KeyValue;
+    use parquet::file::properties::WriterProperties;
+
+    let d = scratch("identity");
+    let shards: Vec<PathBuf> = (1..=3).map(|k| d.join(format!("s{k}.parquet"))).collect();
+    for k in 1..=3 {
+        run(&shards[k - 1], &["--shard", &format!("{k}/3")]);
+    }
+    let out = d.join("m.parquet");
+    // The same scenario with one comment more: another scenario text.
+    let text = String::from_utf8(cranesim(&["show", "boom-robustness"]).stdout).unwrap();
+    let file = d.join("edited.toml");
+    std::fs::write(&file, format!("{text}\n# edited\n")).unwrap();
+    let edited = d.join("edited.parquet");
+    let o = cranesim(&[
+        "run",
+        file.to_str().unwrap(),
+        "--cycles",
+        "9",
+        "--quiet",
+        "--shard",
+        "2/3",
+        "--out",
+        edited.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let e = err(&merge(&[&out, &shards[0], &edited, &shards[2]]));
+    assert!(
+        e.contains("edited.parquet") && e.contains("scenario differs"),
+        "{e}"
+    );
+    // Shard 2 rewritten as another version would have written it.
+    let b = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&shards[1]).unwrap()).unwrap();
+    let meta: Vec<KeyValue> = b
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .unwrap()
+        .iter()
+        .map(|kv| match kv.key.as_str() {
+            "cranesim.version" => KeyValue::new(kv.key.clone(), "0.0.9".to_string()),
+            _ => kv.clone(),
+        })
+        .collect();
+    let schema = b.schema().clone();
+    let older = d.join("older.parquet");
+    let props = WriterProperties::builder()
+        .set_key_value_metadata(Some(meta))
+        .build();
+    let mut w = ArrowWriter::try_new(std::fs::File::create(&older).unwrap(), schema, Some(props)).unwrap();
+    for batch in b.build().unwrap() {
+        w.write(&batch.unwrap()).unwrap();
+    }
+    w.close().unwrap();
+    let e = err(&merge(&[&out, &shards[0], &older, &shards[2]]));
+    assert!(
+        e.contains("older.parquet") && e.contains("version differs"),
+        "{e}"
+    );
     assert!(!out.exists(), "nothing written on error");
 }
