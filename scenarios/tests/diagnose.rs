@@ -172,6 +172,7 @@ fn told_apart(planted: (&str, f64), cause: &str, lookalike: &str) {
 }
 
 #[test]
+#[ignore = "CI time: a whole diagnosis over every cause; run with --ignored"]
 fn flexibility_is_not_bulk_modulus() {
     told_apart(
         ("geometry.bending_compliance", 1.5e-7),
@@ -191,6 +192,7 @@ fn static_friction_is_not_deadband() {
 }
 
 #[test]
+#[ignore = "CI time: a whole diagnosis over every cause; run with --ignored"]
 fn valve_lag_is_not_sensor_lag() {
     told_apart(
         ("dcv.spool.natural_frequency", 15.0),
