@@ -196,6 +196,12 @@ pub fn shard_file_name(path: &std::path::Path, k: u64, n: u64) -> PathBuf {
     path.with_file_name(format!("{stem}.shard-{k}-of-{n}{ext}"))
 }
 
+/// Whether an earlier attempt at the run writing `out` left its parts or
+/// its finished file: a re-queued or re-tried task then resumes.
+pub fn earlier_attempt_exists(out: &Path) -> bool {
+    scenarios::parts::partial_dir(out).exists() || out.exists()
+}
+
 /// `cranesim run`; returns the exit code (0, or 130/143 when interrupted).
 pub fn run(mut args: RunArgs) -> Result<u8, String> {
     let auto_shard = match args.shard.as_deref() {
@@ -245,7 +251,7 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
         // finds its parts and resumes them (or, finished, leaves the file).
         out = shard_file_name(&out, k, n);
         args.timeseries = args.timeseries.as_ref().map(|t| shard_file_name(t, k, n));
-        if scenarios::parts::partial_dir(&out).exists() || out.exists() {
+        if earlier_attempt_exists(&out) {
             args.resume = true;
         }
     }

@@ -63,6 +63,14 @@ impl ArrowStream {
     }
 }
 
+/// A Python `set={path: value}` dict in path order, so a run's overrides
+/// (and its identity) do not depend on the dict's insertion order.
+fn by_path(set: HashMap<String, f64>) -> Vec<(String, f64)> {
+    let mut set: Vec<(String, f64)> = set.into_iter().collect();
+    set.sort_by(|a, b| a.0.cmp(&b.0));
+    set
+}
+
 fn stream(batch: RecordBatch) -> ArrowStream {
     ArrowStream { batch: Some(batch) }
 }
@@ -111,9 +119,8 @@ fn simulate(
             "record_interval must be a positive number of seconds, got {record_interval}"
         )));
     }
-    let mut set: Vec<(String, f64)> = set.into_iter().collect();
-    set.sort_by(|a, b| a.0.cmp(&b.0));
-    let overrides = cranesim::simulate::overrides(model, preset, set_file.as_deref(), set).map_err(err)?;
+    let overrides =
+        cranesim::simulate::overrides(model, preset, set_file.as_deref(), by_path(set)).map_err(err)?;
     let opts = RunOptions::recording(Some(record_interval));
     let result = py
         .detach(|| model.simulate(&overrides, &opts))
@@ -162,11 +169,10 @@ fn run(
     let resume = match resume {
         "yes" => true,
         "no" => false,
-        "auto" => scenarios::parts::partial_dir(&out).exists() || out.exists(),
+        "auto" => cranesim::run::earlier_attempt_exists(&out),
         other => return Err(err(format!("resume `{other}`: True, False or \"auto\""))),
     };
-    let mut set: Vec<(String, f64)> = set.unwrap_or_default().into_iter().collect();
-    set.sort_by(|a, b| a.0.cmp(&b.0));
+    let set = by_path(set.unwrap_or_default());
     let args = cranesim::run::RunArgs {
         scenario: Some(scenario.to_string()),
         cycles,
