@@ -1,10 +1,13 @@
-//! Offshore cranes: the single-boom crane of seed 000 paper III (more to come:
-//! knuckle-boom, heave-compensated crane, sea states).
+//! Offshore cranes: the single-boom crane of seed 000 paper III (`boom`), the
+//! knuckle-boom crane of seed 000 papers IV-V (`knuckle`) and the
+//! heave-compensated crane of seed 001 (`ahc`), the last two on a vessel in a
+//! sea (`sea`, `tip_compensation`).
 
 pub mod ahc;
 pub mod boom;
 pub mod knuckle;
 pub mod sea;
+pub mod tip_compensation;
 
 /// Declared sensor accuracy (±, SI) of the offshore cranes' replay outputs
 /// (issue 11): a fitted offset inside it is no finding. Assumptions:

@@ -319,3 +319,77 @@ fn on_a_vessel_in_a_sea() {
     // In calm water the heave metrics do not apply.
     assert!(run(&[], None).metric("payload_heave_rms").is_none());
 }
+
+/// Crane-kinematic compensation of the yoke (issue 10 item 7, `ahc.mode =
+/// 3`), three seas at Hs 0.5 m: with it off the crane holding its pose, the
+/// yoke follows the hull point it is carried by (the rms of that point's
+/// world height after `ahc.settle_time`, computed from the vessel's motion
+/// alone, within 3 %: the crane's elastic and valve-leakage motion beside
+/// the rigid transport); with it on, the yoke's heave falls well below
+/// (measured 0.14-0.24; the bound 0.4 fails for a compensation that does
+/// nothing, 1, pushes the wrong way, > 1, or inverts the near-singular
+/// Jacobian undamped, 0.51-0.71). The outer jib is lowered to ~20 deg above
+/// horizontal (stroke 1 m), where joint D moves the yoke vertically; at the
+/// default 0.2 m it stands at ~60 deg and moves it mostly sideways. The
+/// winch modes are refused: this crane has none.
+#[test]
+fn crane_kinematic_compensation_holds_the_yoke() {
+    let ov: Vec<(String, f64)> = [
+        ("sea.hs", 0.5),
+        ("sea.tp", 8.0),
+        ("ahc.mode", 3.0),
+        ("cycle.outer_stroke", 1.0),
+        ("cycle.start_time", 5.0),
+        ("cycle.extend_time", 20.0),
+        ("cycle.hold_time", 10.0),
+        ("cycle.retract_time", 15.0),
+        ("cycle.rest_time", 10.0),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect();
+    let prm = with_overrides(&ov).unwrap();
+    let strokes = offshore::knuckle::simulate::initial_strokes(&prm);
+    let dt = prm.numerics.dt;
+    for stream in [(3, 1), (3, 3), (0, 0)] {
+        let opts = RunOptions {
+            random_stream: Some(stream),
+            ..RunOptions::recording(None)
+        };
+        let out = KnuckleModel.simulate(&ov, &opts).unwrap();
+        let (on, off, ratio) = (
+            metric(&out, "payload_heave_rms"),
+            metric(&out, "payload_heave_off_rms"),
+            metric(&out, "compensation_ratio"),
+        );
+        // The hull point under the yoke at rest.
+        let (_, vessel) = offshore::sea::sea_and_vessel(&prm.sea, &prm.vessel, 60.0, &opts).unwrap();
+        let g0 = {
+            let s = vessel.state(0.0);
+            s.to_base(Vec3::new(0.0, -9.80665, 0.0) - s.acceleration)
+        };
+        let (km, _) = offshore::knuckle::simulate::at_rest(&prm, strokes, g0).unwrap();
+        let tip = km.mech.point(km.yoke.0, km.yoke.1);
+        let z: Vec<f64> = ((prm.ahc.settle_time / dt).round() as usize..(60.0 / dt).round() as usize)
+            .map(|n| vessel.state(n as f64 * dt).point_to_world(tip).y)
+            .collect();
+        let m = z.iter().sum::<f64>() / z.len() as f64;
+        let hull = (z.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / z.len() as f64).sqrt();
+        println!(
+            "Hs 0.5 m, 60 s, stream {stream:?}: yoke heave {on:.4} m compensated, {off:.4} m holding (hull point {hull:.4} m), ratio {ratio:.3}"
+        );
+        assert!(
+            (off / hull - 1.0).abs() < 0.03,
+            "holding {off} m, hull point {hull} m"
+        );
+        assert!(ratio < 0.4, "ratio {ratio}");
+        assert!((ratio - on / off).abs() < 1e-12);
+    }
+    let mut winch = ov.clone();
+    winch[2].1 = 1.0;
+    let err = KnuckleModel
+        .simulate(&winch, &RunOptions::recording(None))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("ahc.mode = 1") && err.contains("no winch"), "{err}");
+}

@@ -34,6 +34,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../builtin/offshore-sea-states.toml"),
     ),
     (
+        "offshore-sea-states-knuckle",
+        include_str!("../builtin/offshore-sea-states-knuckle.toml"),
+    ),
+    (
         "offshore-landing",
         include_str!("../builtin/offshore-landing.toml"),
     ),

@@ -59,11 +59,12 @@ pub struct MotionSensor {
 pub const SENSOR_INTERVAL: f64 = 0.01;
 
 impl MotionSensor {
-    /// A sensor drawing its noise from `stream`.
-    pub fn new(c: &Compensation, stream: ModelStream) -> Self {
+    /// A sensor of white noise `noise` [m/s] (standard deviation per
+    /// reading) and lag `lag` [s], drawing its noise from `stream`.
+    pub fn new(noise: f64, lag: f64, stream: ModelStream) -> Self {
         Self {
-            noise: c.sensor_noise,
-            lag: c.sensor_lag,
+            noise,
+            lag,
             stream,
             next_reading: 0.0,
             reading: 0.0,
@@ -138,7 +139,7 @@ mod tests {
             sensor_lag: 0.1,
             ..Compensation::default()
         };
-        let mut s = MotionSensor::new(&c, ModelStream::new(1, 2));
+        let mut s = MotionSensor::new(c.sensor_noise, c.sensor_lag, ModelStream::new(1, 2));
         let mut out = 0.0;
         for _ in 0..400 {
             out = s.sample(1.0, 2.5e-3);
@@ -146,7 +147,7 @@ mod tests {
         assert!((out - (1.0 - (-10.0f64).exp())).abs() < 2e-3, "{out}");
         c.sensor_noise = 0.01;
         c.sensor_lag = 0.0;
-        let mut s = MotionSensor::new(&c, ModelStream::new(1, 2));
+        let mut s = MotionSensor::new(c.sensor_noise, c.sensor_lag, ModelStream::new(1, 2));
         let x: Vec<f64> = (0..10_000).map(|_| s.sample(0.0, SENSOR_INTERVAL)).collect();
         let sd = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
         assert!((sd / 0.01 - 1.0).abs() < 0.03, "{sd}");

@@ -19,45 +19,18 @@ use super::geometry::{
 };
 use super::params::{Compensation, Geometry};
 use crate::knuckle::params::PcSubsystem;
+use crate::tip_compensation::{damped_rates, scaled_together, valve_command};
 
 /// Joint rates [rad/s] (theta2, theta3) that move the tip at `v` =
 /// (outward, up) [m/s] in the crane's plane: theta_dot = J^-1 V (seed 001
-/// §4.3). The planar Jacobian's determinant is L2 L3 sin(theta3): singular
-/// with the jib stretched along or folded onto the boom. Where |sin theta3|
-/// falls below `sine_limit`, the inverse becomes the damped least-squares
-/// J^T (J J^T + lambda^2 I)^-1 with lambda^2 growing to (L3 sine_limit)^2
-/// at the singularity (Nakamura & Hanafusa's scheme), so the rates stay
-/// bounded and the tip follows V as closely as the posture allows.
+/// §4.3) with the planar D-H Jacobian, whose determinant is
+/// L2 L3 sin(theta3): singular with the jib stretched along or folded onto
+/// the boom, and damped within |sin theta3| < `sine_limit`
+/// ([`damped_rates`]).
 pub fn joint_rates(g: &Geometry, theta2: f64, theta3: f64, v: [f64; 2], sine_limit: f64) -> [f64; 2] {
     let j = dh_jacobian(g, [0.0, theta2, theta3]);
     let a = [[j[0][1], j[0][2]], [j[2][1], j[2][2]]];
-    let s = theta3.sin().abs();
-    let lambda2 = if s < sine_limit {
-        let scale = g.jib_length * sine_limit;
-        scale * scale * (1.0 - (s / sine_limit).powi(2))
-    } else {
-        0.0
-    };
-    // (J J^T + lambda^2 I) w = v, theta_dot = J^T w.
-    let m = [
-        [
-            a[0][0] * a[0][0] + a[0][1] * a[0][1] + lambda2,
-            a[0][0] * a[1][0] + a[0][1] * a[1][1],
-        ],
-        [
-            a[1][0] * a[0][0] + a[1][1] * a[0][1],
-            a[1][0] * a[1][0] + a[1][1] * a[1][1] + lambda2,
-        ],
-    ];
-    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    if det.abs() < 1e-300 {
-        return [0.0, 0.0];
-    }
-    let w = [
-        (m[1][1] * v[0] - m[0][1] * v[1]) / det,
-        (m[0][0] * v[1] - m[1][0] * v[0]) / det,
-    ];
-    [a[0][0] * w[0] + a[1][0] * w[1], a[0][1] * w[0] + a[1][1] * w[1]]
+    damped_rates(a, g.boom_length, g.jib_length, v, sine_limit)
 }
 
 /// d(length)/d(angle) [m/rad] of the boom cylinder at `theta2` and of the
@@ -74,20 +47,6 @@ pub fn cylinder_levers(theta2: f64, theta3: f64) -> [f64; 2] {
     let gamma = std::f64::consts::PI + theta3;
     let jib = a * b * gamma.sin() / (a * a + b * b - 2.0 * a * b * gamma.cos()).sqrt();
     [boom, jib]
-}
-
-/// DCV command that moves the cylinder of `sub` at `rate` [m/s] (positive
-/// extending), not yet limited to [-1, 1] ([`TipController::commands`]
-/// scales both back together): the pressure-compensated edge passes u C_v
-/// sqrt(p0) (`engine::hydraulics::dcv_flows`, zero-lapped edges), into the
-/// piston side when extending and the rod side when retracting.
-pub fn valve_command(sub: &PcSubsystem, rate: f64) -> f64 {
-    let c = &sub.cylinder;
-    if rate >= 0.0 {
-        rate * c.piston_area() / (sub.dcv.cv_pb * sub.dcv.p0.sqrt())
-    } else {
-        rate * c.rod_side_area() / (sub.dcv.cv_pa * sub.dcv.p0.sqrt())
-    }
 }
 
 /// The tip controller of crane-kinematic compensation and anti-sway: the
@@ -129,16 +88,7 @@ impl TipController {
         let v = [c.anti_sway * tip.sway - c.reach_gain * tip.reach_error, up];
         let w = joint_rates(g, theta[0], theta[1], v, c.singular_sine);
         let lever = cylinder_levers(theta[0], theta[1]);
-        let u = [0, 1].map(|i| valve_command(subs[i], lever[i] * w[i]));
-        // A saturated valve would break the ratio of the joint rates and
-        // move the tip off the demanded direction (a luffing motion that
-        // lifts the tip): both commands are scaled back together.
-        let largest = u[0].abs().max(u[1].abs());
-        if largest > 1.0 {
-            u.map(|x| x / largest)
-        } else {
-            u
-        }
+        scaled_together([0, 1].map(|i| valve_command(subs[i], lever[i] * w[i])))
     }
 }
 

@@ -20,14 +20,11 @@ use crate::knuckle::axis::{apply_cylinder, Axis};
 use crate::knuckle::circuit::{PcCircuit, Subsystem};
 use crate::knuckle::simulate::holding_pressures;
 use crate::sea::sea_and_vessel;
+use crate::tip_compensation::{sensor_stream, world_vertical_velocity};
 use engine::mechanics::{apply_base_motion, statics, BaseState, Vec3};
-use engine::sim::{CycleOutput, ModelError, ModelStream, Recorder, RunOptions};
+use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
 use engine::waves::SeaRealisation;
-
-/// Key mixed into the scenario seed for the motion sensor's noise, so the
-/// noise is a stream of its own beside the sea state's ("SENSOR" in ASCII).
-const SENSOR_STREAM_KEY: u64 = 0x5345_4e53_4f52;
 
 /// Runs the crane for `cycle.duration` in the sea of `sea.*` with the
 /// compensation of `ahc.mode`; with compensation on, also the same sea
@@ -98,12 +95,6 @@ impl WinchDrive {
             WinchDrive::Secondary(s) => s.flow,
         }
     }
-}
-
-/// A world point's vertical velocity [m/s]: base point `p` [m] moving at
-/// `v` [m/s] relative to the base.
-fn world_vertical_velocity(b: &BaseState, p: Vec3, v: Vec3) -> f64 {
-    (b.velocity + b.angular_velocity.cross(b.rotation.mul_vec3(p)) + b.rotation.mul_vec3(v)).y
 }
 
 /// The crane at rest in the pose of `pose.*` under the apparent gravity
@@ -198,8 +189,7 @@ pub fn run(
             substeps,
         ))
     };
-    let (seed, cycle) = opts.random_stream.unwrap_or((0, 0));
-    let mut sensor = MotionSensor::new(&prm.ahc, ModelStream::new(seed ^ SENSOR_STREAM_KEY, cycle));
+    let mut sensor = MotionSensor::new(prm.ahc.sensor_noise, prm.ahc.sensor_lag, sensor_stream(opts));
     let mut controller = WinchController::default();
     let (ps, pt, pv) = (
         prm.supply.pressure,

@@ -13,6 +13,11 @@ use engine::control::{Feedforward, Move, PiController, TrapezoidalProfile};
 pub enum Drive<'a> {
     /// The parameterised test sequence.
     Sequence,
+    /// The crane holds its starting pose for the sequence's duration: no
+    /// joystick in open loop, the PI on the starting lengths in closed loop
+    /// (the crane-kinematic compensation, `super::compensation`, drives the
+    /// intermediate and outer jibs on top).
+    Hold,
     /// A measured outer-jib command sampled every `dt` seconds from t = 0.
     Replay {
         /// Sample spacing [s].
@@ -108,7 +113,7 @@ impl<'a> Commander<'a> {
     /// Simulated duration [s].
     pub fn duration(&self, prm: &KnuckleParams) -> f64 {
         match self.drive {
-            Drive::Sequence => sequence_duration(prm),
+            Drive::Sequence | Drive::Hold => sequence_duration(prm),
             Drive::Replay { dt, u_outer } => dt * (u_outer.len().max(1) - 1) as f64,
         }
     }
@@ -131,13 +136,22 @@ impl<'a> Commander<'a> {
                     x_ref_outer: f64::NAN,
                 }
             }
+            Drive::Hold if !self.closed_loop => Commands {
+                u: [0.0; 3],
+                x_ref_outer: f64::NAN,
+            },
             Drive::Sequence if !self.closed_loop => Commands {
                 u: [0.0, 0.0, self.joystick.velocity(t).clamp(-1.0, 1.0)],
                 x_ref_outer: f64::NAN,
             },
-            Drive::Sequence => {
-                let x_ref = self.hold[2] + self.reference.position(t);
-                let v_ref = self.reference.velocity(t);
+            Drive::Sequence | Drive::Hold => {
+                let moving = matches!(self.drive, Drive::Sequence);
+                let (x_move, v_ref) = if moving {
+                    (self.reference.position(t), self.reference.velocity(t))
+                } else {
+                    (0.0, 0.0)
+                };
+                let x_ref = self.hold[2] + x_move;
                 let refs = [self.hold[0], self.hold[1], x_ref];
                 let ff = [0.0, 0.0, self.feedforward.command(v_ref)];
                 let mut u = [0.0; 3];

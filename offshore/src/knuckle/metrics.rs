@@ -96,6 +96,11 @@ impl Samples {
         self.payload_heave.push(z);
     }
 
+    /// Rms [m] of the yoke's heave about its mean; NaN on a fixed base.
+    pub fn payload_heave_rms(&self) -> f64 {
+        heave_rms(&self.payload_heave)
+    }
+
     /// Adds the work [J] of the moving base's loads over one step.
     pub fn add_base_work(&mut self, w: f64) {
         *self.base_work.get_or_insert(0.0) += w;
@@ -272,6 +277,7 @@ pub fn collect_metrics(
     axes: &[(AxisEnergy, (f64, f64), f64); 3],
     final_lengths: [f64; 3],
     duration: f64,
+    sequence: bool,
 ) -> Vec<Metric> {
     let energies: Vec<AxisEnergy> = axes.iter().map(|a| a.0).collect();
     let led = ledger(s, mech, &energies);
@@ -280,7 +286,8 @@ pub fn collect_metrics(
     let c = &prm.cycle;
     // Oscillation over the motion of the sequence (start to 10 s after the
     // retraction), the whole record when replaying.
-    let seq = (duration - sequence_duration(prm)).abs() < 0.5 * dt;
+    // (`sequence` false: the crane held its pose, `drive::Drive::Hold`.)
+    let seq = sequence && (duration - sequence_duration(prm)).abs() < 0.5 * dt;
     let (w0, w1) = if seq {
         let end = c.start_time + c.extend_time + c.hold_time + c.retract_time + c.rest_time.min(10.0);
         (c.start_time, end)
@@ -433,5 +440,7 @@ pub fn declarations() -> Vec<Metric> {
         m("payload_heave_rms", "m", "rms about its mean of the yoke's vertical displacement due to the vessel's motion (moving base only)"),
         m("payload_heave_peak", "m", "largest deviation from its mean of that displacement (moving base only)"),
         m("base_work", "J", "work of the moving base's inertial loads and gravity on the crane, counted as supply in the ledger (moving base only)"),
+        m("compensation_ratio", "-", "payload_heave_rms over that of the same sea with compensation off, the crane holding its pose both times (ahc.mode = 3 on a vessel only)"),
+        m("payload_heave_off_rms", "m", "payload_heave_rms of the same sea with compensation off, the crane holding its pose (ahc.mode = 3 on a vessel only)"),
     ]
 }

@@ -9,7 +9,8 @@
 //! * [`geometry`]: the assumed dimensions and the Table 2 stiffnesses;
 //! * [`mechanism`]: the rapier multibody;
 //! * [`circuit`] and [`axis`]: the hydraulics of each jib;
-//! * [`drive`]: open or closed loop, the paper IV sequence;
+//! * [`drive`]: open or closed loop, the paper IV sequence or a hold;
+//! * [`compensation`]: crane-kinematic heave compensation of the yoke;
 //! * [`simulate`]: the stepping, optionally on a moving base;
 //! * [`metrics`], [`channels`], [`presets`];
 //! * [`replay`] and [`causes`]: measured data and the diagnosis;
@@ -19,6 +20,7 @@ pub mod axis;
 pub mod causes;
 pub mod channels;
 pub mod circuit;
+pub mod compensation;
 pub mod drive;
 pub mod geometry;
 pub mod mechanism;

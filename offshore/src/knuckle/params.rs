@@ -156,6 +156,26 @@ parameters! {
 }
 
 parameters! {
+    /// Crane-kinematic heave compensation of the gripping yoke (issue 10 item 7, seed 001 §4.3 applied to the knuckle crane; `super::compensation`).
+    pub struct YokeCompensation {
+        /// 0 off (the paper IV sequence), 3 crane-kinematic: the crane holds its pose and the intermediate and outer jibs keep the yoke still in the world (1 and 2 need a winch, which this crane lacks)
+        mode: "-" = 0.0, [0.0, 3.0], "issue 10 item 7 (the `ahc.mode` numbering shared by both cranes); off by default, so a fixed-base run is paper IV's";
+        /// Standard deviation of the motion sensor's vertical-velocity noise (white, per 100 Hz reading)
+        sensor_noise: "m/s" = 0.005, [0.0, 10.0], "assumption: an MRU's heave-rate noise of ~5 mm/s (as `ahc`)";
+        /// First-order lag of the motion sensor
+        sensor_lag: "s" = 0.02, [0.0, 5.0], "assumption: an MRU's filter delay of ~20 ms (as `ahc`)";
+        /// Proportional return of the yoke to its starting world height
+        tip_gain: "1/s" = 1.0, [0.0, 100.0], "assumption: a 1 s time constant (as `ahc`), slow beside the PVG valves, so it does not fight the velocity feedforward";
+        /// Proportional return of the yoke to its starting reach (base frame)
+        reach_gain: "1/s" = 0.5, [0.0, 100.0], "assumption: a 2 s time constant; the yoke has no pendulum to leave alone, so faster than `ahc`'s 10 s";
+        /// Time before the yoke's heave metrics start while the crane holds (mode 3 and its reference run): the compensator's start-up from rest on a moving deck
+        settle_time: "s" = 10.0, [0.0, 1.0e4], "as `ahc`'s cycle.settle_time (measured here: the start-up transient, valves saturated while the yoke catches up with the deck's motion, lasts ~5 s)";
+        /// |sin| of the intermediate-outer jib angle below which the Jacobian's inverse is damped (`tip_compensation::damped_rates`)
+        singular_sine: "-" = 0.3, [1.0e-3, 1.0], "measured (Hs 0.5 m, 3 seas, outer stroke 1 m): the 2 m intermediate jib lies almost along the outer jib (|sin| = 0.12), and the undamped inverse (limit 0.1) demands opposed joint rates beyond the PVG32 valves: ratio 0.51-0.71; damped within 0.3: 0.14-0.24; 0.6: 0.20-0.31";
+    }
+}
+
+parameters! {
     /// Time stepping (engine::sim scheme).
     pub struct Numerics {
         /// Mechanical (rapier) step
@@ -199,6 +219,8 @@ parameters! {
             cycle: Sequence;
             /// Motion control
             control: Control;
+            /// Heave compensation of the yoke on a vessel
+            ahc: YokeCompensation;
             /// Time stepping
             numerics: Numerics;
             /// Metric settings

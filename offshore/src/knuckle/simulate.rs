@@ -7,17 +7,19 @@
 use super::axis::{apply_cylinder, Axis};
 use super::channels::{channel_infos, Ch};
 use super::circuit::{InnerCircuit, PcCircuit, Subsystem};
+use super::compensation::{self, YokeCompensator};
 use super::drive::sequence_duration;
 use super::drive::{Commander, Drive};
 use super::mechanism::{build, KnuckleMechanism, GRAVITY};
-use super::metrics::{collect_metrics, Samples};
+use super::metrics::{collect_metrics, declarations, Samples};
 use super::params::KnuckleParams;
 use crate::sea::sea_and_vessel;
+use crate::tip_compensation::sensor_stream;
 use engine::hydraulics::Cylinder;
 use engine::mechanics::{
-    apply_base_motion, base_work, statics, BaseMotion, BodyId, BodyMotion, Mechanism, Vec3,
+    apply_base_motion, base_work, statics, BaseMotion, BaseState, BodyId, BodyMotion, Mechanism, Vec3,
 };
-use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
+use engine::sim::{CycleOutput, Metric, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
 use engine::waves::SeaRealisation;
 
@@ -51,6 +53,12 @@ pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
             ));
         }
     }
+    let mode = prm.ahc.mode;
+    if mode != 0.0 && mode != 3.0 {
+        return bad(format!(
+            "ahc.mode = {mode} must be 0 (off) or 3 (crane-kinematic): the knuckle crane has no winch for modes 1 and 2"
+        ));
+    }
     for (what, t) in [("extend_time", c.extend_time), ("retract_time", c.retract_time)] {
         if 2.0 * c.ramp_time > t {
             return bad(format!(
@@ -62,12 +70,41 @@ pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// Runs the paper IV test sequence on a fixed base.
+/// Runs the paper IV test sequence on a fixed base, or in the sea of
+/// `sea.*` on the vessel; with `ahc.mode = 3` the crane instead holds its
+/// pose while compensating the yoke's heave, and the same sea is run again
+/// with it off (holding, uncompensated) for `compensation_ratio`.
 pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
-    match sea_and_vessel(&prm.sea, &prm.vessel, sequence_duration(prm), opts) {
-        None => simulate_with(prm, Drive::Sequence, None, opts),
-        Some((sea, vessel)) => run(prm, Drive::Sequence, Some(&vessel), Some((&sea, &vessel)), opts),
+    validate(prm)?;
+    let sea = sea_and_vessel(&prm.sea, &prm.vessel, sequence_duration(prm), opts);
+    let vessel = sea.as_ref().map(|(s, v)| (s, v));
+    let base = vessel.map(|(_, v)| v as &dyn BaseMotion);
+    if !compensation::enabled(&prm.ahc) {
+        return run(prm, Drive::Sequence, base, vessel, false, opts).map(|(out, _)| out);
     }
+    let (mut out, on) = run(prm, Drive::Hold, base, vessel, true, opts)?;
+    let quiet = RunOptions {
+        record_interval: None,
+        ..opts.clone()
+    };
+    let (_, off) = run(prm, Drive::Hold, base, vessel, false, &quiet)?;
+    out.metrics.extend(compensation_metrics(on, off));
+    Ok(out)
+}
+
+/// `compensation_ratio` and `payload_heave_off_rms` from the yoke's heave
+/// rms [m] with compensation on and off; none in calm water.
+fn compensation_metrics(on: f64, off: f64) -> Vec<Metric> {
+    if off.is_nan() || off <= 1e-9 {
+        return Vec::new();
+    }
+    [("compensation_ratio", on / off), ("payload_heave_off_rms", off)]
+        .into_iter()
+        .filter_map(|(name, value)| {
+            let m = declarations().into_iter().find(|m| m.name == name)?;
+            Some(Metric { value, ..m })
+        })
+        .collect()
 }
 
 /// Initial strokes [m] of cylinders 1-3.
@@ -127,19 +164,26 @@ pub fn simulate_with(
     base: Option<&dyn BaseMotion>,
     opts: &RunOptions,
 ) -> Result<CycleOutput, ModelError> {
-    run(prm, drive, base, None, opts)
+    validate(prm)?;
+    run(prm, drive, base, None, false, opts).map(|(out, _)| out)
 }
 
 /// [`simulate_with`], recording the wave elevation and the vessel's heave
-/// when the base is a vessel in a sea (`vessel`).
+/// when the base is a vessel in a sea (`vessel`), with the yoke's
+/// crane-kinematic compensation when `compensate`; returns the output and
+/// the yoke's heave rms [m] (NaN on a fixed base). The heave is the yoke's
+/// world displacement due to the base's motion: while the crane runs the
+/// sequence, its world height less its base-frame height; while it holds
+/// (`Drive::Hold`), its whole world displacement, which the compensation's
+/// own motion is meant to cancel.
 fn run(
     prm: &KnuckleParams,
     drive: Drive,
     base: Option<&dyn BaseMotion>,
     vessel: Option<(&SeaRealisation, &VesselMotion)>,
+    compensate: bool,
     opts: &RunOptions,
-) -> Result<CycleOutput, ModelError> {
-    validate(prm)?;
+) -> Result<(CycleOutput, f64), ModelError> {
     let dt = prm.numerics.dt;
     let substeps = prm.numerics.substeps.round().max(1.0) as usize;
     let h = dt / substeps as f64;
@@ -191,6 +235,11 @@ fn run(
 
     let mut kin = km.cylinders.map(|c| c.kinematics(&km.mech));
     let lengths0 = kin.map(|k| k.length);
+    let holding = matches!(drive, Drive::Hold);
+    let mut compensator = compensate.then(|| {
+        let b0 = base.map_or(BaseState::AT_REST, |b| b.state(0.0));
+        YokeCompensator::new(&prm.ahc, &km, &b0, sensor_stream(opts))
+    });
     let mut commander = Commander::new(prm, drive, lengths0);
     let duration = commander.duration(prm);
     let steps = (duration / dt).round() as usize;
@@ -201,9 +250,16 @@ fn run(
     );
     // The yoke's world height less its height in the base frame, at t = 0
     // (the deck's own height): the payload heave channel starts at zero.
+    let heave_of = |b: &BaseState, tip: Vec3| {
+        let world = b.point_to_world(tip).y;
+        if holding {
+            world
+        } else {
+            world - tip.y
+        }
+    };
     let heave0 = base.map_or(0.0, |b| {
-        let tip = km.mech.point(km.yoke.0, km.yoke.1);
-        b.state(0.0).point_to_world(tip).y - tip.y
+        heave_of(&b.state(0.0), km.mech.point(km.yoke.0, km.yoke.1))
     });
     let mut samples = Samples::new(
         &km.mech,
@@ -215,11 +271,17 @@ fn run(
         let t = n as f64 * dt;
         opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
         let lengths = kin.map(|k| k.length);
-        let cmd = commander.command(t, lengths, dt);
+        let mut cmd = commander.command(t, lengths, dt);
         // The base's state and the yoke's position at t, once per step (the
         // vessel's state sums every wave component).
         let base_now = base.map(|b| b.state(t));
         let tip = km.mech.point(km.yoke.0, km.yoke.1);
+        if let Some(comp) = &mut compensator {
+            let b = base_now.unwrap_or(BaseState::AT_REST);
+            let [u2, u3] = comp.commands(prm, &km, &b, dt);
+            cmd.u[1] = u2;
+            cmd.u[2] = u3;
+        }
         if rec.due(t) {
             let mut row = [0.0; Ch::Count as usize];
             row[Ch::X_INNER as usize] = lengths[0];
@@ -260,13 +322,14 @@ fn run(
                 row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
             }
             if let Some(b) = &base_now {
-                row[Ch::PAYLOAD_HEAVE as usize] = b.point_to_world(tip).y - tip.y - heave0;
+                row[Ch::PAYLOAD_HEAVE as usize] = heave_of(b, tip) - heave0;
             }
             rec.push(t, &row);
         }
         samples.sample(t, outer.chambers(), lengths, cmd.x_ref_outer);
-        if let Some(b) = &base_now {
-            samples.sample_payload_heave(b.point_to_world(tip).y - tip.y);
+        match &base_now {
+            Some(b) if !holding || t >= prm.ahc.settle_time => samples.sample_payload_heave(heave_of(b, tip)),
+            _ => {}
         }
 
         // Mechanics over [t, t + dt] with the cylinder forces at t.
@@ -338,11 +401,23 @@ fn run(
         (inter.energy, inter.extremes, inter.cavitation_time()),
         (outer.energy, outer.extremes, outer.cavitation_time()),
     ];
-    let metrics = collect_metrics(prm, &samples, &km.mech, &axes, kin.map(|k| k.length), duration);
-    Ok(CycleOutput {
-        metrics,
-        recording: rec.finish(),
-    })
+    let metrics = collect_metrics(
+        prm,
+        &samples,
+        &km.mech,
+        &axes,
+        kin.map(|k| k.length),
+        duration,
+        !holding,
+    );
+    let heave_rms = samples.payload_heave_rms();
+    Ok((
+        CycleOutput {
+            metrics,
+            recording: rec.finish(),
+        },
+        heave_rms,
+    ))
 }
 
 /// Every body's motion (index 0 the ground).
