@@ -129,6 +129,10 @@ enum Command {
         /// Override a parameter: `--set cbv.psi=1` (repeatable).
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
+        /// The vessel's RAOs from a CSV table (omega, heading, amplitude and phase of heave, roll and pitch),
+        /// replacing the parametric RAOs of vessel.* (knuckle, ahc).
+        #[arg(long, value_name = "FILE")]
+        rao_table: Option<PathBuf>,
         /// Write the recorded channels to this Parquet file.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -186,6 +190,7 @@ fn main() -> ExitCode {
             preset,
             set_file,
             set,
+            rao_table,
             out,
             force,
             record_interval,
@@ -195,6 +200,7 @@ fn main() -> ExitCode {
             preset.as_deref(),
             set_file.as_deref(),
             &set,
+            rao_table.as_deref(),
             out.as_deref().map(|p| (p, force)),
             record_interval,
             json,

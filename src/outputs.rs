@@ -40,7 +40,7 @@ pub fn check_overwrite(path: &Path, flag: &str, force: bool) -> Result<(), Strin
 
 /// File metadata that make two runs the same run (what `--resume` of a
 /// finished file compares).
-const SAME_RUN_KEYS: [(&str, &str); 7] = [
+const SAME_RUN_KEYS: [(&str, &str); 8] = [
     ("cranesim.scenario", "scenario texts"),
     ("cranesim.model", "models"),
     ("cranesim.preset", "presets"),
@@ -48,6 +48,7 @@ const SAME_RUN_KEYS: [(&str, &str); 7] = [
     ("cranesim.cycles", "cycles"),
     ("cranesim.shard", "shards"),
     ("cranesim.set", "fixed values ([set], --set)"),
+    ("cranesim.rao_table", "RAO tables"),
 ];
 
 /// `--resume` where the results file `out` exists and no parts are left:

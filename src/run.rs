@@ -52,6 +52,10 @@ pub struct RunArgs {
     /// Fix the parameters of a TOML file's `[set]` table for all cycles (`diagnose --write-set`, `optimize --best`); `--set` wins.
     #[arg(long, value_name = "FILE")]
     pub set_file: Option<PathBuf>,
+    /// The vessel's RAOs from a CSV table (omega, heading, amplitude and phase of heave, roll and pitch;
+    /// `cranesim params knuckle` under vessel.*), replacing the parametric RAOs and the scenario's `rao_table`.
+    #[arg(long, value_name = "FILE")]
+    pub rao_table: Option<PathBuf>,
     /// Overwrite existing results and time-series files.
     #[arg(long)]
     pub force: bool,
@@ -234,7 +238,14 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
         scenario.vary.remove(path);
         scenario.set.insert(path.clone(), *value);
     }
-    let plan = Plan::new(scenario, text.clone(), &models).map_err(|e| format!("{origin}: {e}"))?;
+    let mut plan = Plan::new(scenario, text.clone(), &models).map_err(|e| format!("{origin}: {e}"))?;
+    plan.vessel_rao = scenarios::rao_table::for_run(
+        args.rao_table.as_deref(),
+        plan.scenario.rao_table.as_deref(),
+        &origin,
+        &models,
+    )
+    .map_err(|e| format!("{origin}: {e}"))?;
     let joined = names.join(", ");
     let range = shard_range(args.shard.as_deref(), plan.cycles)?;
     limits::check_cycles_per_run(range.1 - range.0, plan.cycles)?;
@@ -317,6 +328,10 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
         ("cycles", serde_json::json!(plan.cycles)),
         ("range", serde_json::json!([range.0, range.1])),
         ("set", serde_json::json!(set_json)),
+        (
+            "rao_table",
+            serde_json::json!(plan.vessel_rao.as_ref().map(|r| r.sha256.clone())),
+        ),
         ("sample_only", serde_json::json!(args.sample_only)),
         ("results", serde_json::json!(absolute(&out))),
         (
@@ -473,6 +488,14 @@ pub fn run_metadata(
             json_list(plan.metrics.iter().map(|m| m.0.as_str()).collect()),
         ),
     ]
+    .into_iter()
+    // Only a run with a table carries the key, so earlier files compare equal.
+    .chain(
+        plan.vessel_rao
+            .as_ref()
+            .map(|r| ("cranesim.rao_table".to_string(), r.id())),
+    )
+    .collect()
 }
 
 /// Exit code after a finished batch: [`TOO_MANY_FAILED_EXIT`] (with a

@@ -64,13 +64,36 @@ pub fn metric_values(
     out
 }
 
+/// The options of one simulated cycle: recording at `record_interval`
+/// (`None`: not at all), on the vessel RAOs of the table `rao_table` if
+/// given (refused for a model without a vessel).
+pub fn options(
+    model: &dyn Model,
+    record_interval: Option<f64>,
+    rao_table: Option<&Path>,
+) -> Result<RunOptions, String> {
+    let vessel_rao = match rao_table {
+        Some(path) => {
+            scenarios::rao_table::check_model(model)?;
+            Some(scenarios::rao_table::load(path)?.table)
+        }
+        None => None,
+    };
+    Ok(RunOptions {
+        vessel_rao,
+        ..RunOptions::recording(record_interval)
+    })
+}
+
 /// Runs one cycle (the model's defaults, then the preset, then `set`) and
 /// reports it; `out` is the channel file and whether it may be overwritten.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     model: &str,
     preset: Option<&str>,
     set_file: Option<&Path>,
     set: &[String],
+    rao_table: Option<&Path>,
     out: Option<(&Path, bool)>,
     record_interval: f64,
     json: bool,
@@ -88,7 +111,7 @@ pub fn run(
             "--record-interval must be a positive number of seconds, got {record_interval}"
         ));
     }
-    let opts = RunOptions::recording(out.map(|_| record_interval));
+    let opts = options(model, out.map(|_| record_interval), rao_table)?;
     let start = std::time::Instant::now();
     let result = model.simulate(&overrides, &opts).map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
@@ -108,6 +131,9 @@ pub fn run(
                 std::env::args().collect::<Vec<_>>().join(" "),
             ),
         ];
+        if let Some(path) = rao_table {
+            meta.push(("cranesim.rao_table".to_string(), path.display().to_string()));
+        }
         meta.extend(
             overrides
                 .iter()

@@ -27,7 +27,9 @@ parameters! {
 
 /// The sea state `s` realised for a record of `duration` [s] from
 /// the cycle's own stream (`opts.random_stream`, (0, 0) outside a batch),
-/// and the response of the vessel `rao`; `None` in calm water (`sea.hs` = 0).
+/// and the response of the vessel `rao` (its parametric RAOs, or the table
+/// of `opts.vessel_rao` with `rao`'s crane position); `None` in calm water
+/// (`sea.hs` = 0).
 pub fn sea_and_vessel(
     s: &Sea,
     rao: &VesselRao,
@@ -58,6 +60,9 @@ pub fn sea_and_vessel(
         duration,
         &mut || stream.uniform(),
     );
-    let vessel = VesselMotion::new(rao, &sea);
+    let vessel = match &opts.vessel_rao {
+        Some(table) => VesselMotion::from_table(table, rao, &sea),
+        None => VesselMotion::new(rao, &sea),
+    };
     Some((sea, vessel))
 }

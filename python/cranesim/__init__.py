@@ -81,17 +81,20 @@ def simulate(
     preset: Optional[str] = None,
     set_file: Optional[PathLike] = None,
     record_interval: float = 0.01,
+    rao_table: Optional[PathLike] = None,
 ) -> Simulation:
     """One cycle of ``model``, as ``cranesim simulate MODEL [--preset P]
-    [--set-file F] [--set path=value]... --out ts.parquet``: the defaults,
-    then the preset, then the file's ``[set]``, then ``set``. Channels are
-    recorded every ``record_interval`` seconds."""
+    [--set-file F] [--set path=value]... [--rao-table T] --out ts.parquet``:
+    the defaults, then the preset, then the file's ``[set]``, then ``set``.
+    Channels are recorded every ``record_interval`` seconds. ``rao_table``: a
+    CSV of the vessel's RAOs replacing the parametric ones (knuckle, ahc)."""
     m, ts = _cranesim.simulate(
         model,
         {str(k): float(v) for k, v in (set or {}).items()},
         preset,
         None if set_file is None else os.fspath(set_file),
         float(record_interval),
+        None if rao_table is None else os.fspath(rao_table),
     )
     return Simulation(pa.table(m), pa.table(ts))
 
@@ -113,6 +116,7 @@ def run(
     max_failed: float = 0.5,
     checkpoint_interval: Optional[float] = None,
     progress: bool = False,
+    rao_table: Optional[PathLike] = None,
 ) -> pa.Table:
     """A Monte-Carlo batch, as ``cranesim run SCENARIO [--cycles N] [--shard
     K/N] [--jobs J] ...``; returns the results table (one row per cycle and
@@ -125,7 +129,8 @@ def run(
     disjoint slices. ``checkpoint_interval`` [s]: save finished cycles
     at least this often (``--checkpoint-interval``). ``progress`` draws the progress bar on stderr. More
     failed rows than ``max_failed`` (a fraction) give a ``RuntimeWarning``;
-    the table is returned all the same."""
+    the table is returned all the same. ``rao_table``: a CSV of the vessel's
+    RAOs (``--rao-table``), replacing the scenario's ``rao_table``."""
     if shard is not None:
         k, n = shard
         shard = (int(k), int(n))
@@ -142,6 +147,7 @@ def run(
         force=force,
         max_failed=float(max_failed),
         progress=progress,
+        rao_table=None if rao_table is None else os.fspath(rao_table),
     )
     if checkpoint_interval is not None:
         args["checkpoint_interval"] = float(checkpoint_interval)

@@ -10,7 +10,6 @@
 
 use arrow_array::ffi_stream::FFI_ArrowArrayStream;
 use arrow_array::{Float64Array, RecordBatch, RecordBatchIterator};
-use engine::sim::RunOptions;
 use pyo3::create_exception;
 use pyo3::prelude::*;
 use pyo3::types::PyCapsule;
@@ -104,7 +103,7 @@ fn metrics_json(model: &str) -> PyResult<String> {
 /// per metric (null where it does not apply), and `t` [s] with a column per
 /// channel. Units are in each field's metadata (`unit`).
 #[pyfunction]
-#[pyo3(signature = (model, set, preset=None, set_file=None, record_interval=0.01))]
+#[pyo3(signature = (model, set, preset=None, set_file=None, record_interval=0.01, rao_table=None))]
 fn simulate(
     py: Python<'_>,
     model: &str,
@@ -112,6 +111,7 @@ fn simulate(
     preset: Option<&str>,
     set_file: Option<PathBuf>,
     record_interval: f64,
+    rao_table: Option<PathBuf>,
 ) -> PyResult<(ArrowStream, ArrowStream)> {
     let model = cranesim::models::find(model).map_err(err)?;
     if !(record_interval.is_finite() && record_interval > 0.0) {
@@ -121,7 +121,8 @@ fn simulate(
     }
     let overrides =
         cranesim::simulate::overrides(model, preset, set_file.as_deref(), by_path(set)).map_err(err)?;
-    let opts = RunOptions::recording(Some(record_interval));
+    let opts =
+        cranesim::simulate::options(model, Some(record_interval), rao_table.as_deref()).map_err(err)?;
     let result = py
         .detach(|| model.simulate(&overrides, &opts))
         .map_err(|e| err(e.to_string()))?;
@@ -144,7 +145,7 @@ fn simulate(
 /// code is 0, or 3 when more rows failed than `max_failed` allows (the file
 /// is written all the same).
 #[pyfunction]
-#[pyo3(signature = (scenario, out, cycles=None, seed=None, jobs=None, shard=None, set=None, preset=None, set_file=None, timeseries=None, resume="no", force=false, max_failed=0.5, checkpoint_interval=scenarios::runner::CHECKPOINT_SECONDS, progress=false))]
+#[pyo3(signature = (scenario, out, cycles=None, seed=None, jobs=None, shard=None, set=None, preset=None, set_file=None, timeseries=None, resume="no", force=false, max_failed=0.5, checkpoint_interval=scenarios::runner::CHECKPOINT_SECONDS, progress=false, rao_table=None))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -163,6 +164,7 @@ fn run(
     max_failed: f64,
     checkpoint_interval: f64,
     progress: bool,
+    rao_table: Option<PathBuf>,
 ) -> PyResult<(u8, PathBuf)> {
     // `auto`: resume when an earlier attempt left parts or the finished
     // file (a task re-run after its worker died), as `--shard auto` does.
@@ -189,6 +191,7 @@ fn run(
         force,
         max_failed,
         checkpoint_interval,
+        rao_table,
         sample_only: false,
         quiet: !progress,
         in_process: true,

@@ -146,3 +146,20 @@ def test_the_gil_is_released_while_simulating():
     during = [n for (when, n) in counts if start < when < end]
     assert end - start > 0.1, "the cycle is too short to tell"
     assert len(during) > 10, f"the counter advanced {len(during)} times during a {end - start:.2f} s cycle"
+
+
+def test_an_rao_table_gives_the_cli_numbers(tmp_path):
+    rows = ["omega,heading,heave_amp,heave_phase,roll_amp,roll_phase,pitch_amp,pitch_phase"]
+    rows += [f"{0.1 * i:.1f},{h},1,0,0.5,30,0.2,90" for i in range(1, 61) for h in range(0, 360, 90)]
+    table = tmp_path / "rao.csv"
+    table.write_text("\n".join(rows) + "\n")
+    sets = ["sea.hs=1", "cycle.extend_time=2", "cycle.retract_time=2", "cycle.hold_time=0",
+            "cycle.start_time=1", "cycle.rest_time=1"]
+    want = json.loads(cli("simulate", "knuckle", "--rao-table", str(table), "--json",
+                          *[a for s in sets for a in ("--set", s)]).stdout)
+    got = cranesim.simulate("knuckle", {k: float(v) for k, v in (s.split("=") for s in sets)},
+                            rao_table=table)
+    row = got.metrics.to_pylist()[0]
+    assert row["payload_heave_rms"] == want["payload_heave_rms"] > 0
+    with pytest.raises(cranesim.CranesimError, match="no vessel"):
+        cranesim.simulate("boom", {}, rao_table=table)

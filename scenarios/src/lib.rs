@@ -13,6 +13,7 @@ pub mod models;
 pub mod optimize;
 pub mod parts;
 pub mod progress;
+pub mod rao_table;
 pub mod rng;
 pub mod runner;
 pub mod scenario;

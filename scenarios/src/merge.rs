@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Metadata keys that must agree between the shards of one run.
-pub const IDENTITY_KEYS: [&str; 10] = [
+pub const IDENTITY_KEYS: [&str; 11] = [
     "cranesim.scenario",
     "cranesim.seed",
     "cranesim.version",
@@ -26,6 +26,7 @@ pub const IDENTITY_KEYS: [&str; 10] = [
     "cranesim.parameters",
     "cranesim.fixed",
     "cranesim.metrics",
+    "cranesim.rao_table",
 ];
 
 /// One shard file as read for the merge.

@@ -183,6 +183,7 @@ fn simulate_into(
         deadline: plan.deadline(),
         max_recorded_values,
         random_stream: Some((plan.scenario.seed, rec.cycle)),
+        vessel_rao: plan.vessel_rao.as_ref().map(|r| r.table.clone()),
     };
     match catch_unwind(AssertUnwindSafe(|| model.simulate(&overrides, &opts))) {
         Ok(Ok(out)) => {

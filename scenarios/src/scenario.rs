@@ -84,6 +84,10 @@ pub struct Scenario {
     pub vary: BTreeMap<String, Distribution>,
     /// Time-series settings.
     pub timeseries: Option<TimeseriesSpec>,
+    /// CSV file of the vessel's tabulated RAOs (`engine::vessel::table`),
+    /// relative to the scenario file's directory; replaces the parametric
+    /// RAOs of `vessel.*` (`cranesim run --rao-table` overrides it).
+    pub rao_table: Option<String>,
 }
 
 /// Which channels `--timeseries` keeps.
@@ -188,6 +192,10 @@ pub struct Plan {
     /// varied values of that cycle (column order of [`Plan::varied`]); set
     /// by `cranesim sensitivity` for its Saltelli design (None: draw).
     pub design: Option<std::sync::Arc<Vec<Vec<f64>>>>,
+    /// The vessel's tabulated RAOs for every cycle (the scenario's
+    /// `rao_table` or `--rao-table`, loaded by the caller with
+    /// [`crate::rao_table::load`]); None: the parametric RAOs.
+    pub vessel_rao: Option<crate::rao_table::LoadedRaoTable>,
 }
 
 /// Where a parameter column's values come from.
@@ -559,6 +567,7 @@ impl Plan {
             metrics,
             channels,
             design: None,
+            vessel_rao: None,
         })
     }
 

@@ -48,6 +48,11 @@ pub struct RunOptions {
     /// stochastic inputs, e.g. a sea state ([`super::ModelStream`]); the
     /// batch sets it, `None` (a single simulation) means (0, 0).
     pub random_stream: Option<(u64, u64)>,
+    /// Tabulated RAOs of the vessel (`cranesim run/simulate --rao-table`, a
+    /// scenario's `rao_table`), replacing the parametric RAOs of a model's
+    /// `vessel.*` (whose crane position on deck still applies); `None`:
+    /// the parametric ones.
+    pub vessel_rao: Option<std::sync::Arc<crate::vessel::RaoTable>>,
 }
 
 /// Default of [`RunOptions::max_recorded_values`]: 5e7 values, 400 MB.
@@ -60,6 +65,7 @@ impl Default for RunOptions {
             deadline: None,
             max_recorded_values: DEFAULT_MAX_RECORDED_VALUES,
             random_stream: None,
+            vessel_rao: None,
         }
     }
 }
@@ -72,6 +78,7 @@ impl RunOptions {
             deadline: None,
             max_recorded_values: DEFAULT_MAX_RECORDED_VALUES,
             random_stream: None,
+            vessel_rao: None,
         }
     }
 
