@@ -133,12 +133,77 @@ struct Response {
     phase: [f64; 3],
 }
 
+/// A component's response as complex amplitudes A = amp e^(j phase) per
+/// DOF (re, im), so that a(t) = Re(A e^(j w t)) = re cos(w t) - im sin(w t)
+/// needs one sin_cos of w t per component instead of one per DOF (the
+/// trigonometry was a quarter of an `ahc` cycle's time).
+#[derive(Clone, Copy, Debug)]
+struct Phasor {
+    omega: f64,
+    re: [f64; 3],
+    im: [f64; 3],
+}
+
+impl From<Response> for Phasor {
+    fn from(r: Response) -> Self {
+        let (mut re, mut im) = ([0.0; 3], [0.0; 3]);
+        for i in 0..3 {
+            let (s, c) = r.phase[i].sin_cos();
+            re[i] = r.amp[i] * c;
+            im[i] = r.amp[i] * s;
+        }
+        Self {
+            omega: r.omega,
+            re,
+            im,
+        }
+    }
+}
+
 /// The vessel's motion under a realised sea.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct VesselMotion {
-    responses: Vec<Response>,
+    responses: Vec<Phasor>,
     /// Where the crane stands, vessel frame [m].
     crane: [f64; 3],
+    /// The rotating phasors of the last evaluation (see [`Clock`]).
+    clock: std::sync::Mutex<Option<Clock>>,
+}
+
+impl Clone for VesselMotion {
+    fn clone(&self) -> Self {
+        Self {
+            responses: self.responses.clone(),
+            crane: self.crane,
+            clock: std::sync::Mutex::new(None),
+        }
+    }
+}
+
+/// How often [`Clock`] recomputes its phasors from the time itself [steps]:
+/// each advance rounds at ~1e-16, so 256 steps keep the phasors within
+/// ~1e-13 of e^(j w t).
+const REANCHOR_STEPS: u32 = 256;
+
+/// e^(j w t) of every component at the last time evaluated, and its
+/// advance over one step: a run evaluates the motion at t = n dt, so the
+/// next step's phasors are the last times e^(j w dt), a complex product
+/// instead of a sin_cos per component (which was a tenth of an `ahc`
+/// cycle's time). Any other time is evaluated directly.
+#[derive(Debug)]
+struct Clock {
+    /// Time of `phasors` [s].
+    t: f64,
+    /// The step [s] once two evaluations have set it (0 before).
+    dt: f64,
+    /// Steps since the phasors were last computed from the time.
+    since_anchor: u32,
+    /// (cos w t, sin w t) per component.
+    phasors: Vec<(f64, f64)>,
+    /// (cos w dt, sin w dt) per component (empty before `dt` is set).
+    advance: Vec<(f64, f64)>,
+    /// The motion at `t`.
+    motion: Motion,
 }
 
 impl VesselMotion {
@@ -150,16 +215,17 @@ impl VesselMotion {
             .iter()
             .map(|c| {
                 let r = table.at(c.omega, c.direction);
-                Response {
+                Phasor::from(Response {
                     omega: c.omega,
                     amp: r.map(|(a, _)| c.amplitude * a),
                     phase: r.map(|(_, p)| c.phase + p),
-                }
+                })
             })
             .collect();
         Self {
             responses,
             crane: [rao.crane_x, rao.crane_y, rao.crane_z],
+            clock: std::sync::Mutex::new(None),
         }
     }
 
@@ -182,30 +248,103 @@ impl VesselMotion {
                     amp[i] = c.amplitude * h;
                     phase[i] = c.phase + arg + QUASI_STATIC_PHASE[i];
                 }
-                Response {
+                Phasor::from(Response {
                     omega: c.omega,
                     amp,
                     phase,
-                }
+                })
             })
             .collect();
         Self {
             responses,
             crane: [rao.crane_x, rao.crane_y, rao.crane_z],
+            clock: std::sync::Mutex::new(None),
         }
     }
 
     /// Heave, roll, pitch and their derivatives at `t` [s] (at the origin of
     /// the sea; the vessel's centre of motion).
     pub fn motion(&self, t: f64) -> Motion {
+        let mut clock = self.clock.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(c) = clock.as_mut() {
+            if t == c.t {
+                return c.motion;
+            }
+            let next = t - c.t;
+            let on_step = if c.dt > 0.0 {
+                (next - c.dt).abs() <= 1e-9 * c.dt
+            } else {
+                next > 0.0
+            };
+            if on_step && c.since_anchor < REANCHOR_STEPS {
+                if c.dt == 0.0 {
+                    c.dt = next;
+                    c.advance = self
+                        .responses
+                        .iter()
+                        .map(|r| (r.omega * next).sin_cos())
+                        .map(|(s, c)| (c, s))
+                        .collect();
+                }
+                for (z, a) in c.phasors.iter_mut().zip(&c.advance) {
+                    *z = (z.0 * a.0 - z.1 * a.1, z.0 * a.1 + z.1 * a.0);
+                }
+                c.t = t;
+                c.since_anchor += 1;
+                c.motion = self.sum(&c.phasors);
+                return c.motion;
+            }
+            if on_step {
+                // Re-anchor: the same step, the phasors from the time itself.
+                let dt = c.dt;
+                let advance = std::mem::take(&mut c.advance);
+                let phasors: Vec<(f64, f64)> = self
+                    .responses
+                    .iter()
+                    .map(|r| (r.omega * t).sin_cos())
+                    .map(|(s, c)| (c, s))
+                    .collect();
+                let motion = self.sum(&phasors);
+                *clock = Some(Clock {
+                    t,
+                    dt,
+                    since_anchor: 0,
+                    phasors,
+                    advance,
+                    motion,
+                });
+                return motion;
+            }
+        }
+        let phasors: Vec<(f64, f64)> = self
+            .responses
+            .iter()
+            .map(|r| (r.omega * t).sin_cos())
+            .map(|(s, c)| (c, s))
+            .collect();
+        let motion = self.sum(&phasors);
+        *clock = Some(Clock {
+            t,
+            dt: 0.0,
+            since_anchor: 0,
+            phasors,
+            advance: Vec::new(),
+            motion,
+        });
+        motion
+    }
+
+    /// The motion for the phasors (cos w t, sin w t) of every component.
+    fn sum(&self, phasors: &[(f64, f64)]) -> Motion {
         let mut m = Motion::default();
-        for r in &self.responses {
+        for (r, &(c, s)) in self.responses.iter().zip(phasors) {
             let w = r.omega;
+            // amp cos(w t + phase) = re cos(w t) - im sin(w t).
             for i in 0..3 {
-                let (s, c) = (w * t + r.phase[i]).sin_cos();
-                m.position[i] += r.amp[i] * c;
-                m.velocity[i] -= r.amp[i] * w * s;
-                m.acceleration[i] -= r.amp[i] * w * w * c;
+                let x = r.re[i] * c - r.im[i] * s;
+                m.position[i] += x;
+                m.velocity[i] -= w * (r.re[i] * s + r.im[i] * c);
+                m.acceleration[i] -= w * w * x;
             }
         }
         m
@@ -349,6 +488,43 @@ mod tests {
         assert!((g[0] - 1.0).abs() < 1e-9);
     }
 
+    /// Stepping through a record (t = n dt, the phasors advanced by complex
+    /// products and re-anchored every 256 steps) gives the motion of a
+    /// direct evaluation at each time to 1e-12 of its size, over 50 000
+    /// steps of a 200-component sea; a time off the step is evaluated
+    /// directly (exactly the direct value).
+    #[test]
+    fn stepping_through_a_record_equals_evaluating_each_time() {
+        let mut u = 0.123_f64;
+        let mut uniform = move || {
+            u = (u * 997.0 + 0.271).fract();
+            u
+        };
+        let sea = SeaRealisation::new(
+            &crate::waves::WaveSpectrum::new(2.0, 8.0, crate::waves::SpectrumKind::Jonswap { gamma: 3.3 }),
+            crate::waves::Spreading::LongCrested { heading: 0.4 },
+            120.0,
+            &mut uniform,
+        );
+        let stepped = VesselMotion::new(&VesselRao::default(), &sea);
+        let dt = 2.5e-3;
+        let mut worst = 0.0f64;
+        for n in 0..50_000 {
+            let t = n as f64 * dt;
+            let a = stepped.motion(t);
+            let b = stepped.clone().motion(t);
+            for i in 0..3 {
+                let scale = b.position[i].abs().max(b.velocity[i].abs()).max(1e-3);
+                worst = worst
+                    .max((a.position[i] - b.position[i]).abs() / scale)
+                    .max((a.acceleration[i] - b.acceleration[i]).abs() / scale.max(b.acceleration[i].abs()));
+            }
+        }
+        assert!(worst < 1e-12, "relative error {worst:e}");
+        let off = stepped.motion(7.0001);
+        assert_eq!(off, stepped.clone().motion(7.0001));
+    }
+
     /// A table written from the parametric RAOs on a fine grid reproduces
     /// the parametric vessel's motion (to the interpolation's 1e-3).
     #[test]
@@ -385,7 +561,7 @@ mod tests {
         for k in 0..3 {
             let (x, y) = (a.motion(2.0).position[k], b.motion(2.0).position[k]);
             assert!(
-                (x - y).abs() < 2e-3 * a.responses[0].amp[k].max(1e-6),
+                (x - y).abs() < 2e-3 * a.responses[0].re[k].hypot(a.responses[0].im[k]).max(1e-6),
                 "dof {k}: {x} vs {y}"
             );
         }
