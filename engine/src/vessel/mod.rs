@@ -266,6 +266,8 @@ impl VesselMotion {
     /// the sea; the vessel's centre of motion).
     pub fn motion(&self, t: f64) -> Motion {
         let mut clock = self.clock.lock().unwrap_or_else(|e| e.into_inner());
+        let mut dt = 0.0;
+        let mut advance = Vec::new();
         if let Some(c) = clock.as_mut() {
             if t == c.t {
                 return c.motion;
@@ -279,12 +281,7 @@ impl VesselMotion {
             if on_step && c.since_anchor < REANCHOR_STEPS {
                 if c.dt == 0.0 {
                     c.dt = next;
-                    c.advance = self
-                        .responses
-                        .iter()
-                        .map(|r| (r.omega * next).sin_cos())
-                        .map(|(s, c)| (c, s))
-                        .collect();
+                    c.advance = self.phasors(next);
                 }
                 for (z, a) in c.phasors.iter_mut().zip(&c.advance) {
                     *z = (z.0 * a.0 - z.1 * a.1, z.0 * a.1 + z.1 * a.0);
@@ -295,43 +292,33 @@ impl VesselMotion {
                 return c.motion;
             }
             if on_step {
-                // Re-anchor: the same step, the phasors from the time itself.
-                let dt = c.dt;
-                let advance = std::mem::take(&mut c.advance);
-                let phasors: Vec<(f64, f64)> = self
-                    .responses
-                    .iter()
-                    .map(|r| (r.omega * t).sin_cos())
-                    .map(|(s, c)| (c, s))
-                    .collect();
-                let motion = self.sum(&phasors);
-                *clock = Some(Clock {
-                    t,
-                    dt,
-                    since_anchor: 0,
-                    phasors,
-                    advance,
-                    motion,
-                });
-                return motion;
+                // Re-anchor below: the same step, the phasors from the time itself.
+                dt = c.dt;
+                advance = std::mem::take(&mut c.advance);
             }
         }
-        let phasors: Vec<(f64, f64)> = self
-            .responses
-            .iter()
-            .map(|r| (r.omega * t).sin_cos())
-            .map(|(s, c)| (c, s))
-            .collect();
+        let phasors = self.phasors(t);
         let motion = self.sum(&phasors);
         *clock = Some(Clock {
             t,
-            dt: 0.0,
+            dt,
             since_anchor: 0,
             phasors,
-            advance: Vec::new(),
+            advance,
             motion,
         });
         motion
+    }
+
+    /// (cos w t, sin w t) of every component.
+    fn phasors(&self, t: f64) -> Vec<(f64, f64)> {
+        self.responses
+            .iter()
+            .map(|r| {
+                let (s, c) = (r.omega * t).sin_cos();
+                (c, s)
+            })
+            .collect()
     }
 
     /// The motion for the phasors (cos w t, sin w t) of every component.
