@@ -8,6 +8,7 @@
 //! the multibody's pose (`knuckle::compensation`).
 
 use crate::knuckle::params::PcSubsystem;
+use engine::hydraulics::overlap_compensated_command;
 use engine::mechanics::{BaseState, Vec3};
 use engine::sim::{ModelStream, RunOptions};
 
@@ -78,10 +79,9 @@ pub fn damped_rates(a: [[f64; 2]; 2], link: f64, reach: f64, v: [f64; 2], sine_l
 /// pressure-compensated edge passes o C_v sqrt(p0) at the opening o
 /// (`engine::hydraulics::dcv_flows`), into the piston side through P-B when
 /// extending and the rod side through P-A when retracting; the opening law
-/// `edge_openings` (paper II eq. 2, 4) is inverted, u = OL + (1 - OL) o,
-/// with paper V §4's dead-band compensation reaching the overlap over the
-/// first 0.5 % of opening, so the command stays continuous through zero
-/// (as `knuckle::drive`'s). With zero overlaps (the `ahc` derrick valves)
+/// `edge_openings` (paper II eq. 2, 4) is inverted with paper V §4's
+/// dead-band compensation (`overlap_compensated_command`, as
+/// `knuckle::drive`'s). With zero overlaps (the `ahc` derrick valves)
 /// u = o.
 pub fn valve_command(sub: &PcSubsystem, rate: f64) -> f64 {
     let (c, v) = (&sub.cylinder, &sub.dcv);
@@ -90,8 +90,7 @@ pub fn valve_command(sub: &PcSubsystem, rate: f64) -> f64 {
     } else {
         (rate * c.rod_side_area() / (v.cv_pa * v.p0.sqrt()), -v.ol_pa)
     };
-    let o = opening.abs();
-    opening.signum() * (overlap * (o / 0.005).min(1.0) + (1.0 - overlap) * o)
+    overlap_compensated_command(opening, overlap)
 }
 
 /// Both valve commands within [-1, 1]: a saturated valve would break the

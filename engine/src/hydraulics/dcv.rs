@@ -76,6 +76,17 @@ crate::parameters! {
     }
 }
 
+/// Dead-band (overlap) compensation, seed 000 paper V §4: the command [-]
+/// that opens a metering edge of overlap `overlap` [-] (> 0) to `opening`
+/// [-] (signed), inverting `edge_openings`' u = OL + (1 - OL) o, the
+/// overlap reached over the first 0.5 % of opening so the command stays
+/// continuous through zero. With zero overlap it is `opening` itself.
+#[inline]
+pub fn overlap_compensated_command(opening: f64, overlap: f64) -> f64 {
+    let o = opening.abs();
+    opening.signum() * (overlap * (o / 0.005).min(1.0) + (1.0 - overlap) * o)
+}
+
 /// Command after the actuation dead band `d` (-): zero for |u| <= d, then
 /// rising linearly to +-1 at |u| = 1, so full command still opens fully.
 #[inline]

@@ -56,7 +56,7 @@ pub use cylinder::{Cylinder, CylinderFriction};
 pub use dcv::{
     apply_command_deadband, compensated_pressure, compensator_flow, compensator_opening, dcv_flows,
     dcv_flows_with_gallery, edge_openings, full_compensator_rate, load_sensing_pressure,
-    uncompensated_dcv_flows, DcvFlows, DirectionalValve, EdgeOpenings,
+    overlap_compensated_command, uncompensated_dcv_flows, DcvFlows, DirectionalValve, EdgeOpenings,
 };
 pub use fluid::Fluid;
 pub use orifice::{flow_coefficient_from_nominal, orifice_flow, orifice_flow_derivative, orifice_power_loss};

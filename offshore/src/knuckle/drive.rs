@@ -7,6 +7,7 @@
 
 use super::params::KnuckleParams;
 use engine::control::{Feedforward, Move, PiController, TrapezoidalProfile};
+use engine::hydraulics::overlap_compensated_command;
 
 /// The source of the valve commands.
 #[derive(Clone, Debug)]
@@ -172,7 +173,7 @@ impl<'a> Commander<'a> {
     /// from zero.
     fn compensate(&self, u: f64) -> f64 {
         match self.overlap {
-            Some(ol) => u.signum() * (ol * (u.abs() / 0.005).min(1.0) + (1.0 - ol) * u.abs()),
+            Some(ol) => overlap_compensated_command(u, ol),
             None => u,
         }
     }

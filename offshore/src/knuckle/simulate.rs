@@ -248,8 +248,8 @@ fn run(
         opts.record_interval.unwrap_or(1.0),
         opts.record_interval.is_some(),
     );
-    // The yoke's world height less its height in the base frame, at t = 0
-    // (the deck's own height): the payload heave channel starts at zero.
+    // The yoke's heave (see above) at t = 0, so the payload heave channel
+    // starts at zero.
     let heave_of = |b: &BaseState, tip: Vec3| {
         let world = b.point_to_world(tip).y;
         if holding {
