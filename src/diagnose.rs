@@ -40,6 +40,11 @@ pub struct DiagnoseArgs {
     /// Held-out experiment name (repeatable; default: the last experiment).
     #[arg(long)]
     pub holdout: Vec<String>,
+    /// loo: leave one experiment out (each held out in turn, causes ranked by
+    /// the gain summed over the folds); auto: loo for two or three
+    /// experiments without --holdout, else one split; off (default): one split.
+    #[arg(long = "cross-validation", value_name = "auto|off|loo", default_value = "off")]
+    pub cross_validation: String,
     /// Fit only these causes (repeatable; default: all).
     #[arg(long = "cause")]
     pub causes: Vec<String>,
@@ -239,6 +244,8 @@ pub fn to_json(d: &Diagnosis, channels: &serde_json::Value) -> serde_json::Value
         "causes": d.causes.iter().map(cause_json).collect::<Vec<_>>(),
         "combined": d.combined.as_ref().map(cause_json),
         "estimation": d.estimation, "heldout": d.heldout,
+        "cross_validation": if d.folds.len() > 1 { "leave-one-experiment-out" } else { "single split" },
+        "folds": d.folds.iter().map(|f| serde_json::json!({"estimation": f.estimation, "heldout": f.heldout})).collect::<Vec<_>>(),
         "noise": d.noise.iter().map(|(c, s)| (c.clone(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>(),
         "baseline": {"cost_estimation": d.baseline.0, "cost_heldout": d.baseline.1,
                      "samples_estimation": d.baseline.2, "samples_heldout": d.baseline.3},
@@ -332,6 +339,7 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         engine::output::check_output_dir(dir, "--report")?;
     }
     let tolerances = parse_tolerances(&a.tolerance)?;
+    let cross_validation = scenarios::diagnose::CrossValidation::parse(&a.cross_validation)?;
     if let Some(p) = &a.write_set {
         if p.extension().and_then(|e| e.to_str()) != Some("toml") {
             return Err(format!("--write-set {}: give a .toml file", p.display()));
@@ -354,6 +362,7 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
     let holdout = holdout_indices(&a.holdout, &names, &file)?;
     let opts = DiagnoseOptions {
         holdout,
+        cross_validation,
         only: (!a.causes.is_empty()).then(|| a.causes.clone()),
         channels: data.channels.clone(),
         tolerances,
@@ -383,11 +392,18 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         println!("{}", to_json(&d, &report.json));
         return Ok(());
     }
+    let split = if d.folds.len() > 1 {
+        format!("leave one out: each held out in turn, {} folds", d.folds.len())
+    } else {
+        format!(
+            "{} estimation, held out: {}",
+            d.estimation.len(),
+            d.heldout.join(", ")
+        )
+    };
     println!(
-        "{} experiments ({} estimation, held out: {}); noise: {}",
+        "{} experiments ({split}); noise: {}",
         data.experiments.len(),
-        d.estimation.len(),
-        d.heldout.join(", "),
         d.noise
             .iter()
             .map(|(c, s)| format!("{c} {s:.3e}"))

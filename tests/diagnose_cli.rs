@@ -39,6 +39,8 @@ fn measure_then_diagnose_json_and_report() {
         "bulk_modulus",
         "--cause",
         "flexibility",
+        "--cross-validation",
+        "auto",
         "--json",
         "--report",
         report.to_str().unwrap(),
@@ -51,6 +53,15 @@ fn measure_then_diagnose_json_and_report() {
     assert!((beta / 6e8 - 1.0).abs() < 0.01, "{beta}");
     assert!(causes[0]["heldout_gain"].as_f64().unwrap() > 0.5);
     assert!(j["verdict"].as_str().unwrap().starts_with("bulk_modulus"));
+    // Three experiments: each held out in turn under `auto` (issue 11 item 4).
+    assert_eq!(j["cross_validation"], "leave-one-experiment-out");
+    let folds = j["folds"].as_array().unwrap();
+    assert_eq!(folds.len(), 3);
+    for f in folds {
+        assert_eq!(f["heldout"].as_array().unwrap().len(), 1);
+        assert_eq!(f["estimation"].as_array().unwrap().len(), 2);
+        assert!(!f["estimation"].as_array().unwrap().contains(&f["heldout"][0]));
+    }
     // Before -> after per channel on held-out data.
     let ch = j["channels"].as_array().unwrap();
     assert!(ch
@@ -80,6 +91,19 @@ fn bad_diagnose_and_measure_input_is_a_clear_error() {
         (
             vec!["diagnose", "--model", "crane", "--measured", "x.parquet"],
             "unknown model",
+        ),
+        (
+            // Refused before the (missing) data is read.
+            vec![
+                "diagnose",
+                "--model",
+                "boom",
+                "--measured",
+                "/nonexistent.parquet",
+                "--cross-validation",
+                "k-fold",
+            ],
+            "--cross-validation `k-fold`: give auto",
         ),
         (
             vec![

@@ -13,7 +13,7 @@
 
 mod common;
 
-use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis, VerdictKind};
+use scenarios::diagnose::{diagnose, CrossValidation, DiagnoseOptions, Diagnosis, VerdictKind};
 use scenarios::measured::Experiment;
 use scenarios::synth::{default_experiments, synthesize, PlantSpec};
 
@@ -68,9 +68,17 @@ const FINE: f64 = 1e-3;
 const OWN: f64 = 5e-3;
 
 fn run(d: &[Experiment]) -> Diagnosis {
+    run_with(d, CrossValidation::default())
+}
+
+fn run_with(d: &[Experiment], cross_validation: CrossValidation) -> Diagnosis {
     let model = scenarios::models::find("boom").unwrap();
     let settings = d.iter().map(|e| e.settings.clone()).collect();
-    diagnose(model, d, settings, &DiagnoseOptions::default()).expect("diagnosis runs")
+    let opts = DiagnoseOptions {
+        cross_validation,
+        ..DiagnoseOptions::default()
+    };
+    diagnose(model, d, settings, &opts).expect("diagnosis runs")
 }
 
 fn summary(d: &Diagnosis) -> String {
@@ -182,4 +190,42 @@ fn finer_plant_at_three_loads_agrees() {
     let d = run(&data(&[], Some(1.0), FINE, 26, |_| {}));
     eprintln!("{}", summary(&d));
     assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+}
+
+/// The targets under leave-one-experiment-out (issue 11 item 4), not yet
+/// met, so LOO is not yet the default. Measured: with nothing planted the
+/// three folds' excess is 15.0 noise variances per sample, 1.09 within the
+/// tolerances (agrees at most 1.0): *unexplained* by a hair, where the
+/// single split (the last experiment held out) read 0.47. `cargo test
+/// --release -p scenarios --test diagnose_model_form -- --ignored`.
+#[test]
+#[ignore = "fails: 1.09 within the tolerances under leave-one-out, agrees at most 1.0 (issue 11 item 4)"]
+fn nothing_planted_agrees_under_leave_one_out() {
+    let d = run_with(&data(&[], None, FINE, 21, |_| {}), CrossValidation::Auto);
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.folds.len(), 3);
+    for (k, f) in d.folds.iter().enumerate() {
+        assert_eq!(f.heldout, [d.heldout[k].clone()]);
+        assert!(!f.estimation.contains(&f.heldout[0]) && f.estimation.len() == 2);
+    }
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+}
+
+/// Measured: named alone, 5.9804e8 with the 95 % interval [5.9741e8,
+/// 5.9867e8] from the folds' jackknife: the 5 ms model against the 1 ms
+/// plant biases every fold by -0.33 % alike, which no resampling of the
+/// experiments sees (the single split's t_1 = 12.7 per-experiment spread
+/// covered it by width alone). A Richardson estimate of the model's own
+/// step error in the intervals would.
+#[test]
+#[ignore = "fails: a -0.33 % discretisation bias outside the jackknife interval (issue 11 item 4)"]
+fn planted_bulk_modulus_inside_interval_under_leave_one_out() {
+    let d = run_with(
+        &data(&[("fluid.bulk_modulus", 6e8)], None, FINE, 22, |_| {}),
+        CrossValidation::Auto,
+    );
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.named, ["bulk_modulus"], "{}", summary(&d));
+    let p = &d.causes[0].params[0];
+    assert!(p.interval.0 <= 6e8 && 6e8 <= p.interval.1, "{}", summary(&d));
 }

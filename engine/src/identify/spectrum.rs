@@ -1,4 +1,4 @@
-//! Spectral primitives for residual analysis: a radix-2 FFT, detrending,
+//! Spectral primitives for residual analysis: an FFT (rustfft), detrending,
 //! Hann amplitude spectra, parabolic peak refinement, a Gaussian band-pass
 //! analytic signal (envelope) and FFT-based lagged cross sums.
 //!
@@ -7,65 +7,45 @@
 
 use std::f64::consts::PI;
 
-/// In-place iterative radix-2 complex FFT of (`re`, `im`).
+/// In-place complex FFT of (`re`, `im`), any length (rustfft: mixed radix,
+/// Bluestein for large primes; issue 11 item 8 replaced our radix-2 code).
 ///
 /// Forward: X_k = Σ_t x_t e^{-2πi kt/N}; inverse (`inverse = true`) uses
 /// e^{+2πi kt/N} and divides by N, so forward then inverse is the identity.
+/// Plans are cached per thread and length, so repeated calls of one length
+/// (a diagnosis's residual spectra) plan once.
 ///
 /// # Panics
-/// If the slices differ in length or the length is not a power of two.
+/// If the slices differ in length.
 pub fn fft(re: &mut [f64], im: &mut [f64], inverse: bool) {
+    use rustfft::num_complex::Complex;
     let n = re.len();
     assert_eq!(n, im.len(), "fft: re and im differ in length");
     if n <= 1 {
         return;
     }
-    assert!(n.is_power_of_two(), "fft: length {n} is not a power of two");
-    // Bit-reversal permutation.
-    let mut j = 0usize;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
+    thread_local! {
+        static PLANNER: std::cell::RefCell<rustfft::FftPlanner<f64>> =
+            std::cell::RefCell::new(rustfft::FftPlanner::new());
     }
-    // Twiddles from direct cos/sin (no recurrence drift).
-    let sign = if inverse { 1.0 } else { -1.0 };
-    let tw: Vec<(f64, f64)> = (0..n / 2)
-        .map(|k| {
-            let a = sign * 2.0 * PI * k as f64 / n as f64;
-            (a.cos(), a.sin())
-        })
+    let plan = PLANNER.with(|p| {
+        let mut p = p.borrow_mut();
+        if inverse {
+            p.plan_fft_inverse(n)
+        } else {
+            p.plan_fft_forward(n)
+        }
+    });
+    let mut buf: Vec<Complex<f64>> = re
+        .iter()
+        .zip(im.iter())
+        .map(|(&a, &b)| Complex::new(a, b))
         .collect();
-    let mut len = 2;
-    while len <= n {
-        let half = len / 2;
-        let stride = n / len;
-        for start in (0..n).step_by(len) {
-            for k in 0..half {
-                let (wr, wi) = tw[k * stride];
-                let a = start + k;
-                let b = a + half;
-                let xr = re[b] * wr - im[b] * wi;
-                let xi = re[b] * wi + im[b] * wr;
-                re[b] = re[a] - xr;
-                im[b] = im[a] - xi;
-                re[a] += xr;
-                im[a] += xi;
-            }
-        }
-        len <<= 1;
-    }
-    if inverse {
-        let s = 1.0 / n as f64;
-        re.iter_mut().for_each(|v| *v *= s);
-        im.iter_mut().for_each(|v| *v *= s);
+    plan.process(&mut buf);
+    let s = if inverse { 1.0 / n as f64 } else { 1.0 };
+    for ((r, i), z) in re.iter_mut().zip(im.iter_mut()).zip(&buf) {
+        *r = z.re * s;
+        *i = z.im * s;
     }
 }
 
@@ -318,27 +298,39 @@ mod tests {
         ((*seed >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
     }
 
-    /// FFT against the O(n²) DFT definition; round-off only (1e-12 relative).
+    /// FFT against the O(n²) DFT definition, for a power of two, an even
+    /// composite, a prime (Bluestein) and a record length of 1000; round-off
+    /// only (1e-12 relative to the sum of |x|, which bounds each X_k).
     #[test]
-    fn fft_matches_naive_dft_and_inverts() {
+    fn fft_matches_naive_dft_and_inverts_for_any_length() {
         let mut s = 7;
-        let n = 64;
-        let x: Vec<f64> = (0..n).map(|_| lcg(&mut s)).collect();
-        let y: Vec<f64> = (0..n).map(|_| lcg(&mut s)).collect();
-        let (mut re, mut im) = (x.clone(), y.clone());
-        fft(&mut re, &mut im, false);
-        for k in 0..n {
-            let (mut sr, mut si) = (0.0, 0.0);
-            for t in 0..n {
-                let a = -2.0 * PI * (k * t) as f64 / n as f64;
-                sr += x[t] * a.cos() - y[t] * a.sin();
-                si += x[t] * a.sin() + y[t] * a.cos();
+        for n in [64, 100, 97, 1000] {
+            let x: Vec<f64> = (0..n).map(|_| lcg(&mut s)).collect();
+            let y: Vec<f64> = (0..n).map(|_| lcg(&mut s)).collect();
+            let scale: f64 = x.iter().chain(&y).map(|v| v.abs()).sum();
+            let (mut re, mut im) = (x.clone(), y.clone());
+            fft(&mut re, &mut im, false);
+            for k in 0..n {
+                let (mut sr, mut si) = (0.0, 0.0);
+                for t in 0..n {
+                    let a = -2.0 * PI * ((k * t) % n) as f64 / n as f64;
+                    sr += x[t] * a.cos() - y[t] * a.sin();
+                    si += x[t] * a.sin() + y[t] * a.cos();
+                }
+                assert!(
+                    (re[k] - sr).abs() < 1e-12 * scale && (im[k] - si).abs() < 1e-12 * scale,
+                    "n {n}, bin {k}: {} {} against {sr} {si}",
+                    re[k],
+                    im[k]
+                );
             }
-            assert!((re[k] - sr).abs() < 1e-12 && (im[k] - si).abs() < 1e-12);
-        }
-        fft(&mut re, &mut im, true);
-        for t in 0..n {
-            assert!((re[t] - x[t]).abs() < 1e-14 && (im[t] - y[t]).abs() < 1e-14);
+            fft(&mut re, &mut im, true);
+            for t in 0..n {
+                assert!(
+                    (re[t] - x[t]).abs() < 1e-13 && (im[t] - y[t]).abs() < 1e-13,
+                    "n {n}, sample {t}"
+                );
+            }
         }
     }
 

@@ -106,6 +106,31 @@ fn scan_grid(bounds: &[Bound], start: &[f64], from: usize) -> Vec<Vec<f64>> {
     grid
 }
 
+/// The coarse start scan of [`fit`] alone: the best of `start` and the grid
+/// over the parameters `scan_from..` on the experiments `est`, as (point,
+/// estimation cost sum(r^2), replays spent).
+pub fn scan(
+    ev: &Evaluator,
+    est: &[usize],
+    paths: &[&str],
+    bounds: &[Bound],
+    start: &[f64],
+    scan_from: usize,
+) -> (Vec<f64>, f64, usize) {
+    let grid = scan_grid(bounds, start, scan_from);
+    let costs: Vec<f64> = grid
+        .par_iter()
+        .map(|x| sum_sq(&ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r)))
+        .collect();
+    let best = costs
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, _)| k)
+        .unwrap_or(0);
+    (grid[best].clone(), costs[best], grid.len())
+}
+
 /// Fits `paths` (bounds, start values) on the estimation experiments `est`,
 /// the sensor offsets estimated with every evaluation. The start scan covers
 /// the parameters `scan_from..` (a second cause added to a fitted first one
@@ -134,16 +159,9 @@ pub fn fit(
     // Oscillating records make the cost multimodal in the parameters that
     // set a frequency (a phase error wraps): scan a coarse grid first and
     // start the local fit from its best point.
-    let grid = scan_grid(bounds, start, scan_from);
-    let costs: Vec<f64> = batch(&grid).iter().map(sum_sq).collect();
-    let best = costs
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(k, _)| k)
-        .unwrap_or(0);
-    let mut res = levenberg_marquardt(&grid[best], bounds, &batch, &fo);
-    res.evaluations += grid.len();
+    let (from_point, _, scanned) = scan(ev, est, paths, bounds, start, scan_from);
+    let mut res = levenberg_marquardt(&from_point, bounds, &batch, &fo);
+    res.evaluations += scanned;
     let inflation = correlation_inflation(&res.residuals);
     inflate(&mut res, inflation);
     let at_solution = ev.residuals(est, &overrides(paths, &res.params), None);

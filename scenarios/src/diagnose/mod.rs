@@ -18,7 +18,9 @@
 //!    `min_share` of the excess held-out misfit (cost above the noise's
 //!    one per sample). Only relevant causes are named. Causes are ranked
 //!    relevant first, then by held-out cost plus a BIC penalty k ln(N).
-//! 4. The best cause is then combined with each other one; a pair whose
+//! 4. The best cause is then combined with each other one (a coarse scan of
+//!    the second with the first at its fit screens them; the
+//!    [`PAIR_CANDIDATES`] best are fitted in full); a pair whose
 //!    second cause is relevant and explains another `min_share` of what
 //!    the first leaves names both. A relevant runner-up within `ambiguity`
 //!    of the winner is reported as not separable with these experiments.
@@ -36,6 +38,7 @@
 
 pub mod evaluate;
 pub mod fitting;
+pub mod folds;
 pub mod offsets;
 pub mod sanity;
 pub mod signature;
@@ -47,6 +50,7 @@ use engine::identify::fit::{Bound, Scale};
 use engine::sim::Model;
 use evaluate::Evaluator;
 use fitting::{fit, sum_sq};
+pub use folds::CrossValidation;
 use rayon::prelude::*;
 pub use signature::ResidualSignature;
 pub use verdict::VerdictKind;
@@ -54,8 +58,12 @@ pub use verdict::VerdictKind;
 /// Settings of a diagnosis.
 #[derive(Clone, Debug)]
 pub struct DiagnoseOptions {
-    /// Indices of held-out experiments (default: the last one).
+    /// Indices of held-out experiments (default: the last one, or every
+    /// one in turn under `cross_validation`).
     pub holdout: Option<Vec<usize>>,
+    /// Leave-one-experiment-out cross-validation ([`CrossValidation`];
+    /// default `Off`, the module doc of [`folds`] says why).
+    pub cross_validation: CrossValidation,
     /// Residual evaluations per fit.
     pub max_evaluations: usize,
     /// Smallest held-out gain per sample, in units of the noise variance, that counts.
@@ -89,6 +97,7 @@ impl Default for DiagnoseOptions {
     fn default() -> Self {
         Self {
             holdout: None,
+            cross_validation: CrossValidation::default(),
             max_evaluations: 40,
             noise_floor: 0.1,
             ambiguity: 0.05,
@@ -161,10 +170,14 @@ pub struct CauseResult {
 /// Outcome of a diagnosis.
 #[derive(Clone, Debug)]
 pub struct Diagnosis {
-    /// Experiments used for estimation and held out, by name.
+    /// Experiments used for estimation (in any fold), by name.
     pub estimation: Vec<String>,
-    /// Held-out experiment names.
+    /// Held-out experiment names (in any fold).
     pub heldout: Vec<String>,
+    /// The splits: one, or one per experiment under cross-validation.
+    /// Costs and gains are sums over the folds' held-out data; a cause's
+    /// value is the mean of its fold fits.
+    pub folds: Vec<FoldNames>,
     /// Noise standard deviation per channel (SI).
     pub noise: Vec<(String, f64)>,
     /// Baseline estimation and held-out costs, and their sample counts.
@@ -198,6 +211,48 @@ pub struct Diagnosis {
     /// What the user should know about the data or the validation, e.g.
     /// that a single experiment was judged on its own estimation data.
     pub warnings: Vec<String>,
+}
+
+/// Second causes fitted in full beside the first, after the screening
+/// scan (module doc, step 4). Assumption: 3; a second effect that no
+/// scan point of its own brings among the three best is too weak to name.
+pub const PAIR_CANDIDATES: usize = 3;
+
+/// One split of a diagnosis, by experiment name.
+#[derive(Clone, Debug)]
+pub struct FoldNames {
+    /// Fitted on these.
+    pub estimation: Vec<String>,
+    /// Judged on these.
+    pub heldout: Vec<String>,
+}
+
+/// The value and 95 % interval of each parameter from the fits of the
+/// folds: one fold as fitted; several (cross-validation) the mean of the
+/// fold values, the interval's half-width the mean statistical half-width
+/// of the folds and the jackknife spread of their values added in
+/// quadrature ([`folds::jackknife_half_width`]), within the bounds.
+fn combine_folds(fits: &[fitting::Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, f64)>) {
+    if let [only] = fits {
+        return (only.values.clone(), only.intervals.clone());
+    }
+    let k = fits.len() as f64;
+    (0..bounds.len())
+        .map(|j| {
+            let vals: Vec<f64> = fits.iter().map(|f| f.values[j]).collect();
+            let mean = vals.iter().sum::<f64>() / k;
+            let stat = fits
+                .iter()
+                .map(|f| 0.5 * (f.intervals[j].1 - f.intervals[j].0))
+                .sum::<f64>()
+                / k;
+            let half = stat.hypot(folds::jackknife_half_width(&vals));
+            (
+                mean,
+                ((mean - half).max(bounds[j].lo), (mean + half).min(bounds[j].hi)),
+            )
+        })
+        .unzip()
 }
 
 /// The fit bound of one cause parameter.
@@ -238,7 +293,14 @@ pub fn diagnose(
         ));
     }
     let mut warnings = Vec::new();
-    let (est, held) = split_holdout(experiments, opts.holdout.as_deref(), &mut warnings)?;
+    let folds = folds::folds(
+        experiments,
+        opts.holdout.as_deref(),
+        opts.cross_validation,
+        &mut warnings,
+    )?;
+    let est = folds::estimation_union(&folds);
+    let held = folds::heldout_union(&folds);
     // The nominal model must replay every experiment; its own error (an
     // unknown parameter path, a value out of range) is the message.
     let replay_nominal = |i: usize| {
@@ -253,30 +315,42 @@ pub fn diagnose(
         .iter()
         .map(|&i| replay_nominal(i))
         .collect::<Result<Vec<_>, _>>()?;
-    for &i in &held {
+    for &i in held.iter().filter(|i| !est.contains(i)) {
         replay_nominal(i)?;
     }
     sanity::check_scales(&ev, model, &est, &nominal, &opts.channels, &mut warnings)?;
-    // Baseline: the nominal model, sensor offsets estimated on the estimation
-    // experiments (nuisance parameters of every model) and kept for held-out.
-    let (base_est, offsets0) = ev
+    // Baseline: the nominal model, sensor offsets estimated on each fold's
+    // estimation experiments (nuisance parameters of every model) and kept
+    // for its held-out ones; costs summed over the folds.
+    let (_, offsets0) = ev
         .residuals(&est, &[], None)
         .ok_or("the nominal model fails to replay the estimation experiments")?;
-    let (base_held, _) = ev
-        .residuals(&held, &[], Some(&offsets0))
-        .ok_or("the nominal model fails to replay the held-out experiments")?;
     sanity::check_offsets(&ev, model, &offsets0, &settings[est[0]], &opts.channels)?;
-    for (what, r, which) in [("estimation", &base_est, &est), ("held-out", &base_held, &held)] {
-        if r.is_empty() {
-            let names: Vec<&str> = which.iter().map(|&i| ev.name(i)).collect();
-            return Err(format!(
-                "the {what} experiments ({}) have no unmasked samples to compare; every sample is masked (gaps, outliers)",
-                names.join(", ")
-            ));
+    let (mut j0_est, mut j0_held, mut n_est, mut n_held) = (0.0, 0.0, 0usize, 0usize);
+    for f in &folds {
+        let (base_est, offsets_f) = ev
+            .residuals(&f.est, &[], None)
+            .ok_or("the nominal model fails to replay the estimation experiments")?;
+        let (base_held, _) = ev
+            .residuals(&f.held, &[], Some(&offsets_f))
+            .ok_or("the nominal model fails to replay the held-out experiments")?;
+        for (what, r, which) in [
+            ("estimation", &base_est, &f.est),
+            ("held-out", &base_held, &f.held),
+        ] {
+            if r.is_empty() {
+                let names: Vec<&str> = which.iter().map(|&i| ev.name(i)).collect();
+                return Err(format!(
+                    "the {what} experiments ({}) have no unmasked samples to compare; every sample is masked (gaps, outliers)",
+                    names.join(", ")
+                ));
+            }
         }
+        n_est += base_est.len();
+        n_held += base_held.len();
+        j0_est += sum_sq(&Some(base_est));
+        j0_held += sum_sq(&Some(base_held));
     }
-    let (n_est, n_held) = (base_est.len(), base_held.len());
-    let (j0_est, j0_held) = (sum_sq(&Some(base_est)), sum_sq(&Some(base_held)));
 
     let partly = ev.partly_known();
     if !partly.is_empty() {
@@ -291,8 +365,12 @@ pub fn diagnose(
     // so a model that already agrees gives shares near 0, not 1e300.
     let excess_floor = opts.noise_floor.max(1e-3) * n_held as f64;
     let excess0 = (j0_held - n_held as f64).max(excess_floor);
-    let held_cost = |overrides: &[(String, f64)], offsets: &[f64]| {
-        sum_sq(&ev.residuals(&held, overrides, Some(offsets)).map(|(r, _)| r))
+    // Held-out cost of fold k's fit (its overrides and sensor offsets).
+    let held_cost = |k: usize, overrides: &[(String, f64)], offsets: &[f64]| {
+        sum_sq(
+            &ev.residuals(&folds[k].held, overrides, Some(offsets))
+                .map(|(r, _)| r),
+        )
     };
     let evaluate = |name: String,
                     desc: &str,
@@ -302,13 +380,27 @@ pub fn diagnose(
                     scan_from: usize| {
         let paths: Vec<&str> = cause_params.iter().map(|(c, i)| c.params[*i].path).collect();
         let bounds: Vec<Bound> = cause_params.iter().map(|(c, i)| bounds_of(c)[*i]).collect();
-        let f = fit(&ev, &est, &paths, &bounds, &start, scan_from, opts);
-        let overrides: Vec<(String, f64)> = paths
+        // The first fold scans for a start; the others start from its
+        // solution (their data overlap, the optimum moves little).
+        let first = fit(&ev, &folds[0].est, &paths, &bounds, &start, scan_from, opts);
+        let mut fits = vec![first];
+        for f in &folds[1..] {
+            let from = fits[0].values.clone();
+            fits.push(fit(&ev, &f.est, &paths, &bounds, &from, paths.len(), opts));
+        }
+        let fold_overrides = |values: &[f64]| -> Vec<(String, f64)> {
+            paths
+                .iter()
+                .map(|p| p.to_string())
+                .zip(values.iter().copied())
+                .collect()
+        };
+        let j_held: f64 = fits
             .iter()
-            .map(|p| p.to_string())
-            .zip(f.values.iter().copied())
-            .collect();
-        let j_held = held_cost(&overrides, &f.offsets);
+            .enumerate()
+            .map(|(k, f)| held_cost(k, &fold_overrides(&f.values), &f.offsets))
+            .sum();
+        let (values, intervals) = combine_folds(&fits, &bounds);
         let params: Vec<FittedParam> = cause_params
             .iter()
             .enumerate()
@@ -316,26 +408,32 @@ pub fn diagnose(
                 let cp = &c.params[*i];
                 FittedParam {
                     path: cp.path.to_string(),
-                    value: f.values[k],
-                    interval: f.intervals[k],
+                    value: values[k],
+                    interval: intervals[k],
                     no_effect: cp.no_effect,
-                    covers_no_effect: c.covers_no_effect(*i, f.intervals[k]),
+                    covers_no_effect: c.covers_no_effect(*i, intervals[k]),
                     tolerance: cp.tolerance_band(),
-                    outside_tolerance: cp.outside_tolerance(f.intervals[k]),
+                    outside_tolerance: cp.outside_tolerance(intervals[k]),
                     deviation: ev.deviation(cp.path).map(|d| d.as_str()),
                 }
             })
             .collect();
-        // The fit moved only as far as the tolerances allow.
-        let clamped: Vec<(String, f64)> = cause_params
-            .iter()
-            .zip(&overrides)
-            .map(|((c, i), (p, v))| (p.clone(), c.params[*i].clamp_to_tolerance(*v)))
-            .collect();
-        let cost_allowed = if clamped == overrides {
+        // Each fold's fit moved only as far as the tolerances allow.
+        let clamp = |values: &[f64]| -> Vec<(String, f64)> {
+            cause_params
+                .iter()
+                .zip(fold_overrides(values))
+                .map(|((c, i), (p, v))| (p, c.params[*i].clamp_to_tolerance(v)))
+                .collect()
+        };
+        let unclamped = fits.iter().all(|f| clamp(&f.values) == fold_overrides(&f.values));
+        let cost_allowed = if unclamped {
             j_held
         } else {
-            held_cost(&clamped, &f.offsets)
+            fits.iter()
+                .enumerate()
+                .map(|(k, f)| held_cost(k, &clamp(&f.values), &f.offsets))
+                .sum()
         };
         let gain_over_noise = (j0_held - j_held) / n_held as f64;
         let heldout_gain = (j0_held - j_held) / excess0;
@@ -345,7 +443,7 @@ pub fn diagnose(
             description: desc.to_string(),
             signature: sig.to_string(),
             params,
-            cost_estimation: f.cost_estimation,
+            cost_estimation: fits.iter().map(|f| f.cost_estimation).sum(),
             cost_heldout: j_held,
             heldout_gain,
             gain_over_noise,
@@ -353,7 +451,7 @@ pub fn diagnose(
             significant,
             relevant: false, // judged against what the tolerances allow, below
             cost_allowed,
-            evaluations: f.evaluations,
+            evaluations: fits.iter().map(|f| f.evaluations).sum(),
         }
     };
     let mut results: Vec<CauseResult> = causes
@@ -417,20 +515,41 @@ pub fn diagnose(
         };
         let c1 = cause_of(&best.name);
         let others: Vec<&CauseResult> = results.iter().filter(|r| r.name != best.name).collect();
-        let pairs: Vec<CauseResult> = others
+        // Screening: every other cause's coarse scan with the first held at
+        // its fit (on the first fold's estimation data); only the
+        // `PAIR_CANDIDATES` that lower that cost most are fitted in full.
+        let pair_of = |other: &CauseResult| {
+            let c2 = cause_of(&other.name);
+            let mut cp: Vec<(&Cause, usize)> = (0..c1.params.len()).map(|i| (c1, i)).collect();
+            cp.extend((0..c2.params.len()).map(|i| (c2, i)));
+            let start: Vec<f64> = best
+                .params
+                .iter()
+                .map(|p| p.value)
+                .chain(c2.params.iter().map(|p| p.start))
+                .collect();
+            (c2, cp, start)
+        };
+        let mut screened: Vec<(f64, &CauseResult, Vec<f64>)> = others
             .par_iter()
             .map(|other| {
-                let c2 = cause_of(&other.name);
-                let mut cp: Vec<(&Cause, usize)> = (0..c1.params.len()).map(|i| (c1, i)).collect();
-                cp.extend((0..c2.params.len()).map(|i| (c2, i)));
-                let start: Vec<f64> = best
-                    .params
-                    .iter()
-                    .map(|p| p.value)
-                    .chain(c2.params.iter().map(|p| p.start))
-                    .collect();
+                let (_, cp, start) = pair_of(other);
+                let paths: Vec<&str> = cp.iter().map(|(c, i)| c.params[*i].path).collect();
+                let bounds: Vec<Bound> = cp.iter().map(|(c, i)| bound_of(&c.params[*i])).collect();
+                let (point, cost, _) =
+                    fitting::scan(&ev, &folds[0].est, &paths, &bounds, &start, c1.params.len());
+                (cost, *other, point)
+            })
+            .collect();
+        screened.sort_by(|a, b| a.0.total_cmp(&b.0));
+        screened.truncate(PAIR_CANDIDATES);
+        let pairs: Vec<CauseResult> = screened
+            .par_iter()
+            .map(|(_, other, point)| {
+                let (c2, cp, _) = pair_of(other);
                 let name = format!("{}+{}", c1.name, c2.name);
-                evaluate(name, c2.description, c2.signature, cp, start, c1.params.len())
+                let n = cp.len();
+                evaluate(name, c2.description, c2.signature, cp, point.clone(), n)
             })
             .collect();
         if let Some(mut pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
@@ -458,7 +577,7 @@ pub fn diagnose(
     // fits (model-form error); a cause no longer shown outside its
     // tolerance is not named.
     let mut demoted = false;
-    if !named.is_empty() {
+    if !named.is_empty() && folds.len() == 1 {
         let final_result = if named.len() == 2 {
             combined.as_mut()
         } else {
@@ -479,7 +598,7 @@ pub fn diagnose(
             let paths: Vec<&str> = cause_params.iter().map(|p| p.path).collect();
             let bounds: Vec<Bound> = cause_params.iter().map(|p| bound_of(p)).collect();
             let values: Vec<f64> = r.params.iter().map(|p| p.value).collect();
-            let spread = fitting::experiment_spread(&ev, &est, &paths, &bounds, &values, opts);
+            let spread = fitting::experiment_spread(&ev, &folds[0].est, &paths, &bounds, &values, opts);
             for ((p, cp), h) in r.params.iter_mut().zip(&cause_params).zip(spread) {
                 let stat = 0.5 * (p.interval.1 - p.interval.0);
                 let half = (stat * stat + h * h).sqrt();
@@ -529,7 +648,7 @@ pub fn diagnose(
         }
     }
     // Sensor offsets of the final model: a finding about the sensors.
-    let sensors = offsets::offset_finding(model, &ev, &est, &held, &final_overrides, opts);
+    let sensors = offsets::offset_finding(model, &ev, &folds, &final_overrides, opts);
     let sensor_findings = sensors
         .as_ref()
         .map(|f| offsets::beyond_accuracy(f, model, opts))
@@ -560,6 +679,13 @@ pub fn diagnose(
     Ok(Diagnosis {
         estimation: est.iter().map(|&i| ev.name(i).to_string()).collect(),
         heldout: held.iter().map(|&i| ev.name(i).to_string()).collect(),
+        folds: folds
+            .iter()
+            .map(|f| FoldNames {
+                estimation: f.est.iter().map(|&i| ev.name(i).to_string()).collect(),
+                heldout: f.held.iter().map(|&i| ev.name(i).to_string()).collect(),
+            })
+            .collect(),
         noise: ev.channels.clone(),
         baseline: (j0_est, j0_held, n_est, n_held),
         causes: results,

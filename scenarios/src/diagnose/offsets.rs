@@ -4,6 +4,7 @@
 
 use super::evaluate::Evaluator;
 use super::fitting::correlation_inflation;
+use super::folds::{estimation_union, heldout_union, Fold};
 use super::{CauseResult, DiagnoseOptions, FittedParam};
 use engine::sim::Model;
 
@@ -42,42 +43,67 @@ pub fn beyond_accuracy(finding: &CauseResult, model: &dyn Model, opts: &Diagnose
         .collect()
 }
 
-/// The offsets of the model with `overrides` (the named causes), estimated
-/// on `est`, judged on `held`: held-out cost without offsets against with
-/// them. Intervals: ±1.96 sigma sqrt(inflation / N) per channel, SI units.
+/// The offsets of the model with `overrides` (the named causes): per fold
+/// estimated on its estimation experiments and judged on its held-out ones
+/// (held-out cost without offsets against with them, summed over the
+/// folds); the values reported are those of every estimation experiment
+/// together. Intervals: ±1.96 sigma sqrt(inflation / N) per channel, SI units.
 pub fn offset_finding(
     model: &dyn Model,
     ev: &Evaluator,
-    est: &[usize],
-    held: &[usize],
+    folds: &[Fold],
     overrides: &[(String, f64)],
     opts: &DiagnoseOptions,
 ) -> Option<CauseResult> {
-    // Two replays: the offsets are the channel means of the estimation
-    // residuals; the held-out cost with and without them comes from one set
-    // of raw held-out residuals.
-    let raw = ev.raw_residuals(est, overrides)?;
-    let offsets: Vec<f64> = raw
+    // One replay per experiment: the offsets are channel means of the
+    // estimation residuals, and the held-out costs come from the same
+    // raw residuals.
+    let est = estimation_union(folds);
+    let mut used: Vec<usize> = est.iter().chain(&heldout_union(folds)).copied().collect();
+    used.sort_unstable();
+    used.dedup();
+    let per_experiment: Vec<(usize, Vec<Vec<f64>>)> = used
         .iter()
-        .map(|r| {
-            if r.is_empty() {
-                0.0
-            } else {
-                r.iter().sum::<f64>() / r.len() as f64
-            }
-        })
+        .map(|&i| ev.raw_residuals(&[i], overrides).map(|r| (i, r)))
+        .collect::<Option<_>>()?;
+    let of = |i: usize| {
+        &per_experiment
+            .iter()
+            .find(|(j, _)| *j == i)
+            .expect("replayed above")
+            .1
+    };
+    let nc = ev.channels.len();
+    let means = |which: &[usize]| -> Vec<f64> {
+        (0..nc)
+            .map(|c| {
+                let (s, n) = which.iter().fold((0.0, 0usize), |(s, n), &i| {
+                    (s + of(i)[c].iter().sum::<f64>(), n + of(i)[c].len())
+                });
+                if n == 0 {
+                    0.0
+                } else {
+                    s / n as f64
+                }
+            })
+            .collect()
+    };
+    let raw: Vec<Vec<f64>> = (0..nc)
+        .map(|c| est.iter().flat_map(|&i| of(i)[c].iter().copied()).collect())
         .collect();
-    let raw_held = ev.raw_residuals(held, overrides)?;
-    let with: f64 = raw_held
-        .iter()
-        .zip(&offsets)
-        .map(|(r, o)| r.iter().map(|v| (v - o).powi(2)).sum::<f64>())
-        .sum();
-    let without: f64 = raw_held
-        .iter()
-        .map(|r| r.iter().map(|v| v * v).sum::<f64>())
-        .sum();
-    let n_held = raw_held.iter().map(Vec::len).sum::<usize>().max(1);
+    let offsets = means(&est);
+    let (mut with, mut without, mut n_held) = (0.0, 0.0, 0usize);
+    for f in folds {
+        let o = means(&f.est);
+        for &i in &f.held {
+            for (r, oc) in of(i).iter().zip(&o) {
+                with += r.iter().map(|v| (v - oc).powi(2)).sum::<f64>();
+                without += r.iter().map(|v| v * v).sum::<f64>();
+                n_held += r.len();
+            }
+        }
+    }
+    let n_held = n_held.max(1);
     let params: Vec<FittedParam> = ev
         .channels
         .iter()

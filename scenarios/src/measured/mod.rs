@@ -100,7 +100,7 @@ pub enum GapPolicy {
 }
 
 /// One experiment, uniformly sampled, in SI units.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Experiment {
     /// The experiment column's value, or the file stem for a file with one experiment.
     pub name: String,
