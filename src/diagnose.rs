@@ -61,6 +61,9 @@ pub struct DiagnoseArgs {
     /// Overwrite an existing --write-set file.
     #[arg(long)]
     pub force: bool,
+    /// No progress lines on stderr (warnings and errors still go there).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `--tolerance PATH=VALUE` parsed (the paths are checked by the diagnosis).
@@ -363,6 +366,7 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
     let opts = DiagnoseOptions {
         holdout,
         cross_validation,
+        progress: !a.quiet,
         only: (!a.causes.is_empty()).then(|| a.causes.clone()),
         channels: data.channels.clone(),
         tolerances,

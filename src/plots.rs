@@ -1,13 +1,15 @@
 //! The `--report DIR` of `cranesim diagnose`: `residuals.parquet` (every
 //! experiment and channel: measured, simulated before and after, residuals)
-//! and SVG plots per held-out experiment and channel — measured vs
-//! simulated before/after over time, and the residual amplitude spectra.
+//! and SVG plots per experiment (estimation and held out alike) and
+//! channel: measured (on top) vs simulated before/after over time with the
+//! residuals below, and the residual amplitude spectra on a log axis.
 
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use engine::identify::spectrum::{detrend_linear, hann_amplitude_spectrum};
 use engine::output::{field_with_unit, ParquetFile};
 use engine::sim::Model;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use scenarios::diagnose::evaluate::Evaluator;
 use scenarios::diagnose::Diagnosis;
@@ -17,56 +19,105 @@ use std::sync::Arc;
 
 type Series<'a> = (&'a str, &'a [f64], RGBColor);
 
-fn line_plot(
-    path: &Path,
-    title: &str,
-    x: &[f64],
-    xlabel: &str,
-    ylabel: &str,
-    series: &[Series],
-) -> Result<(), String> {
-    draw(path, title, x, xlabel, ylabel, series).map_err(|e| format!("cannot write {}: {e}", path.display()))
+/// One panel of a plot: its y label, its series (drawn in order, so the
+/// last is on top) and whether the y axis is logarithmic.
+struct Panel<'a> {
+    ylabel: String,
+    series: Vec<Series<'a>>,
+    log_y: bool,
 }
 
-/// Draws the plot of [`line_plot`] (errors without the file name).
-fn draw(
-    path: &Path,
-    title: &str,
-    x: &[f64],
-    xlabel: &str,
-    ylabel: &str,
-    series: &[Series],
-) -> Result<(), String> {
-    let root = SVGBackend::new(path, (960, 420)).into_drawing_area();
+/// Writes the panels stacked in one SVG (the first 60 % of the height when
+/// there are two), sharing the x axis.
+fn plot(path: &Path, title: &str, x: &[f64], xlabel: &str, panels: &[Panel]) -> Result<(), String> {
+    draw(path, title, x, xlabel, panels).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Draws the plot of [`plot`] (errors without the file name).
+fn draw(path: &Path, title: &str, x: &[f64], xlabel: &str, panels: &[Panel]) -> Result<(), String> {
+    let height = if panels.len() > 1 { 640 } else { 420 };
+    let root = SVGBackend::new(path, (960, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let (lo, hi) = series
-        .iter()
-        .flat_map(|(_, y, _)| y.iter())
-        .filter(|v| v.is_finite())
-        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-    let pad = 0.05 * (hi - lo).abs().max(1e-12);
+    let root = root
+        .titled(title, ("sans-serif", 18))
+        .map_err(|e| e.to_string())?;
+    let areas = match panels.len() {
+        2 => {
+            let (a, b) = root.split_vertically(((height - 30) as f64 * 0.6) as u32);
+            vec![a, b]
+        }
+        _ => vec![root],
+    };
     let (x0, x1) = (
         x.first().copied().unwrap_or(0.0),
         x.last().copied().unwrap_or(1.0),
     );
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, (lo - pad)..(hi + pad))
-        .map_err(|e| e.to_string())?;
+    for (area, panel) in areas.iter().zip(panels) {
+        let finite = || {
+            panel
+                .series
+                .iter()
+                .flat_map(|(_, y, _)| y.iter().copied())
+                .filter(|v| v.is_finite())
+        };
+        let (lo, hi) = finite().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+        let mut chart = ChartBuilder::on(area);
+        chart.margin(12).x_label_area_size(36).y_label_area_size(80);
+        if panel.log_y {
+            // Five decades below the highest value: the floor of what is shown.
+            let top = hi.max(f64::MIN_POSITIVE) * 2.0;
+            let bottom = (top * 1e-5).max(
+                finite()
+                    .filter(|v| *v > 0.0)
+                    .fold(f64::MAX, f64::min)
+                    .min(top * 0.5),
+            );
+            let mut c = chart
+                .build_cartesian_2d(x0..x1, (bottom..top).log_scale())
+                .map_err(|e| e.to_string())?;
+            axes_and_lines(&mut c, (xlabel, &panel.ylabel), x, &panel.series, |v| {
+                v.max(bottom)
+            })?;
+        } else {
+            let pad = 0.05 * (hi - lo).abs().max(1e-12);
+            let mut c = chart
+                .build_cartesian_2d(x0..x1, (lo - pad)..(hi + pad))
+                .map_err(|e| e.to_string())?;
+            axes_and_lines(&mut c, (xlabel, &panel.ylabel), x, &panel.series, |v| v)?;
+        }
+    }
+    areas
+        .into_iter()
+        .next()
+        .map(|a| a.present().map_err(|e| e.to_string()))
+        .unwrap_or(Ok(()))
+}
+
+/// Draws the axes (`labels`: x and y) of `chart`, then `series` over `x`
+/// (values through `shown`, e.g. a log axis's floor) and their legend.
+fn axes_and_lines<'b, DB, X, Y>(
+    chart: &mut ChartContext<'b, DB, Cartesian2d<X, Y>>,
+    labels: (&str, &str),
+    x: &[f64],
+    series: &[Series],
+    shown: impl Fn(f64) -> f64,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'b,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     chart
         .configure_mesh()
-        .x_desc(xlabel)
-        .y_desc(ylabel)
+        .x_desc(labels.0)
+        .y_desc(labels.1)
         .draw()
         .map_err(|e| e.to_string())?;
     for (name, y, colour) in series {
         let c = *colour;
         chart
             .draw_series(LineSeries::new(
-                x.iter().copied().zip(y.iter().copied()),
+                x.iter().copied().zip(y.iter().map(|v| shown(*v))),
                 c.stroke_width(1),
             ))
             .map_err(|e| e.to_string())?
@@ -78,8 +129,8 @@ fn draw(
         .border_style(BLACK)
         .background_style(WHITE)
         .draw()
-        .map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())
+        .map(|_| ())
 }
 
 /// Unit label and scale for plotting an SI channel (bar for pressures).
@@ -164,41 +215,61 @@ pub fn write(
             ] {
                 cols.push(Arc::new(Float64Array::from(v)));
             }
-            if !d.heldout.contains(&e.name) {
-                continue;
-            }
+            let role = if d.folds.len() > 1 {
+                "held out in its fold"
+            } else if d.heldout.contains(&e.name) {
+                "held out"
+            } else {
+                "estimation"
+            };
             let (unit, k) = display(name);
             let sc = |v: &[f64]| v.iter().map(|x| x * k).collect::<Vec<f64>>();
             let (ym, yb, ya) = (sc(y), sc(&before.outputs[c]), sc(&after.outputs[c]));
-            line_plot(
+            let (rbs, ras) = (sc(&rb), sc(&ra));
+            // The measured trace last, so it is drawn on top; the residuals
+            // over time in the panel below.
+            plot(
                 &dir.join(format!("{}_{}.svg", file_part(&e.name), name)),
-                &format!("{} {name}: measured vs simulated", e.name),
+                &format!("{} ({role}) {name}: measured vs simulated", e.name),
                 &e.time,
                 "t [s]",
-                &format!("{name} [{unit}]"),
                 &[
-                    ("measured", &ym, BLACK),
-                    ("before", &yb, RED),
-                    ("after", &ya, BLUE),
+                    Panel {
+                        ylabel: format!("{name} [{unit}]"),
+                        series: vec![
+                            ("before", &yb, RED),
+                            ("after", &ya, BLUE),
+                            ("measured", &ym, BLACK),
+                        ],
+                        log_y: false,
+                    },
+                    Panel {
+                        ylabel: format!("residual [{unit}]"),
+                        series: vec![("measured - before", &rbs, RED), ("measured - after", &ras, BLUE)],
+                        log_y: false,
+                    },
                 ],
             )?;
             let dt = e.dt();
             let (sb, sa) = (
-                hann_amplitude_spectrum(&detrend_linear(&sc(&rb)), dt, 2),
-                hann_amplitude_spectrum(&detrend_linear(&sc(&ra)), dt, 2),
+                hann_amplitude_spectrum(&detrend_linear(&rbs), dt, 2),
+                hann_amplitude_spectrum(&detrend_linear(&ras), dt, 2),
             );
             let kmax = ((15.0 / sb.df) as usize).min(sb.amplitude.len() - 1);
             let f: Vec<f64> = (0..=kmax).map(|j| j as f64 * sb.df).collect();
-            line_plot(
+            plot(
                 &dir.join(format!("{}_{}_residual_spectrum.svg", file_part(&e.name), name)),
-                &format!("{} {name}: residual amplitude spectrum", e.name),
+                &format!("{} ({role}) {name}: residual amplitude spectrum", e.name),
                 &f,
                 "f [Hz]",
-                &format!("amplitude [{unit}]"),
-                &[
-                    ("before", &sb.amplitude[..=kmax], RED),
-                    ("after", &sa.amplitude[..=kmax], BLUE),
-                ],
+                &[Panel {
+                    ylabel: format!("amplitude [{unit}], log"),
+                    series: vec![
+                        ("before", &sb.amplitude[..=kmax], RED),
+                        ("after", &sa.amplitude[..=kmax], BLUE),
+                    ],
+                    log_y: true,
+                }],
             )?;
         }
         file.write(&RecordBatch::try_new(schema.clone(), cols).map_err(|e| e.to_string())?)?;

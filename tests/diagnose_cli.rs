@@ -68,9 +68,27 @@ fn measure_then_diagnose_json_and_report() {
         .iter()
         .all(|c| c["rmse_after"].as_f64().unwrap() < c["rmse_before"].as_f64().unwrap()));
     assert!(report.join("residuals.parquet").exists());
+    // Issue 11 item 7: every experiment is plotted (not only a held-out
+    // one), the measured trace drawn last (on top) with the residuals in a
+    // panel below, and the residual spectra on a log axis.
+    for e in ["full-stroke", "low-stroke", "high-stroke"] {
+        let svg = std::fs::read_to_string(report.join(format!("{e}_p2.svg"))).unwrap();
+        // The legend lists the series in drawing order (plotters writes a
+        // text element's content on a line of its own).
+        let (before, measured) = (svg.find("\nbefore\n").unwrap(), svg.find("\nmeasured\n").unwrap());
+        assert!(measured > before, "measured drawn before the simulation in {e}");
+        assert!(
+            svg.contains("residual [bar]") && svg.contains("measured - after"),
+            "{e}"
+        );
+        let spectrum = std::fs::read_to_string(report.join(format!("{e}_p2_residual_spectrum.svg"))).unwrap();
+        assert!(spectrum.contains("amplitude [bar], log"), "{e}");
+    }
+    // Progress on stderr, stage by stage (the JSON on stdout is unaffected).
+    let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        report.join("high-stroke_p2.svg").exists()
-            && report.join("high-stroke_p2_residual_spectrum.svg").exists()
+        err.contains("fitting 2 causes on 3 experiments (3 folds") && err.contains("2/2"),
+        "{err}"
     );
     std::fs::remove_dir_all(&d).ok();
 }
@@ -189,9 +207,12 @@ fn tolerances_causes_listing_and_write_set() {
         args.extend(extra);
         let o = cranesim(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        if extra.contains(&"--quiet") {
+            assert!(!String::from_utf8_lossy(&o.stderr).contains("diagnose ["));
+        }
         serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
     };
-    let j = diagnose(&["--write-set", set.to_str().unwrap()]);
+    let j = diagnose(&["--write-set", set.to_str().unwrap(), "--quiet"]);
     assert_eq!(j["verdict_kind"], "explained", "{}", j["verdict"]);
     assert_eq!(j["named"], serde_json::json!(["bulk_modulus"]));
     assert!(j["causes"][0]["heldout_gain"].as_f64().unwrap() > 0.9);

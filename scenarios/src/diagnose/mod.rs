@@ -42,6 +42,7 @@ pub mod folds;
 pub mod offsets;
 pub mod sanity;
 pub mod signature;
+pub mod stages;
 pub mod verdict;
 
 use crate::measured::{ChannelSpec, Experiment};
@@ -87,6 +88,9 @@ pub struct DiagnoseOptions {
     /// Smallest share of the excess held-out misfit a named cause explains.
     /// Assumption: 0.25; a cause explaining less is no answer to the misfit.
     pub min_share: f64,
+    /// Stage lines on stderr ([`stages::Stages`]); off by default (the
+    /// command line turns it on).
+    pub progress: bool,
     /// Largest excess misfit [noise variances per sample] of a model that
     /// agrees with the data. Assumption: 1, residuals of at most sqrt(2)
     /// times the noise, which no engineer would change a parameter for.
@@ -107,6 +111,7 @@ impl Default for DiagnoseOptions {
             tolerances: Vec::new(),
             min_share: 0.25,
             agree_excess: 1.0,
+            progress: false,
         }
     }
 }
@@ -292,6 +297,9 @@ pub fn diagnose(
             model.name()
         ));
     }
+    // Stage lines start once the inputs are checked, so a refusal stays
+    // one line.
+    let stages = stages::Stages::new(opts.progress);
     let mut warnings = Vec::new();
     let folds = folds::folds(
         experiments,
@@ -454,12 +462,24 @@ pub fn diagnose(
             evaluations: fits.iter().map(|f| f.evaluations).sum(),
         }
     };
+    let split = if folds.len() > 1 {
+        format!("{} folds, each experiment held out in turn", folds.len())
+    } else {
+        "one split".to_string()
+    };
+    stages.stage(&format!(
+        "fitting {} causes on {} experiments ({split})",
+        causes.len(),
+        experiments.len()
+    ));
     let mut results: Vec<CauseResult> = causes
         .par_iter()
         .map(|c| {
             let pairs: Vec<(&Cause, usize)> = (0..c.params.len()).map(|i| (c, i)).collect();
             let start = c.params.iter().map(|p| p.start).collect();
-            evaluate(c.name.to_string(), c.description, c.signature, pairs, start, 0)
+            let r = evaluate(c.name.to_string(), c.description, c.signature, pairs, start, 0);
+            stages.item(c.name, causes.len());
+            r
         })
         .collect();
     // What the tolerances allow without naming anything: the least held-out
@@ -530,6 +550,11 @@ pub fn diagnose(
                 .collect();
             (c2, cp, start)
         };
+        stages.stage(&format!(
+            "screening {} second causes beside {}",
+            others.len(),
+            best.name
+        ));
         let mut screened: Vec<(f64, &CauseResult, Vec<f64>)> = others
             .par_iter()
             .map(|other| {
@@ -543,13 +568,16 @@ pub fn diagnose(
             .collect();
         screened.sort_by(|a, b| a.0.total_cmp(&b.0));
         screened.truncate(PAIR_CANDIDATES);
+        stages.stage(&format!("fitting the {} best pairs", screened.len()));
         let pairs: Vec<CauseResult> = screened
             .par_iter()
             .map(|(_, other, point)| {
                 let (c2, cp, _) = pair_of(other);
                 let name = format!("{}+{}", c1.name, c2.name);
                 let n = cp.len();
-                evaluate(name, c2.description, c2.signature, cp, point.clone(), n)
+                let r = evaluate(name.clone(), c2.description, c2.signature, cp, point.clone(), n);
+                stages.item(&name, screened.len());
+                r
             })
             .collect();
         if let Some(mut pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
@@ -647,6 +675,7 @@ pub fn diagnose(
             }
         }
     }
+    stages.stage("sensor offsets and the residual's signature");
     // Sensor offsets of the final model: a finding about the sensors.
     let sensors = offsets::offset_finding(model, &ev, &folds, &final_overrides, opts);
     let sensor_findings = sensors
