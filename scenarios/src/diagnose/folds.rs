@@ -18,8 +18,10 @@
 //! error biases each fold its own way, which the statistical interval of a
 //! single fit cannot see.
 
+use super::fitting::Fitted;
 use super::split_holdout;
 use crate::measured::Experiment;
+use engine::identify::fit::Bound;
 
 /// Which split a diagnosis uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -136,6 +138,34 @@ pub fn jackknife_half_width(values: &[f64]) -> f64 {
         .map(|d| d.inverse_cdf(0.975))
         .unwrap_or(f64::INFINITY);
     t * ((k - 1) as f64 / k as f64 * ss).sqrt()
+}
+
+/// The value and 95 % interval of each parameter from the fits of the
+/// folds: one fold as fitted; several (cross-validation) the mean of the
+/// fold values, the interval's half-width the mean statistical half-width
+/// of the folds and the jackknife spread of their values added in
+/// quadrature ([`jackknife_half_width`]), within the bounds.
+pub fn combine_folds(fits: &[Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, f64)>) {
+    if let [only] = fits {
+        return (only.values.clone(), only.intervals.clone());
+    }
+    let k = fits.len() as f64;
+    (0..bounds.len())
+        .map(|j| {
+            let vals: Vec<f64> = fits.iter().map(|f| f.values[j]).collect();
+            let mean = vals.iter().sum::<f64>() / k;
+            let stat = fits
+                .iter()
+                .map(|f| 0.5 * (f.intervals[j].1 - f.intervals[j].0))
+                .sum::<f64>()
+                / k;
+            let half = stat.hypot(jackknife_half_width(&vals));
+            (
+                mean,
+                ((mean - half).max(bounds[j].lo), (mean + half).min(bounds[j].hi)),
+            )
+        })
+        .unzip()
 }
 
 #[cfg(test)]

@@ -232,34 +232,6 @@ pub struct FoldNames {
     pub heldout: Vec<String>,
 }
 
-/// The value and 95 % interval of each parameter from the fits of the
-/// folds: one fold as fitted; several (cross-validation) the mean of the
-/// fold values, the interval's half-width the mean statistical half-width
-/// of the folds and the jackknife spread of their values added in
-/// quadrature ([`folds::jackknife_half_width`]), within the bounds.
-fn combine_folds(fits: &[fitting::Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, f64)>) {
-    if let [only] = fits {
-        return (only.values.clone(), only.intervals.clone());
-    }
-    let k = fits.len() as f64;
-    (0..bounds.len())
-        .map(|j| {
-            let vals: Vec<f64> = fits.iter().map(|f| f.values[j]).collect();
-            let mean = vals.iter().sum::<f64>() / k;
-            let stat = fits
-                .iter()
-                .map(|f| 0.5 * (f.intervals[j].1 - f.intervals[j].0))
-                .sum::<f64>()
-                / k;
-            let half = stat.hypot(folds::jackknife_half_width(&vals));
-            (
-                mean,
-                ((mean - half).max(bounds[j].lo), (mean + half).min(bounds[j].hi)),
-            )
-        })
-        .unzip()
-}
-
 /// The fit bound of one cause parameter.
 fn bound_of(p: &engine::identify::cause::CauseParam) -> Bound {
     Bound {
@@ -408,7 +380,7 @@ pub fn diagnose(
             .enumerate()
             .map(|(k, f)| held_cost(k, &fold_overrides(&f.values), &f.offsets))
             .sum();
-        let (values, intervals) = combine_folds(&fits, &bounds);
+        let (values, intervals) = folds::combine_folds(&fits, &bounds);
         let params: Vec<FittedParam> = cause_params
             .iter()
             .enumerate()
