@@ -41,9 +41,13 @@ pub struct DiagnoseArgs {
     #[arg(long)]
     pub holdout: Vec<String>,
     /// loo: leave one experiment out (each held out in turn, causes ranked by
-    /// the gain summed over the folds); auto: loo for two or three
-    /// experiments without --holdout, else one split; off (default): one split.
-    #[arg(long = "cross-validation", value_name = "auto|off|loo", default_value = "off")]
+    /// the gain summed over the folds); auto (default): loo for two or three
+    /// experiments without --holdout, else one split; off: one split.
+    #[arg(
+        long = "cross-validation",
+        value_name = "auto|off|loo",
+        default_value = "auto"
+    )]
     pub cross_validation: String,
     /// Fit only these causes (repeatable; default: all).
     #[arg(long = "cause")]
@@ -61,6 +65,11 @@ pub struct DiagnoseArgs {
     /// Overwrite an existing --write-set file.
     #[arg(long)]
     pub force: bool,
+    /// Leave the model's own step error out of the intervals (by default one
+    /// step-halving replay per fit estimates it): only for data made by the
+    /// model at its own step, e.g. `cranesim measure` without --plant-dt.
+    #[arg(long = "no-step-error")]
+    pub no_step_error: bool,
     /// No progress lines on stderr (warnings and errors still go there).
     #[arg(long)]
     pub quiet: bool,
@@ -238,7 +247,7 @@ pub fn to_json(d: &Diagnosis, channels: &serde_json::Value) -> serde_json::Value
     serde_json::json!({
         "verdict": d.verdict,
         "verdict_kind": d.verdict_kind.as_str(),
-        "excess": {"nominal": d.excess.nominal, "remaining": d.excess.remaining, "allowed": d.excess.allowed},
+        "excess": {"nominal": d.excess.nominal, "remaining": d.excess.remaining, "allowed": d.excess.allowed, "allowed_half_step": d.excess.allowed_half_step},
         "signature": signature,
         "sensors": d.sensors.as_ref().map(cause_json),
         "sensor_findings": d.sensor_findings,
@@ -367,6 +376,7 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         holdout,
         cross_validation,
         progress: !a.quiet,
+        step_error: !a.no_step_error,
         only: (!a.causes.is_empty()).then(|| a.causes.clone()),
         channels: data.channels.clone(),
         tolerances,
@@ -452,8 +462,14 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         println!("sensor finding: {f}");
     }
     println!(
-        "excess misfit [noise variances per held-out sample]: nominal {:.2}, final {:.2}, least within tolerances {:.2}",
-        d.excess.nominal, d.excess.remaining, d.excess.allowed
+        "excess misfit [noise variances per held-out sample]: nominal {:.2}, final {:.2}, least within tolerances {:.2}{}",
+        d.excess.nominal,
+        d.excess.remaining,
+        d.excess.allowed,
+        d.excess
+            .allowed_half_step
+            .map(|h| format!(" ({h:.2} with the model's step halved)"))
+            .unwrap_or_default()
     );
     println!("residual: {}", d.signature.summary());
     println!("verdict_kind: {}", d.verdict_kind.as_str());

@@ -3,12 +3,13 @@
 //! own step) with the planted effect at a random magnitude (seeded), three
 //! experiments (full stroke, low and high short strokes, 52 s), sensor noise
 //! 0.1 mm and 0.25 bar and small offsets (0.02 mm, 0.05 bar: calibration
-//! residue, below the noise floor).
+//! residue, below the noise floor). The plant has the model's step, so the
+//! model's step error is left out of the intervals.
 
 mod common;
 
 use rand::Rng;
-use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis, VerdictKind};
+use scenarios::diagnose::{diagnose, CrossValidation, DiagnoseOptions, Diagnosis, VerdictKind};
 use scenarios::rng::cycle_stream;
 use scenarios::synth::{default_experiments, realistic_noise, synthesize, ExperimentSpec, PlantSpec};
 
@@ -25,7 +26,23 @@ fn plant(effects: &[(&str, f64)], experiments: Vec<ExperimentSpec>, seed: u64) -
     };
     let data = synthesize(model, &spec).expect("plant runs");
     let n = data.len();
-    diagnose(model, &data, vec![vec![]; n], &DiagnoseOptions::default()).expect("diagnosis runs")
+    diagnose(model, &data, vec![vec![]; n], &own_step()).expect("diagnosis runs")
+}
+
+/// The options for a plant that is the model at its own step: no
+/// discretisation error between them, so none enters the intervals (a
+/// rig's data need it: static friction refitted at 2.5 ms moves from 2809
+/// to 1039 N on this plant, README). One split (the last experiment held
+/// out): this suite asks whether the library tells its causes apart;
+/// cross-validation, the default, is tested through model-form error in
+/// `diagnose_model_form` (and would double this binary's CI time, 112 ->
+/// 219 s).
+fn own_step() -> DiagnoseOptions {
+    DiagnoseOptions {
+        step_error: false,
+        cross_validation: CrossValidation::Off,
+        ..DiagnoseOptions::default()
+    }
 }
 
 /// A log-uniform draw in [lo, hi] from the stream of `name`.
@@ -229,7 +246,7 @@ fn says_so_when_experiments_cannot_separate() {
     };
     let data = synthesize(model, &spec).unwrap();
     let n = data.len();
-    let d = diagnose(model, &data, vec![vec![]; n], &DiagnoseOptions::default()).unwrap();
+    let d = diagnose(model, &data, vec![vec![]; n], &own_step()).unwrap();
     eprintln!("{}", summary(&d));
     let mut pair = vec![
         d.named.first().cloned().unwrap_or_default(),

@@ -13,7 +13,7 @@
 
 mod common;
 
-use scenarios::diagnose::{diagnose, CrossValidation, DiagnoseOptions, Diagnosis, VerdictKind};
+use scenarios::diagnose::{diagnose, DiagnoseOptions, Diagnosis, VerdictKind};
 use scenarios::measured::Experiment;
 use scenarios::synth::{default_experiments, synthesize, PlantSpec};
 
@@ -67,33 +67,35 @@ fn data(
 const FINE: f64 = 1e-3;
 const OWN: f64 = 5e-3;
 
+/// The diagnosis with its defaults: three experiments, so each held out in
+/// turn; the model's step error in the intervals and the verdict.
 fn run(d: &[Experiment]) -> Diagnosis {
-    run_with(d, CrossValidation::default())
-}
-
-fn run_with(d: &[Experiment], cross_validation: CrossValidation) -> Diagnosis {
     let model = scenarios::models::find("boom").unwrap();
     let settings = d.iter().map(|e| e.settings.clone()).collect();
-    let opts = DiagnoseOptions {
-        cross_validation,
-        ..DiagnoseOptions::default()
-    };
-    diagnose(model, d, settings, &opts).expect("diagnosis runs")
+    diagnose(model, d, settings, &DiagnoseOptions::default()).expect("diagnosis runs")
 }
 
 fn summary(d: &Diagnosis) -> String {
     common::summary(d, 4)
 }
 
-/// Nothing planted: the model-form error alone. The nominal model misses
-/// by many noise variances (the limit cycle's phase), but moving
-/// parameters within their tolerances brings it to the noise: *agrees*,
-/// nothing named (before issue 11: "bulk_modulus and payload_cog and
-/// sensor_offset: 3 effects").
+/// Nothing planted: the model-form error alone, each experiment held out
+/// in turn (the default for three). The nominal model misses by 15 noise
+/// variances per sample (the limit cycle's phase); parameters moved within
+/// their tolerances leave 1.09 at the model's 5 ms step, 0.24 refitted at
+/// 2.5 ms (the rest is the model's discretisation): *agrees*, nothing
+/// named (before issue 11: "bulk_modulus and payload_cog and
+/// sensor_offset: 3 effects"; before the step check: *unexplained* by
+/// 1.09 against the 1.0 that agrees).
 #[test]
 fn nothing_planted_agrees() {
     let d = run(&data(&[], None, FINE, 21, |_| {}));
     eprintln!("{}", summary(&d));
+    assert_eq!(d.folds.len(), 3);
+    for (k, f) in d.folds.iter().enumerate() {
+        assert_eq!(f.heldout, [d.heldout[k].clone()]);
+        assert!(!f.estimation.contains(&f.heldout[0]) && f.estimation.len() == 2);
+    }
     assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
     assert!(
         d.named.is_empty() && d.sensor_findings.is_empty(),
@@ -105,7 +107,11 @@ fn nothing_planted_agrees() {
 }
 
 /// A planted bulk modulus (6e8 against 1e9) through the model-form error:
-/// named first and alone, the planted value inside its interval.
+/// named first and alone, the planted value inside its interval. Measured
+/// under leave-one-out: 5.9804e8, [5.9511e8, 6.0097e8]; without the
+/// model's step error in the interval it was [5.9741e8, 5.9867e8], the
+/// 5 ms model biasing every fold by -0.33 % alike, which no resampling of
+/// the experiments sees.
 #[test]
 fn planted_bulk_modulus_is_named_alone() {
     let d = run(&data(&[("fluid.bulk_modulus", 6e8)], None, FINE, 22, |_| {}));
@@ -178,8 +184,9 @@ fn an_effect_outside_the_library_is_unexplained() {
 
 /// The target this diagnosis does not reach yet (issue 11 item 5): the
 /// finer plant at three known loads with nothing planted should agree.
-/// Measured: *unexplained*, nominal excess 20.4 noise variances per
-/// sample, 4.2 within the tolerances; the residual is the lowering's
+/// Measured (one split): *unexplained*, nominal excess 19.5 noise
+/// variances per sample, 8.6 within the tolerances, 1.47 refitted with the
+/// step halved (agrees at most 1.0); the residual is the lowering's
 /// limit cycle (p2 at 3.3 Hz), whose phase drifts differently at each
 /// load. Sample-by-sample costs cannot absorb a phase drift; comparing
 /// the limit cycle's features (frequency, amplitude, mean) would.
@@ -192,40 +199,64 @@ fn finer_plant_at_three_loads_agrees() {
     assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
 }
 
-/// The targets under leave-one-experiment-out (issue 11 item 4), not yet
-/// met, so LOO is not yet the default. Measured: with nothing planted the
-/// three folds' excess is 15.0 noise variances per sample, 1.09 within the
-/// tolerances (agrees at most 1.0): *unexplained* by a hair, where the
-/// single split (the last experiment held out) read 0.47. `cargo test
-/// --release -p scenarios --test diagnose_model_form -- --ignored`.
-#[test]
-#[ignore = "fails: 1.09 within the tolerances under leave-one-out, agrees at most 1.0 (issue 11 item 4)"]
-fn nothing_planted_agrees_under_leave_one_out() {
-    let d = run_with(&data(&[], None, FINE, 21, |_| {}), CrossValidation::Auto);
-    eprintln!("{}", summary(&d));
-    assert_eq!(d.folds.len(), 3);
-    for (k, f) in d.folds.iter().enumerate() {
-        assert_eq!(f.heldout, [d.heldout[k].clone()]);
-        assert!(!f.estimation.contains(&f.heldout[0]) && f.estimation.len() == 2);
-    }
-    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
-}
+/// One planted value per cause of the boom's library: the geometric mean
+/// of the range `tests/diagnose.rs` draws from (parameter path, value).
+const LIBRARY: [(&str, &str, f64); 14] = [
+    ("flexibility", "geometry.bending_compliance", 1.55e-7),
+    ("bulk_modulus", "fluid.bulk_modulus", 5.66e8),
+    ("hose_compliance", "hoses.compliance", 1.22e-12),
+    ("friction_static", "cylinder.friction.fs", 3464.0),
+    ("friction_pressure", "cylinder.friction.cp", 0.0566),
+    ("friction_stribeck", "cylinder.friction.stribeck_excess", 4899.0),
+    ("cbv_pilot_ratio", "cbv.psi", 1.94),
+    ("cbv_cracking", "cbv.p_crack", 2.148e7),
+    ("valve_bandwidth", "dcv.spool.natural_frequency", 14.1),
+    ("valve_deadband", "dcv.command_deadband", 0.0866),
+    ("payload_mass", "geometry.mass", 3969.0),
+    ("payload_cog", "geometry.cog_distance", 4.397),
+    ("internal_leakage", "cylinder.leakage", 2.24e-12),
+    ("sensor_lag", "sensors.lag", 0.04),
+];
 
-/// Measured: named alone, 5.9804e8 with the 95 % interval [5.9741e8,
-/// 5.9867e8] from the folds' jackknife: the 5 ms model against the 1 ms
-/// plant biases every fold by -0.33 % alike, which no resampling of the
-/// experiments sees (the single split's t_1 = 12.7 per-experiment spread
-/// covered it by width alone). A Richardson estimate of the model's own
-/// step error in the intervals would.
+/// The confusion table of issue 11 through the finer plant: every cause of
+/// the library planted alone (plus nothing, and the rope sway outside the
+/// library), the diagnosis with its defaults. Prints one Markdown row per
+/// case (planted, verdict, named, fitted value and interval) and requires
+/// in each: the planted cause named first and alone, its planted value
+/// inside its interval; nothing planted agrees. README has the table.
+/// About 20 min on 2 cores: `cargo test --release -p scenarios --test
+/// diagnose_model_form -- --ignored confusion --nocapture`.
 #[test]
-#[ignore = "fails: a -0.33 % discretisation bias outside the jackknife interval (issue 11 item 4)"]
-fn planted_bulk_modulus_inside_interval_under_leave_one_out() {
-    let d = run_with(
-        &data(&[("fluid.bulk_modulus", 6e8)], None, FINE, 22, |_| {}),
-        CrossValidation::Auto,
-    );
-    eprintln!("{}", summary(&d));
-    assert_eq!(d.named, ["bulk_modulus"], "{}", summary(&d));
-    let p = &d.causes[0].params[0];
-    assert!(p.interval.0 <= 6e8 && 6e8 <= p.interval.1, "{}", summary(&d));
+#[ignore = "the full library, 14 diagnoses: run on request (README has the table)"]
+fn confusion_table_through_the_finer_plant() {
+    let mut failures = Vec::new();
+    println!("| planted | value | verdict | named | fitted [95 % interval] |");
+    println!("|---|---|---|---|---|");
+    for (seed, (cause, path, value)) in LIBRARY.iter().enumerate() {
+        let d = run(&data(&[(path, *value)], None, FINE, 40 + seed as u64, |_| {}));
+        let fitted = d
+            .causes
+            .iter()
+            .find(|c| c.name == *cause)
+            .and_then(|c| c.params.iter().find(|p| p.path == *path))
+            .expect("every cause is fitted");
+        let inside = fitted.interval.0 <= *value && *value <= fitted.interval.1;
+        println!(
+            "| {cause} | {path} = {value:.4e} | {} | {} | {:.4e} [{:.4e}, {:.4e}]{} |",
+            d.verdict_kind.as_str(),
+            if d.named.is_empty() {
+                "—".to_string()
+            } else {
+                d.named.join(", ")
+            },
+            fitted.value,
+            fitted.interval.0,
+            fitted.interval.1,
+            if inside { "" } else { " (outside)" }
+        );
+        if d.named != [cause.to_string()] || !inside {
+            failures.push(format!("{cause}: {}", summary(&d)));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -9,6 +9,9 @@ use engine::sim::{Model, ReplayInput, RunOptions};
 
 pub use crate::measured::sanity::noise_std_oscillating;
 
+/// The parameter path of a model's mechanical step [s].
+const STEP_PATH: &str = "numerics.dt";
+
 /// Measured data prepared for replay.
 pub struct Evaluator<'a> {
     model: &'a dyn Model,
@@ -20,6 +23,12 @@ pub struct Evaluator<'a> {
     /// Shift added to the initial value of the first output (the stroke of
     /// the boom) [SI]: to propagate the initial-state uncertainty.
     initial_shift: f64,
+    /// Factor on the model's mechanical step `numerics.dt` (1: its own
+    /// step; 0.5 for the step-halving replay that estimates the model's
+    /// discretisation error, [`Self::with_step_fraction`]).
+    step_fraction: f64,
+    /// The model's default `numerics.dt` [s] (None: it has no such parameter).
+    model_dt: Option<f64>,
     /// Cause parameters that are also known settings of every experiment
     /// (issue 11 item 3): an override of one is a deviation common to all
     /// experiments, applied to each experiment's known value.
@@ -106,6 +115,12 @@ impl<'a> Evaluator<'a> {
             settings,
             channels,
             initial_shift: 0.0,
+            step_fraction: 1.0,
+            model_dt: model
+                .parameters()
+                .into_iter()
+                .find(|e| e.path == STEP_PATH)
+                .map(|e| e.value),
             known,
         }
     }
@@ -137,11 +152,30 @@ impl<'a> Evaluator<'a> {
     /// The same data with the initial value of the first output shifted by `shift`.
     pub fn with_initial_shift(&self, shift: f64) -> Evaluator<'a> {
         Evaluator {
+            initial_shift: shift,
+            ..self.clone_setup()
+        }
+    }
+
+    /// The same data replayed with the model's mechanical step multiplied
+    /// by `fraction`; None when the model has no `numerics.dt`.
+    pub fn with_step_fraction(&self, fraction: f64) -> Option<Evaluator<'a>> {
+        self.model_dt?;
+        Some(Evaluator {
+            step_fraction: self.step_fraction * fraction,
+            ..self.clone_setup()
+        })
+    }
+
+    fn clone_setup(&self) -> Evaluator<'a> {
+        Evaluator {
             model: self.model,
             experiments: self.experiments,
             settings: self.settings.clone(),
             channels: self.channels.clone(),
-            initial_shift: shift,
+            initial_shift: self.initial_shift,
+            step_fraction: self.step_fraction,
+            model_dt: self.model_dt,
             known: self.known.clone(),
         }
     }
@@ -186,6 +220,17 @@ impl<'a> Evaluator<'a> {
                 }
             };
             all.push((path.clone(), value));
+        }
+        if self.step_fraction != 1.0 {
+            if let Some(own) = all
+                .iter()
+                .rev()
+                .find(|(p, _)| p == STEP_PATH)
+                .map(|(_, v)| *v)
+                .or(self.model_dt)
+            {
+                all.push((STEP_PATH.to_string(), own * self.step_fraction));
+            }
         }
         // Initial stroke reading: mean of the first 0.1 s (noise averaged).
         let initial: Vec<(String, f64)> = e

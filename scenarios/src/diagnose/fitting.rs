@@ -13,8 +13,11 @@ pub struct Fitted {
     pub values: Vec<f64>,
     /// Sensor offsets (normalised) estimated with the fit.
     pub offsets: Vec<f64>,
-    /// 95 % intervals.
+    /// 95 % intervals (statistical, initial state and step error).
     pub intervals: Vec<(f64, f64)>,
+    /// The model's own step error in each value [its units]: the bias
+    /// estimated by step halving, part of `intervals`.
+    pub step_error: Vec<f64>,
     /// Estimation cost sum(r^2).
     pub cost_estimation: f64,
     /// Replays spent.
@@ -170,12 +173,43 @@ pub fn fit(
         .map(|(_, o)| o.clone())
         .unwrap_or_else(|| vec![0.0; ev.channels.len()]);
     let r0 = at_solution.map(|(r, _)| r);
-    let sys = initial_state_sensitivity(ev, est, paths, bounds, &res.params, r0, opts.initial_uncertainty);
+    // What moves the fit besides the noise: the initial state (one
+    // standard uncertainty) and the model's own step. The step error is
+    // estimated by step halving (Richardson): a first-order scheme
+    // (rapier's symplectic Euler, DESIGN.md Numerics) errs at step h by
+    // about twice the change from h to h/2, so the bias of the fitted
+    // parameters is 2 |dtheta(h -> h/2)|; for a higher order p the factor
+    // 1/(2^p - 1) is smaller, so 2 is the conservative choice.
+    let mut perturbed = Vec::new();
+    if opts.initial_uncertainty > 0.0 {
+        perturbed.push(ev.with_initial_shift(opts.initial_uncertainty));
+    }
+    let halved = if opts.step_error {
+        ev.with_step_fraction(0.5)
+    } else {
+        None
+    };
+    let has_step = halved.is_some();
+    perturbed.extend(halved);
+    let mut moved = sensitivity(ev, est, paths, bounds, &res.params, r0, &perturbed).into_iter();
+    let zero = vec![0.0; paths.len()];
+    let sys = if opts.initial_uncertainty > 0.0 {
+        moved.next().unwrap_or(zero.clone())
+    } else {
+        zero.clone()
+    };
+    let step_error: Vec<f64> = if has_step {
+        moved.next().unwrap_or(zero).iter().map(|d| 2.0 * d).collect()
+    } else {
+        zero
+    };
     let intervals = (0..paths.len())
         .map(|i| {
             let stat = confidence_interval(&res, i, 1.96);
             let half = 0.5 * (stat.1 - stat.0);
-            let total = (half * half + (1.96 * sys[i]).powi(2)).sqrt();
+            // Random parts in quadrature; the step error is a bias common
+            // to every experiment and fold, added linearly.
+            let total = (half * half + (1.96 * sys[i]).powi(2)).sqrt() + step_error[i];
             let mid = res.params[i];
             (
                 (mid - total).max(bounds[i].lo).min(stat.0),
@@ -187,27 +221,32 @@ pub fn fit(
         values: res.params.clone(),
         offsets,
         intervals,
+        step_error,
         cost_estimation: 2.0 * res.cost,
-        evaluations: res.evaluations + paths.len() + 2,
+        evaluations: res.evaluations + paths.len() + 2 + usize::from(has_step),
     }
 }
 
-/// Change of the fitted parameters [their units] when the initial state
-/// moves by `shift` (one standard uncertainty): the Gauss–Newton response
-/// (J^T J)^-1 J^T (r(x0 + shift) - r(x0)), J by forward differences at the
-/// solution, `r0` the residuals there. n + 1 replays, in parallel.
-fn initial_state_sensitivity(
+/// Change of the fitted parameters [their units] when the replay changes
+/// from `ev` to each of `perturbed` (the initial state moved by one
+/// standard uncertainty; the step halved): the Gauss–Newton response
+/// (J^T J)^-1 J^T (r_perturbed - r0), J by forward differences at the
+/// solution `theta`, `r0` the residuals there. One Jacobian (n replays)
+/// for all, then one replay per perturbation, in parallel; infinite where
+/// a replay fails.
+fn sensitivity(
     ev: &Evaluator,
     est: &[usize],
     paths: &[&str],
     bounds: &[Bound],
     theta: &[f64],
     r0: Option<Vec<f64>>,
-    shift: f64,
-) -> Vec<f64> {
+    perturbed: &[Evaluator],
+) -> Vec<Vec<f64>> {
     let n = theta.len();
-    if shift <= 0.0 {
-        return vec![0.0; n];
+    let unknown = vec![vec![f64::INFINITY; n]; perturbed.len()];
+    if perturbed.is_empty() {
+        return unknown;
     }
     let steps: Vec<f64> = (0..n)
         .map(|i| {
@@ -228,17 +267,15 @@ fn initial_state_sensitivity(
         x[i] += steps[i];
         points.push(x);
     }
-    let shifted = ev.with_initial_shift(shift);
     let runs: Vec<Option<Vec<f64>>> = points
         .par_iter()
         .map(|x| ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r))
         .collect();
-    let rs = shifted
-        .residuals(est, &overrides(paths, theta), None)
-        .map(|(r, _)| r);
-    let unknown = vec![f64::INFINITY; n];
+    let moved: Vec<Option<Vec<f64>>> = perturbed
+        .par_iter()
+        .map(|p| p.residuals(est, &overrides(paths, theta), None).map(|(r, _)| r))
+        .collect();
     let Some(r0) = r0 else { return unknown };
-    let Some(rs) = rs else { return unknown };
     let Some(cols) = runs
         .into_iter()
         .zip(&steps)
@@ -247,15 +284,24 @@ fn initial_state_sensitivity(
     else {
         return unknown;
     };
-    let d: Vec<f64> = rs.iter().zip(&r0).map(|(a, b)| a - b).collect();
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    let mut a: Vec<Vec<f64>> = (0..n)
+    let normal: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| dot(&cols[i], &cols[j])).collect())
         .collect();
-    let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
-    solve_small(&mut a, &mut b)
-        .map(|x| x.iter().map(|v| v.abs()).collect())
-        .unwrap_or(unknown)
+    moved
+        .into_iter()
+        .map(|rs| {
+            let Some(rs) = rs else {
+                return vec![f64::INFINITY; n];
+            };
+            let d: Vec<f64> = rs.iter().zip(&r0).map(|(a, b)| a - b).collect();
+            let mut a = normal.clone();
+            let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
+            solve_small(&mut a, &mut b)
+                .map(|x| x.iter().map(|v| v.abs()).collect())
+                .unwrap_or_else(|| vec![f64::INFINITY; n])
+        })
+        .collect()
 }
 
 /// Gaussian elimination with partial pivoting for a small dense system.

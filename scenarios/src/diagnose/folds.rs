@@ -3,13 +3,14 @@
 //! `--holdout`), or leave-one-experiment-out cross-validation, every
 //! experiment held out in turn (`Auto`: when there are two or three).
 //!
-//! Not yet the default: under leave-one-out the 1 ms plant of the
-//! model-form tests reads as *unexplained* by a hair with nothing planted
-//! (1.09 noise variances per sample within the tolerances, against the
-//! 1.0 that agrees), and a planted bulk modulus is fitted 0.33 % low, a
+//! `Auto` is the default. It became so once the model's own step error
+//! entered the verdict and the intervals (`step`, `fitting::fit`): before,
+//! the 1 ms plant of the model-form tests read as *unexplained* by a hair
+//! under leave-one-out with nothing planted (1.09 noise variances per
+//! sample within the tolerances against the 1.0 that agrees; 0.24 with the
+//! step halved), and a planted bulk modulus was fitted 0.33 % low, a
 //! discretisation bias common to every fold that the jackknife cannot see
-//! (README, "Diagnosis on data the model did not make"). The default
-//! becomes `Auto` once the model's own step error enters the intervals.
+//! (README, "Diagnosis on data the model did not make").
 //!
 //! Under cross-validation every cause is fitted once per fold; its held-out
 //! cost is the sum over the folds (each experiment judged once, by a model
@@ -29,11 +30,10 @@ pub enum CrossValidation {
     /// Leave one experiment out when there are two or three experiments and
     /// no explicit holdout; else a single split. With more experiments one
     /// split already holds out data of its own, and k folds would cost k
-    /// diagnoses.
-    Auto,
-    /// Always a single split (the last experiment or `holdout`); the
-    /// default for now (module doc).
+    /// diagnoses. The default (issue 11 item 4).
     #[default]
+    Auto,
+    /// Always a single split (the last experiment or `holdout`).
     Off,
     /// Leave one experiment out, whatever their number (at least two).
     LeaveOneOut,
@@ -154,12 +154,16 @@ pub fn combine_folds(fits: &[Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, 
         .map(|j| {
             let vals: Vec<f64> = fits.iter().map(|f| f.values[j]).collect();
             let mean = vals.iter().sum::<f64>() / k;
+            // The folds' random parts (statistical, initial state) with
+            // their jackknife spread in quadrature; the step error, a bias
+            // common to every fold, added linearly.
+            let step = fits.iter().map(|f| f.step_error[j]).sum::<f64>() / k;
             let stat = fits
                 .iter()
-                .map(|f| 0.5 * (f.intervals[j].1 - f.intervals[j].0))
+                .map(|f| 0.5 * (f.intervals[j].1 - f.intervals[j].0) - f.step_error[j])
                 .sum::<f64>()
                 / k;
-            let half = stat.hypot(jackknife_half_width(&vals));
+            let half = stat.max(0.0).hypot(jackknife_half_width(&vals)) + step;
             (
                 mean,
                 ((mean - half).max(bounds[j].lo), (mean + half).min(bounds[j].hi)),

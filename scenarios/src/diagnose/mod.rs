@@ -43,6 +43,7 @@ pub mod offsets;
 pub mod sanity;
 pub mod signature;
 pub mod stages;
+mod step;
 pub mod verdict;
 
 use crate::measured::{ChannelSpec, Experiment};
@@ -78,6 +79,10 @@ pub struct DiagnoseOptions {
     /// effect on the fitted parameters is added to their intervals.
     /// Assumption: 0.1 mm, the absolute accuracy of a cylinder position sensor.
     pub initial_uncertainty: f64,
+    /// Whether the model's own step error (estimated by one step-halving
+    /// replay per fit, Richardson) widens the intervals: a bias common to
+    /// every experiment that no resampling of them can see.
+    pub step_error: bool,
     /// The measured channels as declared in the channel map (column and
     /// unit), for the unit checks' messages; empty: the model's channel
     /// names in SI units.
@@ -107,6 +112,7 @@ impl Default for DiagnoseOptions {
             ambiguity: 0.05,
             only: None,
             initial_uncertainty: 1e-4,
+            step_error: true,
             channels: Vec::new(),
             tolerances: Vec::new(),
             min_share: 0.25,
@@ -484,7 +490,11 @@ pub fn diagnose(
     let mut combined = None;
     let mut final_overrides = Vec::new();
     let mut final_cost = j0_held;
-    if let Some(best) = results.first().filter(|r| r.significant) {
+    // Pairs are sought after a significant first cause, and also when none
+    // is but the tolerances of single causes do not bring the model to
+    // agreement: a pair within tolerance may.
+    let single_agrees = (allowed_single - n_held as f64) / n_held as f64 <= opts.agree_excess;
+    if let Some(best) = results.first().filter(|r| r.significant || !single_agrees) {
         if best.relevant {
             named.push(best.name.clone());
             final_overrides = best.params.iter().map(|p| (p.path.clone(), p.value)).collect();
@@ -660,10 +670,28 @@ pub fn diagnose(
         .map(|r| r.cost_allowed)
         .fold(j0_held, f64::min);
     let per = |j: f64| (j - n_held as f64) / n_held as f64;
+    // When the tolerances do not bring the model to agreement and nothing
+    // is named: the best candidate refitted with the step halved, to tell
+    // the model's own discretisation from a discrepancy of the physics.
+    let allowed_half_step = if named.is_empty() && per(allowed) > opts.agree_excess {
+        results
+            .iter()
+            .chain(combined.as_ref())
+            .filter(|r| r.cost_allowed < j0_held)
+            .min_by(|a, b| a.cost_allowed.total_cmp(&b.cost_allowed))
+            .and_then(|best| {
+                stages.stage(&format!("refitting {} with the step halved", best.name));
+                step::allowed_at_half_step(&ev, &folds, &causes, best, opts)
+            })
+            .map(per)
+    } else {
+        None
+    };
     let excess = verdict::Excess {
         nominal: per(j0_held),
         remaining: per(final_cost),
         allowed: per(allowed),
+        allowed_half_step,
     };
     let signature = signature::residual_signature(&ev, &held, &final_overrides, excess.remaining);
     let kind = verdict::kind(!named.is_empty(), &excess, opts.agree_excess);

@@ -39,14 +39,29 @@ pub struct Excess {
     /// The least reached with any cause's (or the best pair's) parameters
     /// moved only within their tolerances.
     pub allowed: f64,
+    /// The same with the model's mechanical step halved and that candidate
+    /// refitted: an upper bound of the misfit the tolerances allow without
+    /// the model's own discretisation error (which falls with the step).
+    /// Computed only when `allowed` does not agree and nothing is named.
+    pub allowed_half_step: Option<f64>,
+}
+
+impl Excess {
+    /// The least excess the tolerances allow, at the model's step or half of it.
+    pub fn least_allowed(&self) -> f64 {
+        self.allowed_half_step
+            .map_or(self.allowed, |h| h.min(self.allowed))
+    }
 }
 
 /// The verdict: *explained* when a cause is named, else *agrees* when the
-/// tolerances allow a misfit within `agree_excess`, else *unexplained*.
+/// tolerances allow a misfit within `agree_excess` (at the model's step or
+/// half of it: the model's own discretisation is no discrepancy of the
+/// physics), else *unexplained*.
 pub fn kind(named: bool, excess: &Excess, agree_excess: f64) -> VerdictKind {
     if named {
         VerdictKind::Explained
-    } else if excess.allowed <= agree_excess {
+    } else if excess.least_allowed() <= agree_excess {
         VerdictKind::Agrees
     } else {
         VerdictKind::Unexplained
@@ -143,8 +158,14 @@ pub fn sentence(
                     )
                 })
                 .unwrap_or_default();
+            let step = match excess.allowed_half_step {
+                Some(h) if excess.allowed > opts.agree_excess => format!(
+                    " at the model's step, {h:.2} with the step halved and refitted: the rest is the model's own discretisation (a finer numerics.dt removes it)"
+                ),
+                _ => String::new(),
+            };
             format!(
-                "agrees: the nominal model misses the held-out data by {:.2} noise variances per sample above the noise, {:.2} with the parameters moved within their tolerances (at most {:.2} agrees){within}",
+                "agrees: the nominal model misses the held-out data by {:.2} noise variances per sample above the noise, {:.2} with the parameters moved within their tolerances{step} (at most {:.2} agrees){within}",
                 excess.nominal, excess.allowed, opts.agree_excess
             )
         }
@@ -189,6 +210,7 @@ mod tests {
             nominal,
             remaining,
             allowed,
+            allowed_half_step: None,
         };
         // A cause named: explained, whatever remains.
         assert_eq!(kind(true, &e(50.0, 0.1, 40.0), 1.0), VerdictKind::Explained);
@@ -201,6 +223,14 @@ mod tests {
         // Nothing named, a 0.6 % bulk-modulus shift (inside ±5 %) brings it to the noise.
         assert_eq!(kind(false, &e(19.4, 19.4, 0.35), 1.0), VerdictKind::Agrees);
         assert_eq!(kind(false, &e(0.05, 0.05, 0.05), 1.0), VerdictKind::Agrees);
+        // The misfit the tolerances leave is the model's step: it agrees
+        // once the halved step leaves less than the limit, not before.
+        let step = |half| Excess {
+            allowed_half_step: Some(half),
+            ..e(15.0, 15.0, 1.09)
+        };
+        assert_eq!(kind(false, &step(0.3), 1.0), VerdictKind::Agrees);
+        assert_eq!(kind(false, &step(1.05), 1.0), VerdictKind::Unexplained);
         assert_eq!(VerdictKind::Unexplained.as_str(), "unexplained");
     }
 }
