@@ -64,10 +64,14 @@ pub fn correlation_inflation(r: &[f64]) -> f64 {
 }
 
 /// Points per parameter of the start scan (fewer for more parameters, so a
-/// scan costs at most ~40 replays).
+/// scan costs at most ~40 replays). One parameter: 25, a step of 13 % in
+/// the payload mass's 1000-20000 kg; with 13 (28 %) the mass planted at
+/// 3969 kg in the 1 ms plant stalled at 4775 kg, worse than the nominal on
+/// held-out data, and the centre of gravity took its place (issue 11
+/// item 5; 25 points find 3991 kg [3960, 4022]).
 fn scan_points(n: usize) -> usize {
     match n {
-        1 => 13,
+        1 => 25,
         2 => 6,
         _ => 1,
     }

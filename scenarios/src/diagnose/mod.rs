@@ -619,9 +619,11 @@ pub fn diagnose(
                 p.covers_no_effect = p.interval.0 <= p.no_effect && p.interval.1 >= p.no_effect;
                 p.outside_tolerance = cp.outside_tolerance(p.interval);
             }
+            // A second cause was judged only beside the first: once the
+            // first is demoted, it is not named either (take_while).
             let still: Vec<String> = named
                 .iter()
-                .filter(|n| {
+                .take_while(|n| {
                     let c = causes
                         .iter()
                         .find(|c| c.name == n.as_str())
