@@ -7,8 +7,8 @@
 //! and high strokes, 5000 kg); sensor noise 1 bar and 0.5 mm, no offsets
 //! (the issue's rig). The per-experiment loads (3000, 4000, 5000 kg, known
 //! to the diagnosis as settings) are tested on the model-step plant: with
-//! the finer plant and three loads the model-form error alone already
-//! reads as *unexplained* (README, "Diagnosis on data the model did not
+//! the finer plant and three loads the model-form error alone agrees once
+//! the model's own step is accounted for (README, "Diagnosis on data the model did not
 //! make").
 
 mod common;
@@ -182,17 +182,14 @@ fn an_effect_outside_the_library_is_unexplained() {
     assert!(d.verdict.contains("p2 carries"), "{}", d.verdict);
 }
 
-/// The target this diagnosis does not reach yet (issue 11 item 5): the
-/// finer plant at three known loads with nothing planted should agree.
-/// Measured (one split): *unexplained*, nominal excess 19.5 noise
-/// variances per sample, 8.6 within the tolerances, 1.47 refitted with the
-/// step halved (agrees at most 1.0); the residual is the lowering's
-/// limit cycle (p2 at 3.3 Hz), whose phase drifts differently at each
-/// load. Sample-by-sample costs cannot absorb a phase drift; comparing
-/// the limit cycle's features (frequency, amplitude, mean) would.
-/// `cargo test --release -p scenarios --test diagnose_model_form -- --ignored`.
+/// The finer plant at three known loads (3000, 4000, 5000 kg) with
+/// nothing planted agrees. Measured under leave-one-out: nominal excess
+/// 7.46 noise variances per sample, 1.93 within the tolerances at the
+/// model's 5 ms step, 0.41 refitted at 2.5 ms. Under one split, before
+/// the step check, it read *unexplained* (19.5, 8.6 within the
+/// tolerances): the lowering's limit cycle (p2 at 3.3 Hz) drifts in phase
+/// differently at each load, and that drift is the model's step.
 #[test]
-#[ignore = "fails: limit-cycle phase drift across loads exceeds the tolerances (issue 11 item 5 open)"]
 fn finer_plant_at_three_loads_agrees() {
     let d = run(&data(&[], Some(1.0), FINE, 26, |_| {}));
     eprintln!("{}", summary(&d));
