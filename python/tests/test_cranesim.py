@@ -138,7 +138,7 @@ def test_the_gil_is_released_while_simulating():
     try:
         time.sleep(0.05)
         start = time.perf_counter()
-        cranesim.simulate("boom", set={"cycle.hold_time": 20})
+        cranesim.simulate("boom", set={"cycle.hold_time": 60})
         end = time.perf_counter()
     finally:
         done.set()
