@@ -6,10 +6,10 @@
 //! in p2 with psi = 3, README). The three default experiments (full, low
 //! and high strokes, 5000 kg); sensor noise 1 bar and 0.5 mm, no offsets
 //! (the issue's rig). The per-experiment loads (3000, 4000, 5000 kg, known
-//! to the diagnosis as settings) are tested on the model-step plant: with
-//! the finer plant and three loads the model-form error alone agrees once
-//! the model's own step is accounted for (README, "Diagnosis on data the model did not
-//! make").
+//! to the diagnosis as settings) are tested on both plants: with the finer
+//! plant and three loads the model-form error alone agrees once the
+//! model's own step is accounted for (README, "Diagnosis on data the model
+//! did not make").
 
 mod common;
 
@@ -216,12 +216,12 @@ const LIBRARY: [(&str, &str, f64); 14] = [
 ];
 
 /// The confusion table of issue 11 through the finer plant: every cause of
-/// the library planted alone (plus nothing, and the rope sway outside the
-/// library), the diagnosis with its defaults. Prints one Markdown row per
-/// case (planted, verdict, named, fitted value and interval) and requires
-/// in each: the planted cause named first and alone, its planted value
-/// inside its interval; nothing planted agrees. README has the table.
-/// About 20 min on 2 cores: `cargo test --release -p scenarios --test
+/// the library planted alone (nothing planted and the rope sway outside the
+/// library are the tests above), the diagnosis with its defaults. Prints
+/// one Markdown row per case (planted, verdict, named, fitted value and
+/// interval) and requires in each: the planted cause named first and
+/// alone, its planted value inside its interval. README has the table.
+/// 739 s on 2 cores: `cargo test --release -p scenarios --test
 /// diagnose_model_form -- --ignored confusion --nocapture`.
 #[test]
 #[ignore = "the full library, 14 diagnoses: run on request (README has the table)"]

@@ -184,29 +184,20 @@ pub fn fit(
     // about twice the change from h to h/2, so the bias of the fitted
     // parameters is 2 |dtheta(h -> h/2)|; for a higher order p the factor
     // 1/(2^p - 1) is smaller, so 2 is the conservative choice.
-    let mut perturbed = Vec::new();
-    if opts.initial_uncertainty > 0.0 {
-        perturbed.push(ev.with_initial_shift(opts.initial_uncertainty));
-    }
-    let halved = if opts.step_error {
-        ev.with_step_fraction(0.5)
-    } else {
-        None
-    };
-    let has_step = halved.is_some();
-    perturbed.extend(halved);
+    let shifted = (opts.initial_uncertainty > 0.0).then(|| ev.with_initial_shift(opts.initial_uncertainty));
+    let halved = opts.step_error.then(|| ev.with_step_fraction(0.5)).flatten();
+    let (has_shift, has_step) = (shifted.is_some(), halved.is_some());
+    let perturbed: Vec<Evaluator> = shifted.into_iter().chain(halved).collect();
+    // One response per perturbation present, in that order.
     let mut moved = sensitivity(ev, est, paths, bounds, &res.params, r0, &perturbed).into_iter();
-    let zero = vec![0.0; paths.len()];
-    let sys = if opts.initial_uncertainty > 0.0 {
-        moved.next().unwrap_or(zero.clone())
-    } else {
-        zero.clone()
+    let mut response = |present: bool| {
+        present
+            .then(|| moved.next())
+            .flatten()
+            .unwrap_or_else(|| vec![0.0; paths.len()])
     };
-    let step_error: Vec<f64> = if has_step {
-        moved.next().unwrap_or(zero).iter().map(|d| 2.0 * d).collect()
-    } else {
-        zero
-    };
+    let sys = response(has_shift);
+    let step_error: Vec<f64> = response(has_step).iter().map(|d| 2.0 * d).collect();
     let intervals = (0..paths.len())
         .map(|i| {
             let stat = confidence_interval(&res, i, 1.96);

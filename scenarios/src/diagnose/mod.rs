@@ -238,6 +238,11 @@ pub struct FoldNames {
     pub heldout: Vec<String>,
 }
 
+/// The parameter `path` as one of `causes` declares it.
+fn cause_param<'c>(causes: &'c [Cause], path: &str) -> Option<&'c engine::identify::cause::CauseParam> {
+    causes.iter().flat_map(|c| &c.params).find(|q| q.path == path)
+}
+
 /// The fit bound of one cause parameter.
 fn bound_of(p: &engine::identify::cause::CauseParam) -> Bound {
     Bound {
@@ -597,13 +602,7 @@ pub fn diagnose(
             let cause_params: Vec<&engine::identify::cause::CauseParam> = r
                 .params
                 .iter()
-                .map(|p| {
-                    causes
-                        .iter()
-                        .flat_map(|c| &c.params)
-                        .find(|q| q.path == p.path)
-                        .expect("fitted parameters come from the causes")
-                })
+                .map(|p| cause_param(&causes, &p.path).expect("fitted parameters come from the causes"))
                 .collect();
             let paths: Vec<&str> = cause_params.iter().map(|p| p.path).collect();
             let bounds: Vec<Bound> = cause_params.iter().map(|p| bound_of(p)).collect();

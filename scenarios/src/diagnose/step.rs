@@ -12,7 +12,7 @@
 use super::evaluate::Evaluator;
 use super::fitting::{fit, sum_sq};
 use super::folds::Fold;
-use super::{bound_of, CauseResult, DiagnoseOptions};
+use super::{bound_of, cause_param, CauseResult, DiagnoseOptions};
 use engine::identify::cause::{Cause, CauseParam};
 use engine::identify::fit::Bound;
 
@@ -31,7 +31,7 @@ pub fn allowed_at_half_step(
     let params: Vec<&CauseParam> = best
         .params
         .iter()
-        .map(|p| causes.iter().flat_map(|c| &c.params).find(|q| q.path == p.path))
+        .map(|p| cause_param(causes, &p.path))
         .collect::<Option<_>>()?;
     let paths: Vec<&str> = params.iter().map(|p| p.path).collect();
     let bounds: Vec<Bound> = params.iter().map(|p| bound_of(p)).collect();
