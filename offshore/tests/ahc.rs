@@ -34,15 +34,23 @@ fn metric(out: &engine::sim::CycleOutput, name: &str) -> f64 {
 }
 
 /// The D-H kinematic equations of seed 001 §4.3 place the tip sheave where
-/// the multibody has it (slew 0: D-H x is the model's x, D-H z its y).
+/// the multibody has it, at any slew (D-H x is the model's x, D-H y its -z,
+/// D-H z its y: `ahc::geometry`).
 #[test]
 fn the_multibody_tip_is_the_dh_tip() {
-    let prm = AhcParams::default();
-    let (am, _, _) = at_rest(&prm, Vec3::new(0.0, -G, 0.0)).unwrap();
-    let tip = am.mech.point(am.tip.0, am.tip.1);
-    let dh = dh_tip(&prm.geometry, [0.0, prm.pose.boom_angle, prm.pose.jib_angle]);
-    assert!((tip.x - dh[0]).abs() < 1e-9 && (tip.y - dh[2]).abs() < 1e-9 && tip.z.abs() < 1e-9);
-    assert!(dh[1].abs() < 1e-12);
+    for slew in [0.0, 0.7, -2.0, 3.0] {
+        let mut prm = AhcParams::default();
+        prm.pose.slew_angle = slew;
+        let am = at_rest(&prm, Vec3::new(0.0, -G, 0.0)).unwrap().crane;
+        let tip = am.mech.point(am.tip.0, am.tip.1);
+        let dh = dh_tip(&prm.geometry, [slew, prm.pose.boom_angle, prm.pose.jib_angle]);
+        let model = Vec3::new(dh[0], dh[2], -dh[1]);
+        assert!(
+            (tip - model).length() < 1e-9,
+            "slew {slew}: {tip:?} against {model:?}"
+        );
+        assert!((am.mech.joint_angle(am.slew_joint) - slew).abs() < 1e-12);
+    }
 }
 
 /// Calm water, winch braked: the crane starts in static equilibrium (the
@@ -204,25 +212,32 @@ fn crane_kinematic_compensation_stills_the_tip() {
     assert_eq!(metric(&kinematic, "winch_flow_peak"), 0.0);
 }
 
+/// `sway_decay_time` [s] of a 40 s run in calm water, the winch braked,
+/// anti-sway gain `k` [1/s], the payload released from `swing` [m] (in the
+/// crane's plane, across it); None: no decay.
+fn calm_decay_time(k: f64, swing: [f64; 2]) -> Option<f64> {
+    let out = simulate_with(|p| {
+        p.sea.hs = 0.0;
+        p.cycle.duration = 40.0;
+        [p.cycle.initial_sway, p.cycle.initial_sway_across] = swing;
+        p.ahc.mode = 0.0;
+        p.ahc.anti_sway = k;
+    });
+    out.metric("sway_decay_time")
+}
+
 /// Anti-sway (seed 001 §5) in calm water from a 2 m swing: the tip moving
 /// toward the payload damps the 15 m pendulum, the more the higher the
 /// gain; without it the swing does not decay (the metric left out). The ideal pivot law
-/// (x_p' = k s gives zeta = k / (2 sqrt(g/L)), the envelope at 1/e after
-/// 2/k) is not reached: measured 10.6, 9.0, 6.1 and 5.9 s at k = 0.25,
-/// 0.5, 1 and 2 against 8, 4, 2 and 1 s (README: doubtful), so the test
-/// asserts the ordering and a bound, not the law.
+/// (x_p' = k s gives zeta = k / (2 sqrt(g/L)); measured as the metric
+/// measures it, [`pivot_law_decay_time`]: 8.58, 3.53 and 2.69 s at k =
+/// 0.25, 0.5 and 1) is not reached in the plane: measured 10.6, 9.0 and
+/// 6.1 s, where across the plane the slew meets 8.80 s at k = 0.25 (next
+/// test); so the shortfall is the derricks' (README: doubtful), and the
+/// test asserts the ordering and a bound, not the law.
 #[test]
 fn anti_sway_damps_the_pendulum() {
-    let decay = |k| {
-        let out = simulate_with(|p| {
-            p.sea.hs = 0.0;
-            p.cycle.duration = 40.0;
-            p.cycle.initial_sway = 2.0;
-            p.ahc.mode = 0.0;
-            p.ahc.anti_sway = k;
-        });
-        out.metric("sway_decay_time")
-    };
+    let decay = |k| calm_decay_time(k, [2.0, 0.0]);
     assert_eq!(decay(0.0), None, "an undamped swing has no decay time");
     let decay = |k| decay(k).unwrap_or(f64::INFINITY);
     let (weak, strong) = (decay(0.25), decay(1.0));
@@ -230,6 +245,76 @@ fn anti_sway_damps_the_pendulum() {
         strong < 15.0 && strong < weak,
         "1/e after {weak} s at k = 0.25, {strong} s at k = 1"
     );
+}
+
+/// The ideal pivot law's decay time as `sway_decay_time` measures it: the
+/// linear pendulum L s'' + k L s' + g s = 0 released from rest at `s0`
+/// (exact solution), the last time its envelope sqrt(s^2 + (s'/w0)^2)
+/// exceeds s0 / e. Not 2/k: the envelope of a damped swing is not its
+/// exponential (at L = 15 m: 8.58, 3.53 and 2.69 s for k = 0.25, 0.5, 1).
+fn pivot_law_decay_time(k: f64, length: f64) -> f64 {
+    let w0 = (G / length).sqrt();
+    let a = k / 2.0;
+    let wd = (w0 * w0 - a * a).sqrt();
+    let mut last = 0.0;
+    for n in 0..400_000 {
+        let t = n as f64 * 1e-4;
+        let e = (-a * t).exp();
+        let s = e * ((wd * t).cos() + a / wd * (wd * t).sin());
+        let v = -e * (a * a / wd + wd) * (wd * t).sin();
+        if (s * s + (v / w0).powi(2)).sqrt() > 1.0 / std::f64::consts::E {
+            last = t;
+        }
+    }
+    last
+}
+
+/// Anti-sway across the crane's plane (issue 10 item 5, seed 001 §8's "2
+/// DOF"): released 2 m to port in calm water, the swing does not decay
+/// without anti-sway, decays faster at a higher gain, and at the weak gain
+/// k = 0.25 (0.5 m/s asked of the tip, a third of the slew's 1.47 m/s at
+/// full command) meets the ideal pivot law within 10 % (measured 8.80 s
+/// against 8.58 s; the valve's and CBVs' lags matter least against the
+/// slow decay). At k = 0.5 and 1 the slew's dynamics part from the ideal
+/// (measured 4.78 and 1.87 s against 3.53 and 2.69 s, README).
+#[test]
+fn anti_sway_across_the_plane_turns_the_slew() {
+    let decay = |k| calm_decay_time(k, [0.0, 2.0]);
+    assert_eq!(decay(0.0), None, "an undamped swing has no decay time");
+    let decay = |k| decay(k).unwrap_or(f64::INFINITY);
+    let (weak, strong) = (decay(0.25), decay(1.0));
+    let law = pivot_law_decay_time(0.25, AhcParams::default().rope.initial_length);
+    assert!(
+        (weak / law - 1.0).abs() < 0.1 && strong < weak,
+        "1/e after {weak} s at k = 0.25 (the law: {law} s), {strong} s at k = 1"
+    );
+}
+
+/// In beam seas (heading 90 deg) the vessel's roll swings the payload
+/// across the crane's plane, which the in-plane anti-sway cannot reach.
+/// Over the 120 s cycle (Hs 2 m, Tp 8 s, primary winch compensation) the
+/// slew's anti-sway (k = 0.5) brings the payload's sway rms below a
+/// quarter of that without (measured 0.59 m against 4.77 m: the sway
+/// builds up, over the first 60 s the two are 0.63 and 1.45 m); without
+/// it the slew's CBVs hold the platform within 2 mrad against the roll
+/// (measured 0.6 mrad).
+#[test]
+fn in_beam_seas_the_slew_damps_the_sway() {
+    let run = |k| {
+        let mut prm = AhcParams::default();
+        prm.sea.heading = std::f64::consts::FRAC_PI_2;
+        prm.ahc.anti_sway = k;
+        simulate(&prm, &RunOptions::recording(Some(0.05))).unwrap()
+    };
+    let (off, on) = (run(0.0), run(0.5));
+    let (sway_off, sway_on) = (metric(&off, "payload_sway_rms"), metric(&on, "payload_sway_rms"));
+    assert!(
+        sway_on < sway_off / 4.0,
+        "sway rms {sway_on} m with anti-sway, {sway_off} m without"
+    );
+    let slew = off.recording.channel("slew_angle").unwrap();
+    let worst = slew.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(worst < 2e-3, "the held slew turned {worst} rad");
 }
 
 /// Landing in calm water (issue 10 item 6): lowered at 0.3 m/s onto a

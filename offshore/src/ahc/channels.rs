@@ -26,4 +26,9 @@ engine::channels! {
     X_BOOM = "x_boom", "m", "boom cylinder length, pin to pin";
     X_JIB = "x_jib", "m", "jib cylinder length, pin to pin";
     CONTACT_FORCE = "contact_force", "N", "force between payload and landing surface (0 without a landing site or a touch)";
+    SLEW_ANGLE = "slew_angle", "rad", "slew angle theta1 from the vessel's bow, positive to port";
+    U_SLEW = "u_slew", "-", "slew valve command (positive turns to port; 0 without anti-sway)";
+    P2_SLEW = "p2_slew", "Pa", "slew motor: chamber turning to port";
+    P3_SLEW = "p3_slew", "Pa", "slew motor: chamber turning to starboard";
+    PAYLOAD_SWAY_ACROSS = "payload_sway_across", "m", "the payload's offset from the sheave across the crane's plane (base frame), positive in the slew's positive direction";
 }

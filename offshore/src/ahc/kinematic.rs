@@ -10,14 +10,18 @@
 //! pressure-compensated DCVs' rated flows (the compensator holds the
 //! metering edge at p0, so flow is proportional to the command).
 //!
-//! With the slew at theta1 = 0 the crane moves in the D-H x-z plane, the
-//! model's x-y plane (`geometry`): the planar Jacobian is the x and z rows
-//! and the theta2, theta3 columns of the seed's 0J(theta).
+//! In the slewing platform's frame the boom and jib move in the D-H x-z
+//! plane (`geometry`): the planar Jacobian is the x and z rows and the
+//! theta2, theta3 columns of the seed's 0J(theta) at theta1 = 0. The slew
+//! column, reach (-s1, c1, 0), is orthogonal to that plane, so the 3 x 3
+//! inverse splits exactly into the planar 2 x 2 and theta1_dot =
+//! v_across / reach ([`slew_rate`]): anti-sway in both horizontal
+//! directions (seed 001 §8, "extend the control from 1 DOF to 2 DOF").
 
 use super::geometry::{
     dh_jacobian, BOOM_CYLINDER_BASE, BOOM_CYLINDER_EYE, JIB_CYLINDER_BASE, JIB_CYLINDER_EYE,
 };
-use super::params::{Compensation, Geometry};
+use super::params::{Compensation, Geometry, Slew};
 use crate::knuckle::params::PcSubsystem;
 use crate::tip_compensation::{damped_rates, scaled_together, valve_command};
 
@@ -31,6 +35,15 @@ pub fn joint_rates(g: &Geometry, theta2: f64, theta3: f64, v: [f64; 2], sine_lim
     let j = dh_jacobian(g, [0.0, theta2, theta3]);
     let a = [[j[0][1], j[0][2]], [j[2][1], j[2][2]]];
     damped_rates(a, g.boom_length, g.jib_length, v, sine_limit)
+}
+
+/// Slew rate [rad/s] that moves the tip at `v_across` [m/s] across the
+/// crane's plane at `reach` [m] from the slew axis: the slew column of the
+/// D-H Jacobian of §4.3 has length `reach`, so theta1_dot = v / reach; the
+/// tip over the axis (reach -> 0) cannot move across, and the inverse is
+/// damped there as v r / (r^2 + eps^2) with eps = `damping_reach` [m].
+pub fn slew_rate(v_across: f64, reach: f64, damping_reach: f64) -> f64 {
+    v_across * reach / (reach * reach + damping_reach * damping_reach)
 }
 
 /// d(length)/d(angle) [m/rad] of the boom cylinder at `theta2` and of the
@@ -60,11 +73,15 @@ pub fn cylinder_levers(theta2: f64, theta3: f64) -> [f64; 2] {
 /// the sheave: with the pivot moving at x_p' = k L theta the pendulum's
 /// equation L theta'' = -g theta - x_p'' becomes L theta'' + k L theta' +
 /// g theta = 0, damped with zeta = k / (2 sqrt(g / L)); and a slow return
-/// to the starting reach (`ahc.reach_gain`).
+/// to the starting reach (`ahc.reach_gain`). Across the plane the same law
+/// turns the slew toward the payload's offset across it, and the same slow
+/// return brings the slew back to its starting angle.
 #[derive(Clone, Copy, Debug)]
 pub struct TipController {
-    /// Sheave's starting reach and height in the base frame [m].
+    /// Sheave's starting reach (from the slew axis) and height in the base frame [m].
     pub home: [f64; 2],
+    /// Starting slew angle [rad].
+    pub home_slew: f64,
 }
 
 impl TipController {
@@ -90,6 +107,18 @@ impl TipController {
         let lever = cylinder_levers(theta[0], theta[1]);
         scaled_together([0, 1].map(|i| valve_command(subs[i], lever[i] * w[i])))
     }
+
+    /// Slew valve command [-1, 1] for anti-sway across the crane's plane:
+    /// the tip's tangential set point `ahc.anti_sway` times the payload's
+    /// offset across the plane, less the return `ahc.reach_gain` of the
+    /// slew angle's arc; through [`slew_rate`] (damped within
+    /// `ahc.singular_sine` x L3 of the axis) and the slew DCV's rated flow.
+    pub fn slew_command(&self, c: &Compensation, g: &Geometry, slew: &Slew, tip: &TipState) -> f64 {
+        let arc = (tip.slew_angle - self.home_slew) * tip.reach;
+        let v = c.anti_sway * tip.sway_across - c.reach_gain * arc;
+        let rate = slew_rate(v, tip.reach, c.singular_sine * g.jib_length);
+        super::slew::valve_command(slew, rate).clamp(-1.0, 1.0)
+    }
 }
 
 /// What the tip controller measures.
@@ -99,7 +128,7 @@ pub struct TipState {
     pub heave_rate: f64,
     /// The sheave's world height above its start [m].
     pub rise: f64,
-    /// The sheave's base-frame reach beyond its start [m].
+    /// The sheave's base-frame reach (from the slew axis) beyond its start [m].
     pub reach_error: f64,
     /// The sheave's base-frame height above its start [m] (held with
     /// anti-sway alone).
@@ -107,6 +136,13 @@ pub struct TipState {
     /// The payload's offset from the sheave along the crane's plane's
     /// horizontal, outward positive [m].
     pub sway: f64,
+    /// The payload's offset from the sheave across the crane's plane, in
+    /// the slew's positive (tangential) direction [m].
+    pub sway_across: f64,
+    /// The sheave's horizontal distance from the slew axis [m].
+    pub reach: f64,
+    /// The slew angle theta1 [rad].
+    pub slew_angle: f64,
 }
 
 #[cfg(test)]

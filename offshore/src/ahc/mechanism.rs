@@ -1,7 +1,8 @@
-//! The rapier side of the seed 001 crane: main boom and jib on revolute
-//! joints (theta2, theta3 of the D-H model, §4.3; the slew theta1 is held
-//! at 0 in this model), the two derrick cylinders as two-point force
-//! elements whose masses sit half on each body they join, and the payload
+//! The rapier side of the seed 001 crane: the slewing platform on a
+//! revolute joint about the deck's vertical (theta1 of the D-H model,
+//! §4.3, driven by the slew motor of `super::slew`), main boom and jib on
+//! revolute joints (theta2, theta3), the two derrick cylinders as two-point
+//! force elements whose masses sit half on each body they join, and the payload
 //! on the rope: a Cardan pair of hinges at the tip sheave (sway in and
 //! across the crane's plane) and a slider along the rope, so the payload is
 //! a point mass with all three translations, in reduced coordinates. The
@@ -30,6 +31,10 @@ const PAYLOAD_GYRATION: f64 = 0.1;
 pub struct AhcMechanism {
     /// The multibody.
     pub mech: Mechanism,
+    /// The slew joint (theta1, about the base frame's y).
+    pub slew_joint: JointId,
+    /// The slewing platform.
+    pub slew: BodyId,
     /// Boom (theta2) and jib (theta3) joints.
     pub derrick_joints: [JointId; 2],
     /// Boom and jib cylinders, base to rod eye.
@@ -69,13 +74,22 @@ fn member(name: &str, m: f64, l: f64, points: &[(f64, f64)]) -> BodySpec {
     }
 }
 
-/// Builds the crane at the zero configuration (boom and jib along x).
+/// Builds the crane at the zero configuration (slew 0, boom and jib along x).
 pub fn build(prm: &AhcParams) -> AhcMechanism {
     let g = &prm.geometry;
     let (l1, l2, l3) = (g.pedestal_height, g.boom_length, g.jib_length);
     let half_boom_cyl = 0.5 * prm.boom.mounting.mass;
     let half_jib_cyl = 0.5 * prm.jib.mounting.mass;
     let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), prm.numerics.dt);
+    // The platform: its inertia about the slew axis as declared, about the
+    // horizontal axes half of it (assumption; the joint takes those loads).
+    let i_slew = prm.slew.inertia;
+    let slew = b.body(BodySpec {
+        name: "slewing platform".into(),
+        mass: prm.slew.mass,
+        com: Vec3::ZERO,
+        inertia: Vec3::new(0.5 * i_slew, i_slew, 0.5 * i_slew),
+    });
     let boom = b.body(member(
         "boom",
         g.boom_mass,
@@ -96,8 +110,17 @@ pub fn build(prm: &AhcParams) -> AhcMechanism {
     let sway_across = b.body(small("sway across", GIMBAL_MASS, 0.1));
     let payload = b.body(small("payload", prm.payload.mass, PAYLOAD_GYRATION));
     let z = Vec3::Z;
-    let boom_j = b.joint(JointSpec::hinge(
+    // A right-handed turn about the deck's vertical y takes x to
+    // (cos, 0, -sin): D-H theta1 with the D-H y the model's -z (`geometry`).
+    let slew_j = b.joint(JointSpec::hinge(
         BodyId::GROUND,
+        slew,
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::Y,
+    ));
+    let boom_j = b.joint(JointSpec::hinge(
+        slew,
         boom,
         Vec3::new(0.0, l1, 0.0),
         Vec3::ZERO,
@@ -129,7 +152,7 @@ pub fn build(prm: &AhcParams) -> AhcMechanism {
     let [bx, by] = BOOM_CYLINDER_BASE;
     let cylinders = [
         TwoPointElement {
-            body_a: BodyId::GROUND,
+            body_a: slew,
             local_a: Vec3::new(bx, l1 + by, 0.0),
             body_b: boom,
             local_b: Vec3::new(BOOM_CYLINDER_EYE, 0.0, 0.0),
@@ -149,6 +172,8 @@ pub fn build(prm: &AhcParams) -> AhcMechanism {
     };
     AhcMechanism {
         mech: b.build(),
+        slew_joint: slew_j,
+        slew,
         derrick_joints: [boom_j, jib_j],
         cylinders,
         sway_joints: [sway_z, sway_x],
@@ -160,16 +185,21 @@ pub fn build(prm: &AhcParams) -> AhcMechanism {
 }
 
 impl AhcMechanism {
-    /// Puts the crane at boom angle `theta2` and jib angle `theta3` [rad]
-    /// with the rope along `down` (a unit vector, base frame: the apparent
-    /// gravity's direction for a payload at rest) and `length` [m] of rope
-    /// between sheave and payload. The Cardan angles follow from
-    /// `down = Rz(phi) (0, -cos a, -sin a)` with phi = theta2 + theta3 + sway_in
-    /// and a = sway_across.
-    pub fn set_pose(&mut self, theta2: f64, theta3: f64, down: Vec3, length: f64) {
+    /// Puts the crane at slew `theta1`, boom angle `theta2` and jib angle
+    /// `theta3` [rad] with the rope along `down` (a unit vector, base
+    /// frame: the apparent gravity's direction for a payload at rest) and
+    /// `length` [m] of rope between sheave and payload. In the slewing
+    /// platform's frame (`down` turned by -theta1 about y) the Cardan
+    /// angles follow from `down = Rz(phi) (0, -cos a, -sin a)` with
+    /// phi = theta2 + theta3 + sway_in and a = sway_across.
+    pub fn set_pose(&mut self, [theta1, theta2, theta3]: [f64; 3], down: Vec3, length: f64) {
+        let (s1, c1) = theta1.sin_cos();
+        // R_y(-theta1) down: x' = c x - s z, z' = s x + c z.
+        let down = Vec3::new(c1 * down.x - s1 * down.z, down.y, s1 * down.x + c1 * down.z);
         let across = (-down.z).clamp(-1.0, 1.0).asin();
         let phi = down.x.atan2(-down.y);
         self.mech.set_joint_angles(&[
+            (self.slew_joint, theta1),
             (self.derrick_joints[0], theta2),
             (self.derrick_joints[1], theta3),
             (self.sway_joints[0], phi - theta2 - theta3),

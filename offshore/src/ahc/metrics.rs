@@ -199,7 +199,7 @@ pub fn declarations() -> Vec<Metric> {
         m("compensation_ratio", "-", "payload_heave_rms over that of the same sea state with compensation off (ahc.mode = 0); 1 with it off"),
         m("payload_heave_off_rms", "m", "payload_heave_rms of the same sea state with compensation off"),
         m("payload_sway_rms", "m", "rms of the payload's horizontal distance from the plumb line through the tip sheave"),
-        m("sway_decay_time", "s", "with cycle.initial_sway > 0: time after which the sway stays below 1/e of it (the envelope sqrt(s^2 + (s'/omega)^2) of the linear pendulum; left out (null): no initial sway, or still above it in the run's last second)"),
+        m("sway_decay_time", "s", "with cycle.initial_sway or cycle.initial_sway_across > 0: time after which the sway stays below 1/e of the initial swing (the envelope sqrt(s^2 + (s'/omega)^2) of the linear pendulum; left out (null): no initial sway, or still above it in the run's last second)"),
         m("rope_tension_peak", "N", "highest rope tension"),
         m("rope_tension_min", "N", "lowest rope tension (0: the rope went slack)"),
         m("rope_slack_time", "s", "time the rope was slack"),

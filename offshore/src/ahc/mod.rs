@@ -7,16 +7,16 @@
 //!
 //! * [`geometry`]: the D-H kinematics and Jacobian of §4.3, the assumed
 //!   cylinder triangles;
-//! * [`mechanism`]: the rapier multibody (payload on a Cardan slider);
+//! * [`mechanism`]: the rapier multibody (slewing platform, boom, jib,
+//!   payload on a Cardan slider);
+//! * [`slew`]: the slew ring's motor and circuit (§3.5);
 //! * [`rope`], [`winch`]: the rope that only pulls, the drum and its circuit;
 //! * [`control`]: the modes, the motion sensor, primary winch control (§4.1);
 //! * [`secondary`]: secondary-side winch control (§4.2);
-//! * [`kinematic`]: crane-kinematic compensation (§4.3) and anti-sway (§5);
+//! * [`kinematic`]: crane-kinematic compensation (§4.3) and anti-sway (§5)
+//!   in both horizontal directions;
 //! * [`landing`]: lowering the payload onto a surface (rapier colliders);
 //! * [`simulate`], [`metrics`], [`channels`].
-//!
-//! Not yet (issue 10): the slew ring (held at theta1 = 0), anti-sway across
-//! the crane's plane (needs the slew).
 
 pub mod channels;
 pub mod control;
@@ -29,6 +29,7 @@ pub mod params;
 pub mod rope;
 pub mod secondary;
 pub mod simulate;
+pub mod slew;
 pub mod winch;
 
 pub use params::AhcParams;

@@ -37,8 +37,10 @@ parameters! {
 }
 
 parameters! {
-    /// Working pose the cylinders hold (D-H joint angles of seed 001 §4.3, slew theta1 = 0: the boom points forward along the vessel).
+    /// Working pose the slew motor and the cylinders hold (D-H joint angles of seed 001 §4.3).
     pub struct Pose {
+        /// theta1: slew angle from the vessel's bow (positive turns the boom to port, about the deck's vertical)
+        slew_angle: "rad" = 0.0, [-3.15, 3.15], "assumption: 0, the boom pointing forward along the vessel; the seed's slew ring turns without limit (§3.5)";
         /// theta2: main boom above the horizontal
         boom_angle: "rad" = 0.698_131_700_797_731_8, [-0.0581, 1.5261], "assumption: 40 deg; range the base-boom joint's -3.33..87.44 deg of seed 001 §4.3";
         /// theta3: jib relative to the boom (negative: folded down)
@@ -67,6 +69,32 @@ parameters! {
             /// Pressure-compensated DCV of the winch (positive command hoists)
             dcv: DirectionalValve = winch_dcv();
             /// Black-box CBVs on both motor lines (seed 000 paper IV law)
+            cbv: BlackBoxCbv;
+        }
+    }
+}
+
+parameters! {
+    /// The slew ring on its hydraulic motor (seed 001 §3.5, Fig. 3.5.1: pressure-compensated pump, 30 bar compensator, a 120 l/min DCV, a 630 cm^3 motor on a 190:1 gear).
+    pub struct Slew {
+        /// Motor displacement per revolution
+        motor_displacement: "m^3" = 630.0e-6, [1.0e-6, 1.0e-2], "seed 001 §3.5 (630 cm^3)";
+        /// Gear ratio motor : slew ring
+        gear_ratio: "-" = 190.0, [1.0, 10000.0], "seed 001 §3.5 (190: one revolution per 60 s at the DCV's 120 l/min)";
+        /// Inertia of the slewing platform about the slew axis, with the motor's reflected (booms, cylinders and payload are bodies of their own)
+        inertia: "kg*m^2" = 2.0e4, [1.0, 1.0e8], "assumption: a 5 t platform of ~1.7 m gyration radius (1.5e4) + a 0.15 kg m^2 motor x 190^2 (5.4e3)";
+        /// Mass of the slewing platform
+        mass: "kg" = 5000.0, [1.0, 1.0e7], "assumption: seed 001 gives no masses; on the slew axis, it only adds to the vessel's inertial loads";
+        /// Viscous friction of the slew bearing and gear at the slew axis
+        viscous_friction: "N*m*s/rad" = 3.0e4, [0.0, 1.0e9], "assumption: ~1 % of the motor's 3.6e5 N m at 190 bar, at the rated 0.105 rad/s";
+        /// Oil volume of each hose from the DCV to the CBV on the motor (the motor's own chambers: `winch::chamber_volume`)
+        line_volume: "m^3" = 2.0e-3, [1.0e-5, 0.1], "assumption: ~10 m of 16 mm hose, as the derrick cylinders' lines";
+        /// Cross-port leakage coefficient of the motor
+        leakage: "m^3/(s*Pa)" = 1.0e-13, [0.0, 1.0e-8], "assumption: as the winch motor's";
+        groups {
+            /// Pressure-compensated DCV of the slew (positive command turns to port)
+            dcv: DirectionalValve = slew_dcv();
+            /// Black-box CBVs on both motor lines (seed 000 paper IV law): they hold the slew against the vessel's roll and pitch
             cbv: BlackBoxCbv;
         }
     }
@@ -157,6 +185,8 @@ parameters! {
         duration: "s" = 120.0, [1.0, 1.0e5], "issue 10 (a 120 s sea-state cycle)";
         /// Payload displaced in the crane's plane (along the boom) at the start, for `sway_decay_time` (0: hanging plumb)
         initial_sway: "m" = 0.0, [0.0, 50.0], "issue 10 item 5 (a decay test); 0 by default";
+        /// Payload displaced across the crane's plane (to port, the slew's tangential direction) at the start, for `sway_decay_time` (0: none)
+        initial_sway_across: "m" = 0.0, [0.0, 50.0], "issue 10 item 5 (a decay test in the second horizontal direction); 0 by default";
         /// Time before the metrics start (start-up of the controller and the payload's bounce)
         settle_time: "s" = 10.0, [0.0, 1.0e4], "assumption: ~ten periods of the slowest start-up transient (the rope bounce at ~3 Hz, the PI at 0.5 s)";
     }
@@ -188,6 +218,8 @@ parameters! {
             boom: PcSubsystem = derrick_subsystem(boom_mounting());
             /// Elbow derrick (jib) cylinder sub-system (seed 001 §3.7)
             jib: PcSubsystem = derrick_subsystem(jib_mounting());
+            /// Slew ring
+            slew: Slew;
             /// Winch
             winch: Winch;
             /// Secondary-side winch control (ahc.mode = 2)
@@ -246,6 +278,11 @@ fn pc_valve(lpm: f64) -> DirectionalValve {
 
 fn winch_dcv() -> DirectionalValve {
     pc_valve(200.0)
+}
+
+/// Seed 001 §3.5: "Direction control valve, maximum flow 120 l/min".
+fn slew_dcv() -> DirectionalValve {
+    pc_valve(120.0)
 }
 
 /// Boom cylinder: base 0.6 m ahead of and 1.6 m below the boom foot, rod eye
@@ -337,7 +374,7 @@ pub const SOURCES: &[(&str, &str)] = &[
 /// Source of the DCVs' edges: seed 001 §3.5-3.7 (140 l/min for the derrick
 /// cylinders behind a 30 bar compensator); the winch's 200 l/min is an
 /// assumption (the seed gives none; below the pump's 252 l/min).
-pub const DCV_SOURCE: &str = "seed 001 §3.4-3.7: zero-lapped edges, 140 l/min (derricks) behind a 30 bar compensator; winch 200 l/min is an assumption";
+pub const DCV_SOURCE: &str = "seed 001 §3.4-3.7: zero-lapped edges, 140 l/min (derricks) and 120 l/min (slew, §3.5) behind a 30 bar compensator; winch 200 l/min is an assumption";
 
 /// Source of the derrick cylinders' end stops and dead volumes.
 pub const END_STOP_SOURCE: &str =

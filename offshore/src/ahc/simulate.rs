@@ -14,6 +14,7 @@ use super::metrics::{collect, RunSummary, Samples};
 use super::params::AhcParams;
 use super::rope::{stiffness, tension};
 use super::secondary::SecondaryWinch;
+use super::slew::{self, SlewCircuit};
 use super::validate;
 use super::winch::{Drum, WinchAxis, WinchCircuit, WinchEnergy};
 use crate::knuckle::axis::{apply_cylinder, Axis};
@@ -25,6 +26,7 @@ use engine::mechanics::{apply_base_motion, statics, BaseState, Vec3};
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
 use engine::waves::SeaRealisation;
+use std::f64::consts::PI;
 
 /// Runs the crane for `cycle.duration` in the sea of `sea.*` with the
 /// compensation of `ahc.mode`; with compensation on, also the same sea
@@ -97,32 +99,56 @@ impl WinchDrive {
     }
 }
 
+/// The crane at rest (`at_rest`).
+pub struct AtRest {
+    /// The multibody in its starting pose.
+    pub crane: AhcMechanism,
+    /// Boom and jib cylinder forces [N], positive pushing apart.
+    pub cylinder_forces: [f64; 2],
+    /// The rope's static tension [N].
+    pub rope_tension: f64,
+    /// Torque the slew motor holds [N m] (positive to port): the apparent
+    /// gravity's moment about the slew axis on a tilted deck.
+    pub slew_torque: f64,
+}
+
 /// The crane at rest in the pose of `pose.*` under the apparent gravity
-/// `gravity` [m/s^2, base frame], the rope hanging along it; returns the
-/// mechanism, the cylinder forces [N] and the rope's static tension [N].
-pub fn at_rest(prm: &AhcParams, gravity: Vec3) -> Result<(AhcMechanism, [f64; 2], f64), ModelError> {
+/// `gravity` [m/s^2, base frame], the rope hanging along it.
+pub fn at_rest(prm: &AhcParams, gravity: Vec3) -> Result<AtRest, ModelError> {
     let mut am = build(prm);
     am.mech.set_gravity(gravity);
     let g = gravity.length();
     let l0 = prm.rope.initial_length;
     let t0 = prm.payload.mass * g;
     am.set_pose(
-        prm.pose.boom_angle,
-        prm.pose.jib_angle,
+        [prm.pose.slew_angle, prm.pose.boom_angle, prm.pose.jib_angle],
         gravity / g,
         l0 + t0 / stiffness(&prm.rope, l0),
     );
     let lengths = am.cylinders.map(|c| c.kinematics(&am.mech).length);
     let f = statics::settle(&mut am.mech, &am.cylinders, &lengths, &am.derrick_joints)
         .map_err(|e| ModelError::Invalid(format!("ahc crane at pose.*: {e}")))?;
-    if prm.cycle.initial_sway > 0.0 {
-        // The decay test's start: the pendulum swung out along the boom.
-        let swing = (prm.cycle.initial_sway / l0).min(1.0).asin();
-        let j = am.sway_joints[0];
-        let angle = am.mech.joint_angle(j) + swing;
-        am.mech.set_joint_angles(&[(j, angle)]);
+    // Cylinders and rope act within the slewing chain (their lengths do
+    // not change with the slew), so the motor holds gravity's moment only.
+    let slew_torque = -statics::gravity_forces(&am.mech)[am.slew_joint.0];
+    // The decay test's start: the pendulum swung out along the boom and
+    // across the crane's plane.
+    for (k, s) in [prm.cycle.initial_sway, prm.cycle.initial_sway_across]
+        .into_iter()
+        .enumerate()
+    {
+        if s > 0.0 {
+            let j = am.sway_joints[k];
+            let angle = am.mech.joint_angle(j) + (s / l0).min(1.0).asin();
+            am.mech.set_joint_angles(&[(j, angle)]);
+        }
     }
-    Ok((am, [f[0], f[1]], t0))
+    Ok(AtRest {
+        crane: am,
+        cylinder_forces: [f[0], f[1]],
+        rope_tension: t0,
+        slew_torque,
+    })
 }
 
 /// One run with compensation `mode`; `sea` the realised sea and the
@@ -142,7 +168,12 @@ pub fn run(
         let s = v.base_state(0.0);
         s.to_base(g_world - s.acceleration)
     });
-    let (mut am, forces, t0) = at_rest(prm, g0)?;
+    let AtRest {
+        crane: mut am,
+        cylinder_forces: forces,
+        rope_tension: t0,
+        slew_torque,
+    } = at_rest(prm, g0)?;
     let cyls = [&prm.boom.cylinder, &prm.jib.cylinder];
     let l_min = [prm.boom.mounting.min_length, prm.jib.mounting.min_length];
     let pp = [0, 1].map(|i| holding_pressures(cyls[i], forces[i]));
@@ -159,6 +190,17 @@ pub fn run(
         supply: &prm.supply,
         fluid: &prm.fluid,
     });
+    let slew_c = SlewCircuit {
+        slew: &prm.slew,
+        supply: &prm.supply,
+        fluid: &prm.fluid,
+    };
+    let slew_p = slew::holding_pressures(&prm.slew, slew_torque);
+    let mut slew_axis = Axis::new([0.0, slew_p.0, slew_p.1, 0.0], &prm.slew.dcv.spool, h, substeps);
+    // The bearing's and gear's viscous friction, implicit in the joint.
+    am.mech
+        .set_joint_damping(am.slew_joint, prm.slew.viscous_friction);
+    let mut slew_angle = am.mech.joint_angle(am.slew_joint);
     let winch = &prm.winch;
     let winch_c = WinchCircuit {
         winch,
@@ -221,13 +263,14 @@ pub fn run(
     });
     let mut samples = Samples::new(
         prm.cycle.settle_time,
-        prm.cycle.initial_sway,
+        prm.cycle.initial_sway.hypot(prm.cycle.initial_sway_across),
         (GRAVITY / prm.rope.initial_length).sqrt(),
     );
     let mut kin = am.cylinders.map(|c| c.kinematics(&am.mech));
     let tip_home = am.mech.point(am.tip.0, am.tip.1);
     let tip_controller = TipController {
-        home: [tip_home.x, tip_home.y],
+        home: [tip_home.x.hypot(tip_home.z), tip_home.y],
+        home_slew: slew_angle,
     };
     for n in 0..steps {
         let t = n as f64 * dt;
@@ -279,15 +322,23 @@ pub fn run(
             }
             None => Vec3::ZERO,
         };
+        // The crane's plane: outward (radial) and across it (the slew's
+        // tangential direction), base frame.
+        let (s1, c1) = slew_angle.sin_cos();
+        let (radial, across) = (Vec3::new(c1, 0.0, -s1), Vec3::new(-s1, 0.0, -c1));
+        let hanging = payload - tip;
+        let state = TipState {
+            heave_rate: measured,
+            rise: tip_w.y - tip0.y,
+            reach_error: tip.dot(radial) - tip_controller.home[0],
+            lift: tip.y - tip_controller.home[1],
+            sway: hanging.dot(radial),
+            sway_across: hanging.dot(across),
+            reach: tip.dot(radial),
+            slew_angle,
+        };
         let u_derrick = if mode == Mode::CraneKinematic || prm.ahc.anti_sway > 0.0 {
             let theta = am.derrick_joints.map(|j| am.mech.joint_angle(j));
-            let state = TipState {
-                heave_rate: measured,
-                rise: tip_w.y - tip0.y,
-                reach_error: tip.x - tip_controller.home[0],
-                lift: tip.y - tip_controller.home[1],
-                sway: payload.x - tip.x,
-            };
             tip_controller.commands(
                 &prm.ahc,
                 &prm.geometry,
@@ -299,6 +350,11 @@ pub fn run(
         } else {
             [0.0; 2]
         };
+        let u_slew = if prm.ahc.anti_sway > 0.0 {
+            tip_controller.slew_command(&prm.ahc, &prm.geometry, &prm.slew, &state)
+        } else {
+            0.0
+        };
         let lengths = kin.map(|k| k.length);
         // The sway: the payload's horizontal distance from the plumb line
         // through the sheave (world frame).
@@ -309,6 +365,7 @@ pub fn run(
         let sway = offset[0].hypot(offset[1]);
         let winch_q = drive.supply_flow(&winch_c);
         let winch_p = drive.pressures(&prm.supply);
+        let slew_rate = am.mech.joint_rate(am.slew_joint);
         let derrick_q: f64 = (0..2)
             .map(|i| {
                 let x = lengths[i] - l_min[i];
@@ -317,7 +374,11 @@ pub fn run(
                     .dcv
                     .q_p
             })
-            .sum();
+            .sum::<f64>()
+            + slew_c
+                .flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
+                .dcv
+                .q_p;
         if rec.due(t) {
             let mut row = [0.0; Ch::Count as usize];
             if let Some((s, v)) = sea {
@@ -346,6 +407,11 @@ pub fn run(
             row[Ch::X_BOOM as usize] = lengths[0];
             row[Ch::X_JIB as usize] = lengths[1];
             row[Ch::CONTACT_FORCE as usize] = pad_force.length();
+            row[Ch::SLEW_ANGLE as usize] = slew_angle;
+            row[Ch::U_SLEW as usize] = u_slew;
+            row[Ch::P2_SLEW as usize] = slew_axis.p[1];
+            row[Ch::P3_SLEW as usize] = slew_axis.p[2];
+            row[Ch::PAYLOAD_SWAY_ACROSS as usize] = state.sway_across;
             rec.push(t, &row);
         }
         samples.sample(
@@ -375,6 +441,9 @@ pub fn run(
                 am.derrick_joints[i],
             );
         }
+        let (p2s, p3s) = slew_axis.chambers();
+        am.mech
+            .add_torque(am.slew, Vec3::Y * slew::torque(&prm.slew, p2s, p3s));
         am.rope.apply(&mut am.mech, &rope_kin, -rope_t);
         if site.is_some() {
             am.mech.add_force_at(am.payload, Vec3::ZERO, pad_force);
@@ -410,6 +479,10 @@ pub fn run(
                 pt,
             );
         }
+        let slew_next = am.mech.joint_angle(am.slew_joint);
+        let turned = (slew_next - slew_angle + PI).rem_euclid(2.0 * PI) - PI;
+        ok &= slew_axis.step(&slew_c, u_slew, slew_angle, turned / dt, pv, ps, pt);
+        slew_angle = slew_next;
         let rope_next = am.rope.kinematics(&am.mech);
         let rope_next = (rope_next.length, rope_next.rate);
         match &mut drive {
@@ -444,6 +517,7 @@ pub fn run(
             &[
                 ("boom", &axes[0].p[..]),
                 ("jib", &axes[1].p[..]),
+                ("slew", &slew_axis.p[..]),
                 ("winch", &drive.pressures(&prm.supply)[..]),
             ],
             prm.numerics.max_pressure,
@@ -452,7 +526,8 @@ pub fn run(
         kin = next;
     }
     let winch_energy = drive.energy();
-    let energy = axes[0].energy.supply + axes[1].energy.supply + winch_energy.supply;
+    let energy =
+        axes[0].energy.supply + axes[1].energy.supply + slew_axis.energy.supply + winch_energy.supply;
     let mut summary = samples.finish(energy, winch_energy.shaft_work);
     summary.landing = site.map(|s| super::metrics::LandingSummary {
         velocity: s.landing_velocity,

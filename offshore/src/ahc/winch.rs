@@ -53,23 +53,44 @@ impl Subsystem<4> for WinchCircuit<'_> {
     #[inline]
     fn flows(&self, p: &[f64; 4], u: f64, _angle: f64, w: f64) -> Flows<4> {
         let wi = self.winch;
-        let line = wi.line_volume;
-        let chamber = chamber_volume(wi.motor_displacement);
-        let beta = self.fluid.bulk_modulus;
+        let motor = Motor {
+            displacement: wi.motor_displacement,
+            line_volume: wi.line_volume,
+            leakage: wi.leakage,
+        };
+        let valves = PcValves {
+            dcv: &wi.dcv,
+            cbv: &wi.cbv,
+            supply: self.supply,
+        };
+        motor.flows(valves, self.fluid, p, u, w * self.per_radian())
+    }
+}
+
+/// A constant-displacement motor behind a PC DCV and a black-box CBV on
+/// each line (the winch's and the slew's circuit).
+#[derive(Clone, Copy, Debug)]
+pub struct Motor {
+    /// Displacement per revolution [m^3].
+    pub displacement: f64,
+    /// Oil volume of each line from the DCV to its CBV [m^3].
+    pub line_volume: f64,
+    /// Cross-port leakage coefficient [m^3/(s Pa)].
+    pub leakage: f64,
+}
+
+impl Motor {
+    /// The flows at pressures `p` [Pa] (p1 line B, p2 and p3 the motor's
+    /// chambers, p4 line A), spool `u`, with the motor displacing `q`
+    /// [m^3/s] (its speed times D / 2 pi: seed 001 §3.4, Q = D n) out of p2
+    /// into p3; each chamber holds [`chamber_volume`].
+    #[inline]
+    pub fn flows(&self, valves: PcValves, fluid: &Fluid, p: &[f64; 4], u: f64, q: f64) -> Flows<4> {
+        let chamber = chamber_volume(self.displacement);
+        let beta = fluid.bulk_modulus;
+        let line = self.line_volume;
         let c = [line / beta, chamber / beta, chamber / beta, line / beta];
-        let q = w * self.per_radian();
-        pc_flows(
-            PcValves {
-                dcv: &wi.dcv,
-                cbv: &wi.cbv,
-                supply: self.supply,
-            },
-            p,
-            u,
-            c,
-            (q, q),
-            wi.leakage * (p[1] - p[2]),
-        )
+        pc_flows(valves, p, u, c, (q, q), self.leakage * (p[1] - p[2]))
     }
 }
 
