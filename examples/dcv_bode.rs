@@ -58,6 +58,7 @@ fn main() -> Result<(), String> {
 fn plot(path: &Path, cols: &[(&str, &str, Vec<f64>)]) -> Result<(), Box<dyn std::error::Error>> {
     let col = |n: &str| &cols.iter().find(|c| c.0 == n).expect("column").2;
     let f = col("frequency_hz");
+    cranesim::fonts::register();
     let root = SVGBackend::new(path, (900, 640)).into_drawing_area();
     root.fill(&WHITE)?;
     let panels = root.split_evenly((2, 1));

@@ -6,6 +6,7 @@
 pub mod batch_report;
 pub mod compare;
 pub mod diagnose;
+pub mod fonts;
 pub mod measure;
 pub mod merge;
 pub mod models;

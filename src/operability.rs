@@ -4,9 +4,11 @@
 //! cycles whose metric is within the limit the user sets (e.g.
 //! `payload_heave_rms <= 0.5` m, `landing_peak_force <= 60e3` N). The map
 //! is an SVG (cells shaded by that share, the cycles as dots, red beyond the
-//! limit) and a text table (or JSON) of the same cells.
+//! limit) and a text table (or JSON) of the same cells. `--out MAP.png`
+//! writes the map as a PNG instead (the same drawing, rasterised).
 
 use crate::text_table::render;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use scenarios::analysis::results_file::ResultsFile;
 use std::path::{Path, PathBuf};
@@ -37,7 +39,7 @@ pub struct OperabilityArgs {
     /// Keep only the rows where a column has this value (repeatable), e.g. `--where ahc.mode=1`.
     #[arg(long = "where", value_name = "COLUMN=VALUE")]
     pub filters: Vec<String>,
-    /// The SVG map (default: RESULTS with `.operability.svg`).
+    /// The map: an SVG, or a PNG when the name ends in `.png` (default: RESULTS with `.operability.svg`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print the cells as JSON instead of a table.
@@ -83,8 +85,8 @@ pub struct Map {
     pub operable: f64,
     /// Cells, x fastest.
     pub cells: Vec<Cell>,
-    /// The SVG written.
-    pub svg: String,
+    /// The map written (SVG or PNG).
+    pub image: String,
 }
 
 /// A column's values by name: a varied or fixed parameter, or a metric.
@@ -208,14 +210,52 @@ pub fn map(r: &ResultsFile, a: &OperabilityArgs) -> Result<(Map, Vec<Point>), St
         cycles: keep.len(),
         operable,
         cells,
-        svg: svg.display().to_string(),
+        image: svg.display().to_string(),
     };
     Ok((map, points))
 }
 
-/// Draws `m` with the cycles `points` (x, y, within) to `path`.
+/// Size of the map [px].
+const MAP_SIZE: (u32, u32) = (820, 640);
+
+/// The image format of the map at `path`, from its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Svg,
+    Png,
+}
+
+fn format_of(path: &Path) -> Result<Format, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("svg") => Ok(Format::Svg),
+        Some("png") => Ok(Format::Png),
+        _ => Err(format!(
+            "--out {}: the map is written as an SVG or a PNG; name it *.svg or *.png",
+            path.display()
+        )),
+    }
+}
+
+/// Draws `m` with the cycles `points` (x, y, within) to `path`, an SVG or
+/// a PNG by its extension.
 fn draw(m: &Map, points: &[Point], path: &Path) -> Result<(), String> {
-    let root = SVGBackend::new(path, (820, 640)).into_drawing_area();
+    crate::fonts::register();
+    match format_of(path)? {
+        Format::Svg => draw_on(SVGBackend::new(path, MAP_SIZE).into_drawing_area(), m, points),
+        Format::Png => draw_on(BitMapBackend::new(path, MAP_SIZE).into_drawing_area(), m, points),
+    }
+}
+
+/// Draws the map on `root`, any plotters backend.
+fn draw_on<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    m: &Map,
+    points: &[Point],
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (x0, x1) = (
         m.cells[0].x[0],
@@ -291,9 +331,12 @@ fn draw(m: &Map, points: &[Point], path: &Path) -> Result<(), String> {
 
 /// Runs the command.
 pub fn run(a: OperabilityArgs) -> Result<(), String> {
+    if let Some(out) = &a.out {
+        format_of(out)?;
+    }
     let r = ResultsFile::read(&a.file)?;
     let (m, points) = map(&r, &a)?;
-    let path = PathBuf::from(&m.svg);
+    let path = PathBuf::from(&m.image);
     draw(&m, &points, &path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     if a.json {
         let finite = |v: f64| {
@@ -313,7 +356,9 @@ pub fn run(a: OperabilityArgs) -> Result<(), String> {
         let out = serde_json::json!({
             "metric": m.metric, "unit": m.unit, "limit": m.limit, "sense": m.sense,
             "x": m.x, "y": m.y, "cycles": m.cycles, "operable": m.operable,
-            "cells": cells, "svg": m.svg,
+            "cells": cells, "image": m.image,
+            // The key of the SVG-only map, kept for scripts; null for a PNG.
+            "svg": if format_of(&path) == Ok(Format::Svg) { serde_json::json!(m.image) } else { serde_json::Value::Null },
         });
         println!("{}", serde_json::to_string_pretty(&out).expect("serialisable"));
         return Ok(());
@@ -327,7 +372,7 @@ pub fn run(a: OperabilityArgs) -> Result<(), String> {
         m.sense,
         m.limit,
         m.unit,
-        m.svg
+        m.image
     );
     let nx = m.cells.iter().take_while(|c| c.y[0] == m.cells[0].y[0]).count();
     let mut header = vec![format!("{} \\ {}", m.y, m.x)];

@@ -35,6 +35,7 @@ fn plot(path: &Path, title: &str, x: &[f64], xlabel: &str, panels: &[Panel]) -> 
 
 /// Draws the plot of [`plot`] (errors without the file name).
 fn draw(path: &Path, title: &str, x: &[f64], xlabel: &str, panels: &[Panel]) -> Result<(), String> {
+    crate::fonts::register();
     let height = if panels.len() > 1 { 640 } else { 420 };
     let root = SVGBackend::new(path, (960, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;

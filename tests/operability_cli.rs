@@ -37,26 +37,30 @@ fn the_map_counts_every_cycle_and_follows_the_load() {
     let mut sorted: Vec<f64> = ok.iter().map(|&i| p2[i]).collect();
     sorted.sort_by(f64::total_cmp);
     let limit = sorted[sorted.len() / 2];
+    // The map of p2_hold over load and CBV pilot ratio, written to `out`.
+    let map_to = |out: &std::path::Path| -> serde_json::Value {
+        let o = cranesim(&[
+            "operability",
+            results.to_str().unwrap(),
+            "--metric",
+            "p2_hold",
+            "--limit",
+            &limit.to_string(),
+            "--x",
+            "geometry.mass",
+            "--y",
+            "cbv.psi",
+            "--bins",
+            "4x3",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
     let svg = dir.join("map.svg");
-    let o = cranesim(&[
-        "operability",
-        results.to_str().unwrap(),
-        "--metric",
-        "p2_hold",
-        "--limit",
-        &limit.to_string(),
-        "--x",
-        "geometry.mass",
-        "--y",
-        "cbv.psi",
-        "--bins",
-        "4x3",
-        "--out",
-        svg.to_str().unwrap(),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = map_to(&svg);
     assert_eq!(m["cycles"].as_u64().unwrap() as usize, ok.len());
     let cells = m["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 12);
@@ -82,6 +86,14 @@ fn the_map_counts_every_cycle_and_follows_the_load() {
         text.starts_with("<svg") && text.contains("p2_hold"),
         "the SVG map"
     );
+    assert_eq!(m["svg"], m["image"]);
+
+    // The same map as a PNG.
+    let png = dir.join("map.png");
+    let p = map_to(&png);
+    assert_eq!(p["cells"], m["cells"], "the PNG maps the same cells");
+    assert!(p["svg"].is_null() && p["image"].as_str().unwrap().ends_with("map.png"));
+    assert_png_map(&png);
 
     for (args, needle) in [
         (
@@ -101,6 +113,10 @@ fn the_map_counts_every_cycle_and_follows_the_load() {
             vec!["--metric", "p2_hold", "--limit", "1", "--where", "cbv.psi=99"],
             "no ok cycle",
         ),
+        (
+            vec!["--metric", "p2_hold", "--limit", "1", "--out", "map.jpg"],
+            "*.svg or *.png",
+        ),
     ] {
         let mut a = vec![
             "operability",
@@ -119,4 +135,37 @@ fn the_map_counts_every_cycle_and_follows_the_load() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The PNG map (issue 10 item 9, "PNG/SVG") is an 820 x 640 image whose
+/// pixels carry the drawing: the fill of a cell where every cycle is
+/// operable, (100, 195, 100) (`operability::draw_on`'s shade at share 1;
+/// the lightest loads' column is such a cell), the cycles' green and red
+/// dots, and dark pixels of text in the caption band: the embedded font
+/// rasterised (with no font there would be no text, or no image at all).
+fn assert_png_map(path: &std::path::Path) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (820, 640));
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    let px: Vec<[u8; 3]> = buf[..info.buffer_size()]
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    let count = |rgb: [u8; 3]| px.iter().filter(|&&p| p == rgb).count();
+    assert!(count([100, 195, 100]) > 1000, "fully operable cells filled");
+    assert!(
+        count([20, 110, 40]) > 10 && count([200, 30, 30]) > 10,
+        "green and red dots"
+    );
+    let caption_text = px[..820 * 40]
+        .iter()
+        .filter(|p| p.iter().all(|&c| c < 100))
+        .count();
+    assert!(
+        caption_text > 100,
+        "{caption_text} dark pixels in the caption band"
+    );
 }
