@@ -9,7 +9,8 @@
 //! to the diagnosis as settings) are tested on both plants: with the finer
 //! plant and three loads the model-form error alone agrees once the
 //! model's own step is accounted for (README, "Diagnosis on data the model
-//! did not make").
+//! did not make"). Plant (ii) is a formulation variant: the DCV's edges
+//! rounded (`dcv.opening_smoothing`) at the model's own step.
 
 mod common;
 
@@ -194,6 +195,60 @@ fn finer_plant_at_three_loads_agrees() {
     let d = run(&data(&[], Some(1.0), FINE, 26, |_| {}));
     eprintln!("{}", summary(&d));
     assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+}
+
+/// Plant (ii) of issue 11, a formulation variant: the DCV's edges rounded
+/// over 4 % of the spool's stroke (`dcv.opening_smoothing`: the clamped
+/// law of paper II eq. 2-5 averaged over that window, as a real spool's
+/// rounded edges and clearance spread the onset of flow), at the model's
+/// own step, so the formulation is the only difference. No cause of the
+/// library is this law.
+const SMOOTH_VALVE: (&str, f64) = ("dcv.opening_smoothing", 0.04);
+
+/// Through the formulation-variant plant, nothing planted agrees
+/// (measured: nominal excess 1.62 noise variances per sample, 0.12 within
+/// the tolerances).
+#[test]
+fn smooth_valve_plant_agrees() {
+    let d = run(&data(&[SMOOTH_VALVE], None, OWN, 27, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Agrees, "{}", summary(&d));
+    assert!(d.named.is_empty(), "{}", summary(&d));
+}
+
+/// Through the formulation-variant plant, a planted bulk modulus (6e8) is
+/// named first and alone, the planted value inside its interval
+/// (measured 6.0076e8 [5.9739e8, 6.0413e8]).
+#[test]
+fn smooth_valve_plant_names_the_bulk_modulus() {
+    let d = run(&data(
+        &[SMOOTH_VALVE, ("fluid.bulk_modulus", 6e8)],
+        None,
+        OWN,
+        28,
+        |_| {},
+    ));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.named, ["bulk_modulus"], "{}", summary(&d));
+    let p = &d.causes[0].params[0];
+    assert!(p.interval.0 <= 6e8 && 6e8 <= p.interval.1, "{}", summary(&d));
+}
+
+/// The same formulation with the edges rounded over 10 % of the stroke
+/// (as wide as the P-B overlap): the lowering, where the valve meters
+/// near its onset, limit-cycles differently, by more than the tolerances
+/// allow (measured: 90.6 noise variances per sample, 89 % of it
+/// explained by valve_bandwidth moved only within its tolerance). No cause
+/// of the library is the opening law, so the verdict is *unexplained*, and
+/// the residual points at p2 while lowering (the phase u_ref < 0).
+#[test]
+fn a_rounder_valve_is_unexplained_and_points_at_the_lowering() {
+    let d = run(&data(&[("dcv.opening_smoothing", 0.1)], None, OWN, 27, |_| {}));
+    eprintln!("{}", summary(&d));
+    assert_eq!(d.verdict_kind, VerdictKind::Unexplained, "{}", summary(&d));
+    let top = &d.signature.channels[0];
+    assert_eq!(top.channel, "p2", "{:?}", d.signature);
+    assert!(top.phase_share[2] > 0.8, "{:?}", top.phase_share);
 }
 
 /// One planted value per cause of the boom's library: the geometric mean

@@ -61,6 +61,11 @@ crate::parameters! {
         /// 1 = full compensator with its own pressure state (paper II eq. 9-13).
         compensator_model: "-" = 0.0, [0.0, 1.0],
             "seed 000 (papers III/IV use the ideal model, avoiding the stiff compensator volume)";
+        /// Width of spool stroke (normalised) over which every edge's
+        /// opening is rounded: the clamped law averaged over that window
+        /// (`smoothed_edge_openings`); 0 = the clamped law of paper II eq. 2-5.
+        opening_smoothing: "-" = 0.0, [0.0, 0.2],
+            "seed 000 paper II eq. 2-5 (clamped, piecewise linear); > 0 is the smooth formulation of a real spool's rounded edges and clearances (issue 11's formulation-variant plant), not a cause of the diagnosis library";
         /// Full compensator: normalised spring stiffness K_c (paper II eq. 9-10).
         k_c: "Pa" = 1.0e5, [1.0e3, 1.0e7], "seed 000 paper II §3 (K_c = 1e5 Pa/-)";
         /// Full compensator: flow coefficient C_c of the compensator orifice (paper II eq. 12).
@@ -291,6 +296,44 @@ fn edge_flows(
     }
 }
 
+/// Number of Gauss-Legendre points of [`smoothed_edge_openings`].
+const SMOOTHING_POINTS: usize = 5;
+
+/// Five-point Gauss-Legendre nodes on [-1, 1] and their weights (exact for
+/// polynomials to degree 9; Abramowitz & Stegun Table 25.4).
+const GAUSS_5: [(f64, f64); SMOOTHING_POINTS] = [
+    (0.0, 0.568_888_888_888_888_9),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+];
+
+/// The edges' openings with every corner of the clamped law rounded over
+/// `v.opening_smoothing` (w) of spool stroke: the mean of
+/// [`edge_openings`] over [u - w/2, u + w/2] (a box filter, as rounded
+/// spool edges and their clearance spread the onset of flow over a band
+/// of stroke), by five-point Gauss-Legendre; on the linear stretches away
+/// from a corner the mean is the law itself. w = 0 is [`edge_openings`]
+/// exactly.
+#[inline]
+pub fn smoothed_edge_openings(u_spool: f64, v: &DirectionalValve) -> EdgeOpenings {
+    let w = v.opening_smoothing;
+    if w <= 0.0 {
+        return edge_openings(u_spool, v);
+    }
+    let mut o = EdgeOpenings::default();
+    for (x, weight) in GAUSS_5 {
+        let e = edge_openings(u_spool + 0.5 * w * x, v);
+        let k = 0.5 * weight;
+        o.pa += k * e.pa;
+        o.pb += k * e.pb;
+        o.at += k * e.at;
+        o.bt += k * e.bt;
+    }
+    o
+}
+
 /// DCV flows with the IDEAL compensator (paper III eq. (18)-(19), seed 000),
 /// whatever `v.compensator_model` says (the full compensator needs its
 /// pressure state: use [`dcv_flows_with_gallery`]).
@@ -308,7 +351,7 @@ pub fn dcv_flows(
     p_b: f64,
     v: &DirectionalValve,
 ) -> DcvFlows {
-    let o = edge_openings(u_spool, v);
+    let o = smoothed_edge_openings(u_spool, v);
     let p_ls = load_sensing_pressure(u_spool, p_a, p_b);
     let p_comp = compensated_pressure(p_supply, p_ls, v.p0);
     let mut f = edge_flows(o, p_comp, p_tank, p_a, p_b, v);
@@ -332,7 +375,7 @@ pub fn uncompensated_dcv_flows(
     p_b: f64,
     v: &DirectionalValve,
 ) -> DcvFlows {
-    let o = edge_openings(u_spool, v);
+    let o = smoothed_edge_openings(u_spool, v);
     let mut f = edge_flows(o, p_supply, p_tank, p_a, p_b, v);
     f.p_ls = load_sensing_pressure(u_spool, p_a, p_b);
     f
@@ -353,7 +396,7 @@ pub fn dcv_flows_with_gallery(
     p_c: f64,
     v: &DirectionalValve,
 ) -> DcvFlows {
-    let o = edge_openings(u_spool, v);
+    let o = smoothed_edge_openings(u_spool, v);
     let p_ls = load_sensing_pressure(u_spool, p_a, p_b);
     let mut f = edge_flows(o, p_c, p_tank, p_a, p_b, v);
     f.p_ls = p_ls;
@@ -367,6 +410,39 @@ mod tests {
     use super::*;
 
     const PS: f64 = 210.0e5;
+
+    /// The smoothed law: w = 0 is the clamped law bit for bit; more than
+    /// w/2 from a corner it is the law (the mean of a linear stretch, to
+    /// 1e-12); at the P-B edge's onset (10 % overlap) it opens before the
+    /// overlap, stays shut below it by more than w/2, and at the corner
+    /// itself is near the box mean s w / 8 of the ramp (within 6 %: five
+    /// Gauss points on a kink); it is continuous across the corner.
+    #[test]
+    fn the_smoothed_opening_rounds_only_the_corners() {
+        let clamped = DirectionalValve::default();
+        for u in [-0.7, -0.1, -0.03, 0.0, 0.08, 0.1, 0.35] {
+            assert_eq!(smoothed_edge_openings(u, &clamped), edge_openings(u, &clamped));
+        }
+        let w = 0.04;
+        let v = DirectionalValve {
+            opening_smoothing: w,
+            ..DirectionalValve::default()
+        };
+        for u in [0.5, 0.9, -0.5] {
+            let (a, b) = (smoothed_edge_openings(u, &v), edge_openings(u, &v));
+            assert!((a.pb - b.pb).abs() < 1e-12 && (a.pa - b.pa).abs() < 1e-12, "{u}");
+        }
+        let olb = v.ol_pb;
+        let slope = 1.0 / (1.0 - olb);
+        assert_eq!(smoothed_edge_openings(olb - 0.6 * w, &v).pb, 0.0);
+        assert!(smoothed_edge_openings(olb - 0.25 * w, &v).pb > 0.0);
+        let corner = smoothed_edge_openings(olb, &v).pb;
+        assert!((corner / (slope * w / 8.0) - 1.0).abs() < 0.06, "{corner}");
+        let step = 1e-7;
+        let jump =
+            (smoothed_edge_openings(olb + step, &v).pb - smoothed_edge_openings(olb - step, &v).pb).abs();
+        assert!(jump < 2.0 * slope * step, "{jump}");
+    }
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
         (a - b).abs() <= tol
