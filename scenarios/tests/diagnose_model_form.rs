@@ -281,11 +281,30 @@ const LIBRARY: [(&str, &str, f64); 14] = [
 #[test]
 #[ignore = "the full library, 14 diagnoses: run on request (README has the table)"]
 fn confusion_table_through_the_finer_plant() {
+    confusion_table(&[], FINE, 40);
+}
+
+/// The confusion table through plant (ii), the DCV's edges rounded over
+/// 4 % of the stroke at the model's own step (as
+/// [`confusion_table_through_the_finer_plant`]; README has the table).
+#[test]
+#[ignore = "the full library, 14 diagnoses: run on request (README has the table)"]
+fn confusion_table_through_the_smooth_valve_plant() {
+    confusion_table(&[SMOOTH_VALVE], OWN, 60);
+}
+
+/// Plants each cause of [`LIBRARY`] alone beside the plant's own
+/// `formulation` effects at step `plant_dt`, diagnoses each with the
+/// defaults, prints the Markdown table and fails unless every planted
+/// cause is named first and alone with its value inside its interval.
+fn confusion_table(formulation: &[(&str, f64)], plant_dt: f64, first_seed: u64) {
     let mut failures = Vec::new();
     println!("| planted | value | verdict | named | fitted [95 % interval] |");
     println!("|---|---|---|---|---|");
     for (seed, (cause, path, value)) in LIBRARY.iter().enumerate() {
-        let d = run(&data(&[(path, *value)], None, FINE, 40 + seed as u64, |_| {}));
+        let mut effects = formulation.to_vec();
+        effects.push((path, *value));
+        let d = run(&data(&effects, None, plant_dt, first_seed + seed as u64, |_| {}));
         let fitted = d
             .causes
             .iter()
