@@ -102,7 +102,10 @@ impl TipController {
         } else {
             -c.tip_gain * tip.lift
         };
-        let v = [c.anti_sway * tip.sway - c.reach_gain * tip.reach_error, up];
+        let v = [
+            c.anti_sway * tip.sway - c.reach_gain * (tip.reach - self.home[0]),
+            up,
+        ];
         let w = joint_rates(g, theta[0], theta[1], v, c.singular_sine);
         let lever = cylinder_levers(theta[0], theta[1]);
         scaled_together([0, 1].map(|i| valve_command(subs[i], lever[i] * w[i])))
@@ -128,8 +131,6 @@ pub struct TipState {
     pub heave_rate: f64,
     /// The sheave's world height above its start [m].
     pub rise: f64,
-    /// The sheave's base-frame reach (from the slew axis) beyond its start [m].
-    pub reach_error: f64,
     /// The sheave's base-frame height above its start [m] (held with
     /// anti-sway alone).
     pub lift: f64,

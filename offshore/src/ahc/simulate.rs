@@ -330,7 +330,6 @@ pub fn run(
         let state = TipState {
             heave_rate: measured,
             rise: tip_w.y - tip0.y,
-            reach_error: tip.dot(radial) - tip_controller.home[0],
             lift: tip.y - tip_controller.home[1],
             sway: hanging.dot(radial),
             sway_across: hanging.dot(across),
