@@ -10,7 +10,7 @@ use engine::sim::{Model, ReplayInput, RunOptions};
 pub use crate::measured::sanity::noise_std_oscillating;
 
 /// The parameter path of a model's mechanical step [s].
-const STEP_PATH: &str = "numerics.dt";
+pub const STEP_PATH: &str = "numerics.dt";
 
 /// Measured data prepared for replay.
 pub struct Evaluator<'a> {

@@ -195,16 +195,9 @@ fn parse(text: &str, origin: &str) -> Result<ChannelMap, String> {
     for (name, s) in &raw.outputs {
         outputs.push(spec("output", name, s)?);
     }
-    if inputs.is_empty() {
-        return Err(format!(
-            "channel map {origin}: no input mapped; add an [inputs] table with at least one channel, e.g. `u_ref = {{ column = \"cmd\", unit = \"-\" }}`"
-        ));
-    }
-    if outputs.is_empty() {
-        return Err(format!(
-            "channel map {origin}: no output mapped; add an [outputs] table with at least one channel, e.g. `x = {{ column = \"stroke_mm\", unit = \"mm\" }}`"
-        ));
-    }
+    // No [inputs] or [outputs] table: the columns named like the model's
+    // channels, in SI, as without a map (issue 11 item 3), filled in by
+    // [`complete_from_columns`] once the file's columns are known.
 
     let mut settings = Vec::new();
     for (path, s) in &raw.settings {
@@ -376,6 +369,62 @@ pub fn check_channel_map(map: &ChannelMap, model: &ModelChannels) -> Result<(), 
     super::settings::check(map, model).map_err(|e| format!("channel map: {e}"))
 }
 
+/// The channels of `known` (name, SI unit) that `columns` carry under
+/// their own names, in SI; an error naming the `kind` ("input" or
+/// "output") when none does. `context` says why names are needed.
+fn named_like(
+    known: &[(String, String)],
+    columns: &[String],
+    kind: &str,
+    context: &str,
+) -> Result<Vec<ChannelSpec>, String> {
+    let got: Vec<ChannelSpec> = known
+        .iter()
+        .filter(|(n, _)| columns.iter().any(|c| c == n))
+        .map(|(n, u)| ChannelSpec {
+            name: n.clone(),
+            column: n.clone(),
+            unit: u.clone(),
+        })
+        .collect();
+    if got.is_empty() {
+        let list = columns
+            .iter()
+            .map(|c| format!("`{c}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        return Err(format!(
+            "no column is named like a model {kind} ({}); columns: {list}; {context} the columns must carry the model channel names in SI units — give a channel map with an [{kind}s] table",
+            names(known)
+        ));
+    }
+    Ok(got)
+}
+
+/// Fills in what a channel map leaves out (issue 11 item 3: any section
+/// may be omitted and then defaults as without a map): no [inputs] or no
+/// [outputs] table takes the columns named like the model's channels, in
+/// SI; no `experiment` key takes a column named `experiment` if the file
+/// has one (else the file is one experiment).
+pub fn complete_from_columns(
+    map: &ChannelMap,
+    columns: &[String],
+    model: &ModelChannels,
+) -> Result<ChannelMap, String> {
+    let context = "with no such table in the channel map";
+    let mut m = map.clone();
+    if m.inputs.is_empty() {
+        m.inputs = named_like(&model.inputs, columns, "input", context)?;
+    }
+    if m.outputs.is_empty() {
+        m.outputs = named_like(&model.outputs, columns, "output", context)?;
+    }
+    if m.experiment.is_none() && columns.iter().any(|c| c == DEFAULT_EXPERIMENT_COLUMN) {
+        m.experiment = Some(DEFAULT_EXPERIMENT_COLUMN.to_string());
+    }
+    Ok(m)
+}
+
 /// The map derived from column names when no map file is given: time `t`
 /// in s, the `experiment` column if present, and every column named like a
 /// model channel, in the channel's SI unit (what `cranesim measure` writes).
@@ -403,31 +452,8 @@ pub fn default_channel_map(columns: &[String], model: &ModelChannels) -> Result<
             list()
         ));
     }
-    let pick = |known: &[(String, String)]| -> Vec<ChannelSpec> {
-        known
-            .iter()
-            .filter(|(n, _)| has(n))
-            .map(|(n, u)| ChannelSpec {
-                name: n.clone(),
-                column: n.clone(),
-                unit: u.clone(),
-            })
-            .collect()
-    };
-    let inputs = pick(&model.inputs);
-    let outputs = pick(&model.outputs);
-    for (kind, got, known) in [
-        ("input", &inputs, &model.inputs),
-        ("output", &outputs, &model.outputs),
-    ] {
-        if got.is_empty() {
-            return Err(format!(
-                "no column is named like a model {kind} ({}); columns: {}; without a channel map the columns must carry the model channel names in SI units — give a channel map with an [{kind}s] table",
-                names(known),
-                list()
-            ));
-        }
-    }
+    let inputs = named_like(&model.inputs, columns, "input", "without a channel map")?;
+    let outputs = named_like(&model.outputs, columns, "output", "without a channel map")?;
     Ok(ChannelMap {
         time: ChannelSpec {
             name: "time".into(),

@@ -24,7 +24,7 @@ mod proptests;
 mod tests;
 
 pub use channel_map::{
-    check_channel_map, default_channel_map, edit_distance, nearest, parse_channel_map,
+    check_channel_map, complete_from_columns, default_channel_map, edit_distance, nearest, parse_channel_map,
     DEFAULT_EXPERIMENT_COLUMN, DEFAULT_MIN_DURATION, DEFAULT_TIME_COLUMN,
 };
 pub use settings::{ParamInfo, SettingSpec};
@@ -312,7 +312,11 @@ fn load(path: &Path, map: Option<&ChannelMap>, model: &ModelChannels) -> Result<
     let mut warnings = Vec::new();
     let derived;
     let map = match map {
-        Some(m) => m,
+        Some(m) => {
+            derived =
+                complete_from_columns(m, &table.column_names(), model).map_err(|e| format!("{file}: {e}"))?;
+            &derived
+        }
         None => {
             derived =
                 default_channel_map(&table.column_names(), model).map_err(|e| format!("{file}: {e}"))?;

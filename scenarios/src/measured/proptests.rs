@@ -253,9 +253,15 @@ proptest! {
         match parse_channel_map(&text, "prop.toml") {
             Ok(m) => {
                 prop_assert!(m.min_duration.is_finite() && m.min_duration >= 0.0);
-                prop_assert!(!m.inputs.is_empty() && !m.outputs.is_empty());
                 prop_assert!(m.channels().all(|c| !c.column.is_empty()));
-                if let Err(e) = check_channel_map(&m, &boom()) {
+                // An omitted [inputs] or [outputs] table is filled in from
+                // the columns named like the model's (or refused).
+                let columns = ["t".to_string(), "u_ref".into(), "x".into()];
+                let completed = complete_from_columns(&m, &columns, &boom());
+                if let Ok(full) = &completed {
+                    prop_assert!(!full.inputs.is_empty() && !full.outputs.is_empty());
+                }
+                for e in [completed.err(), check_channel_map(&m, &boom()).err()].into_iter().flatten() {
                     prop_assert!(!e.contains('\n'), "{e}");
                 }
             }

@@ -372,12 +372,9 @@ fn measured_parse_channel_map_errors() {
     let e = parse_channel_map("[inputs\n", "rig.toml").unwrap_err();
     one_line(&e);
     has(&e, &["rig.toml:1:"]);
-    // At least one input and one output.
-    let e = parse_channel_map("[outputs]\nx = { column = \"x\", unit = \"m\" }\n", "rig.toml").unwrap_err();
-    has(&e, &["rig.toml", "no input mapped", "[inputs]", "u_ref"]);
-    let e =
-        parse_channel_map("[inputs]\nu_ref = { column = \"u\", unit = \"-\" }\n", "rig.toml").unwrap_err();
-    has(&e, &["rig.toml", "no output mapped", "[outputs]"]);
+    // No [inputs] or [outputs] table: filled in from the columns later.
+    let m = parse_channel_map("[outputs]\nx = { column = \"x\", unit = \"m\" }\n", "rig.toml").unwrap();
+    assert!(m.inputs.is_empty() && m.outputs.len() == 1);
     // Negative min_duration.
     let e = parse_channel_map(&map_text("error").replace("2.0", "-1.0"), "rig.toml").unwrap_err();
     has(&e, &["rig.toml:12:", "options.min_duration", ">= 0"]);
@@ -426,6 +423,45 @@ fn measured_default_map_from_column_names() {
     has(&e, &["model output", "x [m]", "p2 [Pa]", "`stroke`", "[outputs]"]);
     let e = default_channel_map(&["t".into(), "x".into()], &model()).unwrap_err();
     has(&e, &["model input", "u_ref [-]"]);
+}
+
+/// Issue 11 item 3: a map may omit any section. A map of only
+/// [settings] reads the inputs, outputs and the experiment column from
+/// the columns named like the model's, as without a map; a map with an
+/// [outputs] table but no input named like the model's says which.
+#[test]
+fn measured_partial_map_takes_the_rest_from_the_columns() {
+    let cols: Vec<String> = ["t", "experiment", "load", "u_ref", "x", "p2"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let m = parse_channel_map(
+        "[settings.\"geometry.mass\"]\ncolumn = \"load\"\nunit = \"kg\"\n",
+        "rig.toml",
+    )
+    .unwrap();
+    let full = complete_from_columns(&m, &cols, &model()).unwrap();
+    assert_eq!(full.experiment.as_deref(), Some("experiment"));
+    assert_eq!(full.inputs, default_channel_map(&cols, &model()).unwrap().inputs);
+    let outs: Vec<&str> = full.outputs.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(outs, ["x", "p2"]);
+    assert_eq!(full.settings, m.settings);
+    let m = parse_channel_map(
+        "[outputs]\nx = { column = \"stroke\", unit = \"mm\" }\n",
+        "rig.toml",
+    )
+    .unwrap();
+    let e = complete_from_columns(&m, &["t".into(), "cmd".into(), "stroke".into()], &model()).unwrap_err();
+    has(
+        &e,
+        &[
+            "model input",
+            "u_ref [-]",
+            "`cmd`",
+            "[inputs]",
+            "no such table in the channel map",
+        ],
+    );
 }
 
 // ---------------------------------------------------------------- load errors
