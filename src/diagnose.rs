@@ -241,6 +241,7 @@ pub fn to_json(d: &Diagnosis, channels: &serde_json::Value) -> serde_json::Value
                 "frequency_hz": c.frequency_hz,
                 "peaks": c.peaks.iter().map(|(f, a)| serde_json::json!({"frequency_hz": f, "amplitude": a})).collect::<Vec<_>>(),
                 "lag_s": if c.lag_s.is_finite() { serde_json::json!(c.lag_s) } else { serde_json::Value::Null },
+                "measured_frequency_hz": c.measured_hz, "model_frequency_hz": c.model_hz,
             })
         })
         .collect();

@@ -173,16 +173,15 @@ fn independent_plant_names_a_common_load_error() {
 }
 
 /// An effect outside the library: 200 kg of each known load hang on a
-/// 2 m rope from the boom tip (swinging at 0.35 Hz), the rest is rigid.
-/// The statics are right (the known load includes the rope's), but above
-/// the pendulum's frequency the rope's load leaves the boom's inertia: the
-/// lowering's limit cycle runs at 4.1 Hz instead of 3.9 Hz, and that,
-/// twenty times the pendulum's own 0.35 Hz line, is what the residual
-/// shows. Measured: 6.2 noise variances per sample; the best cause
-/// (friction_stribeck) explains 31 %, the best pair (with
-/// friction_pressure) 70 %, but each of their intervals overlaps its
-/// tolerance band ([0, 8947] N against ±500 N), so nothing is named:
-/// *unexplained*, the signature p2 while lowering at 4.1 Hz.
+/// 2 m rope from the boom tip (a pendulum of 0.35 Hz), the rest is rigid.
+/// The statics are right (the known load includes the rope's). Measured:
+/// 6.2 noise variances per sample; the best cause (friction_stribeck)
+/// explains 31 %, the best pair (with friction_pressure) 70 %, but each of
+/// their intervals overlaps its tolerance band ([0, 8947] N against
+/// ±500 N), so nothing is named: *unexplained*. The signature: p2 while
+/// lowering; measured and model limit-cycle at 4.52 Hz alike, the
+/// residual's peaks at 4.13 and 4.65 Hz beside it (the pendulum's line
+/// itself, near 0.4 Hz, is twenty times weaker).
 #[test]
 fn a_load_on_a_rope_is_unexplained_and_points_at_the_lowering() {
     let j = diagnose("rope", json!({}), |m| m, Some((200.0, 2.0)), 33);
@@ -191,6 +190,24 @@ fn a_load_on_a_rope_is_unexplained_and_points_at_the_lowering() {
     let top = &j["signature"][0];
     assert_eq!(top["channel"], "p2", "{}", top);
     assert!(top["phase_share"]["u_ref < 0"].as_f64().unwrap() > 0.8, "{}", top);
+    // The pointer at the rope: while lowering the measured p2 and the
+    // model's limit-cycle at the same frequency (within two 0.03 Hz bins
+    // of the 4x-padded spectrum), and the residual's highest peak lies
+    // beside it, about the pendulum's 0.35 Hz away: the swing modulates
+    // the limit cycle (a sideband), it does not retune it.
+    let (measured, model) = (
+        top["measured_frequency_hz"].as_f64().unwrap(),
+        top["model_frequency_hz"].as_f64().unwrap(),
+    );
+    assert!(
+        (measured - model).abs() < 0.07,
+        "{measured} Hz against the model's {model} Hz"
+    );
+    let sideband = (top["frequency_hz"].as_f64().unwrap() - measured).abs();
+    assert!(
+        (0.2..0.6).contains(&sideband),
+        "residual peak {sideband} Hz from the limit cycle's {measured} Hz"
+    );
 }
 
 /// One planted value per cause the independent plant can express (all

@@ -50,6 +50,16 @@ pub struct ChannelSignature {
     /// Lag of the measurement behind the simulation [s] (held-out
     /// experiment of most samples).
     pub lag_s: f64,
+    /// Dominant frequency [Hz] of the measured signal itself (not the
+    /// residual) over the longest run of the phase that carries most of
+    /// this channel's excess, in the held-out experiment of most samples;
+    /// None without a peak in [`RESIDUAL_BAND_HZ`].
+    pub measured_hz: Option<f64>,
+    /// The same for the model's signal: beside `measured_hz` it says
+    /// whether an oscillation of the data runs faster or slower than the
+    /// model's (stiffer or lighter, softer or heavier), which the
+    /// residual's own peaks cannot.
+    pub model_hz: Option<f64>,
 }
 
 /// The residual signature of a model on the held-out experiments.
@@ -93,8 +103,14 @@ impl ResidualSignature {
                     let f: Vec<String> = c.peaks.iter().map(|(f, _)| format!("{f:.2}")).collect();
                     format!(", spectral peaks at {} Hz", f.join(", "))
                 };
+                let own = match (c.measured_hz, c.model_hz) {
+                    (Some(m), Some(s)) => format!(
+                        ", the measured signal oscillating at {m:.2} Hz there, the model's at {s:.2} Hz"
+                    ),
+                    _ => String::new(),
+                };
                 format!(
-                    "{} carries {:.0} % ({:.0} % of it while {}{freq}, bias {:+.2} sigma, lag {:+.3} s)",
+                    "{} carries {:.0} % ({:.0} % of it while {}{freq}, bias {:+.2} sigma, lag {:+.3} s{own})",
                     c.channel,
                     100.0 * c.excess_share,
                     100.0 * share,
@@ -136,11 +152,7 @@ pub fn residual_signature(
             let y = ev.measured(i, c);
             for k in (0..y.len()).filter(|&k| e.mask[k]) {
                 let r = (y[k] - sim.outputs[c][k]) / sigma;
-                let phase = match u.map(|u| u[k]) {
-                    Some(v) if v > HOLD_COMMAND => 1,
-                    Some(v) if v < -HOLD_COMMAND => 2,
-                    _ => 0,
-                };
+                let phase = phase_of(u, k);
                 sum_sq[c][phase] += r * r;
                 count[c][phase] += 1;
                 sum[c] += r;
@@ -161,30 +173,41 @@ pub fn residual_signature(
         .map(|(c, (name, sigma))| {
             let n: usize = count[c].iter().sum();
             let mean = sum[c] / n.max(1) as f64;
-            let (peaks, lag_s) = match longest {
+            let ce = channel_excess[c].max(f64::MIN_POSITIVE);
+            let phase_share = [over(c, 0) / ce, over(c, 1) / ce, over(c, 2) / ce];
+            let main_phase = (0..3)
+                .max_by(|&a, &b| phase_share[a].total_cmp(&phase_share[b]))
+                .unwrap_or(0);
+            let (peaks, lag_s, measured_hz, model_hz) = match longest {
                 Some((j, _)) => {
                     let (i, sim) = &replays[j];
                     let e = ev.experiment(*i);
                     let y = ev.measured(*i, c);
                     let r: Vec<f64> = y.iter().zip(&sim.outputs[c]).map(|(a, b)| a - b).collect();
                     let dt = e.dt();
+                    let u = e.inputs.first().map(|(_, u)| u.as_slice());
+                    let run = longest_run(y.len(), |k| phase_of(u, k) == main_phase);
+                    let dominant = |v: &[f64]| spectral_peaks(&v[run.clone()], dt).first().map(|p| p.0);
                     (
                         spectral_peaks(&r, dt),
                         lag_by_cross_correlation(y, &sim.outputs[c], dt, MAX_LAG_S),
+                        dominant(y),
+                        dominant(&sim.outputs[c]),
                     )
                 }
-                None => (Vec::new(), f64::NAN),
+                None => (Vec::new(), f64::NAN, None, None),
             };
-            let ce = channel_excess[c].max(f64::MIN_POSITIVE);
             ChannelSignature {
                 channel: name.clone(),
                 excess_share: channel_excess[c] / total,
                 bias_sigma: mean,
                 bias: mean * sigma,
-                phase_share: [over(c, 0) / ce, over(c, 1) / ce, over(c, 2) / ce],
+                phase_share,
                 frequency_hz: peaks.first().map(|p| p.0),
                 peaks,
                 lag_s,
+                measured_hz,
+                model_hz,
             }
         })
         .collect();
@@ -194,6 +217,35 @@ pub fn residual_signature(
         excess,
         input,
     }
+}
+
+/// The motion phase of sample `k` by the command `u`: 0 holding, 1
+/// command > 0, 2 command < 0 ([`phase_names`]' order).
+fn phase_of(u: Option<&[f64]>, k: usize) -> usize {
+    match u.map(|u| u[k]) {
+        Some(v) if v > HOLD_COMMAND => 1,
+        Some(v) if v < -HOLD_COMMAND => 2,
+        _ => 0,
+    }
+}
+
+/// The longest run of consecutive indices in 0..n where `inside` holds
+/// (empty when it never does).
+fn longest_run(n: usize, inside: impl Fn(usize) -> bool) -> std::ops::Range<usize> {
+    let (mut best, mut start) = (0..0, None);
+    for k in 0..=n {
+        match (k < n && inside(k), start) {
+            (true, None) => start = Some(k),
+            (false, Some(s)) => {
+                if k - s > best.len() {
+                    best = s..k;
+                }
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    best
 }
 
 /// The highest local maxima of the residual's amplitude spectrum in
@@ -231,6 +283,15 @@ pub fn spectral_peaks(r: &[f64], dt: f64) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The longest run: the second of three, at the end, none.
+    #[test]
+    fn longest_run_of_a_phase() {
+        let v = [0, 1, 1, 0, 1, 1, 1, 0, 1];
+        assert_eq!(longest_run(v.len(), |k| v[k] == 1), 4..7);
+        assert_eq!(longest_run(3, |k| k >= 1), 1..3);
+        assert_eq!(longest_run(3, |_| false), 0..0);
+    }
 
     /// Two sines (3.3 Hz, 2 units; 0.6 Hz, 1 unit) over 17 s: both found,
     /// the larger first, each within a bin.
