@@ -297,11 +297,21 @@ fn confusion_table_through_the_smooth_valve_plant() {
 /// `formulation` effects at step `plant_dt`, diagnoses each with the
 /// defaults, prints the Markdown table and fails unless every planted
 /// cause is named first and alone with its value inside its interval.
+/// `CONFUSION_ONLY=friction_static,cbv_cracking` runs only those rows
+/// (each keeps its own seed).
 fn confusion_table(formulation: &[(&str, f64)], plant_dt: f64, first_seed: u64) {
+    let only = std::env::var("CONFUSION_ONLY").ok();
+    let wanted = |cause: &str| {
+        only.as_deref()
+            .is_none_or(|o| o.split(',').any(|c| c.trim() == cause))
+    };
     let mut failures = Vec::new();
     println!("| planted | value | verdict | named | fitted [95 % interval] |");
     println!("|---|---|---|---|---|");
     for (seed, (cause, path, value)) in LIBRARY.iter().enumerate() {
+        if !wanted(cause) {
+            continue;
+        }
         let mut effects = formulation.to_vec();
         effects.push((path, *value));
         let d = run(&data(&effects, None, plant_dt, first_seed + seed as u64, |_| {}));

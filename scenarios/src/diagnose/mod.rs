@@ -266,9 +266,9 @@ fn bounds_of(c: &Cause) -> Vec<Bound> {
 /// independent plant a 3 % load error reads *unexplained* at 5 ms (a
 /// centre of gravity moved within its tolerance absorbs the limit cycle's
 /// step-induced frequency error better than the load itself) and is named
-/// alone at 2.5 ms (README). The halved run's verdict is kept when it is
-/// not *unexplained*, with `numerics.dt` among the final overrides and a
-/// warning; otherwise the first.
+/// alone at 2.5 ms (README). The halved run's verdict is kept when it
+/// names a cause (*explained*), with `numerics.dt` among the final
+/// overrides and a warning; otherwise the first.
 pub fn diagnose(
     model: &dyn Model,
     experiments: &[Experiment],
@@ -300,7 +300,11 @@ pub fn diagnose(
         "unexplained at the model's step ({own_step} s): the diagnosis again with the step halved"
     ));
     let mut halved = diagnose_at_step(model, experiments, settings, opts, 0.5)?;
-    if halved.verdict_kind == VerdictKind::Unexplained {
+    // Only a named cause replaces the verdict. A halved run that merely
+    // agrees is not trusted: through a plant integrated at the model's own
+    // step (plant ii) a 4.9 kN Stribeck hump, whose stick-slip that step
+    // does not resolve, "agreed" at half the step (fitted 139 N [0, 3e4]).
+    if halved.verdict_kind != VerdictKind::Explained {
         return Ok(first);
     }
     let dt = 0.5 * own_step;
