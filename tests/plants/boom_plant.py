@@ -137,6 +137,9 @@ class Boom:
         self.k_ext = self.ap / qmax
         self.k_ret = self.aa / qmax
         self.lag = p["sensors.lag"]
+        # State layout: theta, omega, p1, p2, p3, spool, spool rate; then
+        # phi, phi' with the rope; then the four lagged sensor readings.
+        self.sensor_index = 9 if rope_mass > 0 else 7
         self.evaluations = 0
 
     # --- duty cycle (DESIGN.md): trapezoidal lift then lower -----------
@@ -304,7 +307,7 @@ class Boom:
         else:
             out[1] = tau / J
         if self.lag > 0:
-            k = 7 if self.m2 == 0 else 9
+            k = self.sensor_index
             meas = (x, p1e, p2e, p3e)
             out += [(meas[i] - y[k + i]) / self.lag for i in range(4)]
         return out
@@ -350,7 +353,7 @@ class Boom:
             x = self.length(th) - self.lmin
             meas = [x, max(Y[2, k], pv), max(Y[3, k], pv), max(Y[4, k], pv)]
             if self.lag > 0:
-                j = 7 if self.m2 == 0 else 9
+                j = self.sensor_index
                 meas = list(Y[j:j + 4, k])
             rows.append([self.u_ref(t)] + meas)
         return ts, np.array(rows)

@@ -12,6 +12,16 @@ pub use crate::measured::sanity::noise_std_oscillating;
 /// The parameter path of a model's mechanical step [s].
 pub const STEP_PATH: &str = "numerics.dt";
 
+/// The model's default mechanical step [s]; None when it has no
+/// [`STEP_PATH`].
+pub fn model_step(model: &dyn Model) -> Option<f64> {
+    model
+        .parameters()
+        .into_iter()
+        .find(|e| e.path == STEP_PATH)
+        .map(|e| e.value)
+}
+
 /// Measured data prepared for replay.
 pub struct Evaluator<'a> {
     model: &'a dyn Model,
@@ -116,11 +126,7 @@ impl<'a> Evaluator<'a> {
             channels,
             initial_shift: 0.0,
             step_fraction: 1.0,
-            model_dt: model
-                .parameters()
-                .into_iter()
-                .find(|e| e.path == STEP_PATH)
-                .map(|e| e.value),
+            model_dt: model_step(model),
             known,
         }
     }

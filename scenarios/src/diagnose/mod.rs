@@ -256,19 +256,9 @@ fn bounds_of(c: &Cause) -> Vec<Bound> {
     c.params.iter().map(bound_of).collect()
 }
 
-/// Runs the diagnosis of `experiments` with the causes of `model`.
-///
-/// When the verdict at the model's own step is *unexplained* (and the
-/// step error is part of the judgement, `opts.step_error`), the whole
-/// diagnosis runs once more with the model's step halved: the single
-/// causes are then ranked, and judged against the tolerances, on a model
-/// whose discretisation error is about half as large. Through the
-/// independent plant a 3 % load error reads *unexplained* at 5 ms (a
-/// centre of gravity moved within its tolerance absorbs the limit cycle's
-/// step-induced frequency error better than the load itself) and is named
-/// alone at 2.5 ms (README). The halved run's verdict is kept when it
-/// names a cause (*explained*), with `numerics.dt` among the final
-/// overrides and a warning; otherwise the first.
+/// Runs the diagnosis of `experiments` with the causes of `model`; an
+/// *unexplained* verdict at the model's own step is judged once more with
+/// the step halved ([`step::rejudge_at_half_step`]).
 pub fn diagnose(
     model: &dyn Model,
     experiments: &[Experiment],
@@ -276,54 +266,11 @@ pub fn diagnose(
     opts: &DiagnoseOptions,
 ) -> Result<Diagnosis, String> {
     let first = diagnose_at_step(model, experiments, settings.clone(), opts, 1.0)?;
-    let own_step = settings
-        .first()
-        .and_then(|s| {
-            s.iter()
-                .rev()
-                .find(|(p, _)| p == evaluate::STEP_PATH)
-                .map(|(_, v)| *v)
-        })
-        .or_else(|| {
-            model
-                .parameters()
-                .into_iter()
-                .find(|e| e.path == evaluate::STEP_PATH)
-                .map(|e| e.value)
-        });
-    let Some(own_step) =
-        own_step.filter(|_| first.verdict_kind == VerdictKind::Unexplained && opts.step_error)
-    else {
-        return Ok(first);
-    };
-    stages::Stages::new(opts.progress).stage(&format!(
-        "unexplained at the model's step ({own_step} s): the diagnosis again with the step halved"
-    ));
-    let mut halved = diagnose_at_step(model, experiments, settings, opts, 0.5)?;
-    // Only a named cause replaces the verdict. A halved run that merely
-    // agrees is not trusted: through a plant integrated at the model's own
-    // step (plant ii) a 4.9 kN Stribeck hump, whose stick-slip that step
-    // does not resolve, "agreed" at half the step (fitted 139 N [0, 3e4]).
-    if halved.verdict_kind != VerdictKind::Explained {
-        return Ok(first);
-    }
-    let dt = 0.5 * own_step;
-    halved.verdict = format!(
-        "{} [with the model's step halved, {}: {dt} s; at its own step, {own_step} s, the verdict was unexplained by {:.2} noise variances per sample]",
-        halved.verdict,
-        evaluate::STEP_PATH,
-        first.excess.remaining
-    );
-    halved.warnings.push(format!(
-        "judged with {} = {dt} s, half the model's step: at {own_step} s the step's own error hid the verdict; run the extended model at {dt} s",
-        evaluate::STEP_PATH
-    ));
-    halved.final_overrides.push((evaluate::STEP_PATH.to_string(), dt));
-    Ok(halved)
+    step::rejudge_at_half_step(model, experiments, settings, opts, first)
 }
 
 /// [`diagnose`] with the model's mechanical step multiplied by `step_fraction`.
-fn diagnose_at_step(
+pub(crate) fn diagnose_at_step(
     model: &dyn Model,
     experiments: &[Experiment],
     settings: Vec<Vec<(String, f64)>>,

@@ -90,13 +90,8 @@ impl ResidualSignature {
             .iter()
             .filter(|c| c.excess_share >= 0.1)
             .map(|c| {
-                let (k, share) = c
-                    .phase_share
-                    .iter()
-                    .enumerate()
-                    .max_by(|a, b| a.1.total_cmp(b.1))
-                    .map(|(k, s)| (k, *s))
-                    .unwrap_or((0, 0.0));
+                let k = main_phase(&c.phase_share);
+                let share = c.phase_share[k];
                 let freq = if c.peaks.is_empty() {
                     String::new()
                 } else {
@@ -175,9 +170,7 @@ pub fn residual_signature(
             let mean = sum[c] / n.max(1) as f64;
             let ce = channel_excess[c].max(f64::MIN_POSITIVE);
             let phase_share = [over(c, 0) / ce, over(c, 1) / ce, over(c, 2) / ce];
-            let main_phase = (0..3)
-                .max_by(|&a, &b| phase_share[a].total_cmp(&phase_share[b]))
-                .unwrap_or(0);
+            let main_phase = main_phase(&phase_share);
             let (peaks, lag_s, measured_hz, model_hz) = match longest {
                 Some((j, _)) => {
                     let (i, sim) = &replays[j];
@@ -227,6 +220,11 @@ fn phase_of(u: Option<&[f64]>, k: usize) -> usize {
         Some(v) if v < -HOLD_COMMAND => 2,
         _ => 0,
     }
+}
+
+/// The phase carrying the largest share (index into [`phase_names`]).
+fn main_phase(share: &[f64; 3]) -> usize {
+    (0..3).max_by(|&a, &b| share[a].total_cmp(&share[b])).unwrap_or(0)
 }
 
 /// The longest run of consecutive indices in 0..n where `inside` holds

@@ -9,12 +9,70 @@
 //! physics leaves (for any order of convergence, where a Richardson
 //! extrapolation of the cost would have to assume one).
 
-use super::evaluate::Evaluator;
+use super::evaluate::{model_step, Evaluator, STEP_PATH};
 use super::fitting::{fit, sum_sq};
 use super::folds::Fold;
-use super::{bound_of, cause_param, CauseResult, DiagnoseOptions};
+use super::{
+    bound_of, cause_param, diagnose_at_step, stages, CauseResult, DiagnoseOptions, Diagnosis, VerdictKind,
+};
+use crate::measured::Experiment;
 use engine::identify::cause::{Cause, CauseParam};
 use engine::identify::fit::Bound;
+use engine::sim::Model;
+
+/// `first`, the diagnosis at the model's own step, or, when it reads
+/// *unexplained* (and the step error is part of the judgement,
+/// `opts.step_error`), the whole diagnosis again with the model's step
+/// halved if that names a cause: the single causes are then ranked, and
+/// judged against the tolerances, on a model whose discretisation error
+/// is about half as large. Through the independent plant a 3 % load error
+/// reads *unexplained* at 5 ms (a centre of gravity moved within its
+/// tolerance absorbs the limit cycle's step-induced frequency error
+/// better than the load itself) and is named alone at 2.5 ms (README).
+/// The halved verdict carries a note, a warning and `numerics.dt` among
+/// the final overrides.
+pub fn rejudge_at_half_step(
+    model: &dyn Model,
+    experiments: &[Experiment],
+    settings: Vec<Vec<(String, f64)>>,
+    opts: &DiagnoseOptions,
+    first: Diagnosis,
+) -> Result<Diagnosis, String> {
+    if first.verdict_kind != VerdictKind::Unexplained || !opts.step_error {
+        return Ok(first);
+    }
+    let own_step = settings
+        .first()
+        .and_then(|s| s.iter().rev().find(|(p, _)| p == STEP_PATH).map(|(_, v)| *v))
+        .or_else(|| model_step(model));
+    let Some(own_step) = own_step else {
+        return Ok(first);
+    };
+    stages::Stages::new(opts.progress).stage(&format!(
+        "unexplained at the model's step ({own_step} s): the diagnosis again with the step halved"
+    ));
+    let mut halved = diagnose_at_step(model, experiments, settings, opts, 0.5)?;
+    // Only a named cause replaces the verdict. A halved run that merely
+    // agrees is not trusted: through a plant integrated at the model's own
+    // step (plant ii) a 4.9 kN Stribeck hump, whose stick-slip that step
+    // does not resolve, "agreed" at half the step (fitted 139 N [0, 3e4]).
+    if halved.verdict_kind != VerdictKind::Explained {
+        return Ok(first);
+    }
+    let dt = 0.5 * own_step;
+    halved.verdict = format!(
+        "{} [with the model's step halved, {}: {dt} s; at its own step, {own_step} s, the verdict was unexplained by {:.2} noise variances per sample]",
+        halved.verdict,
+        STEP_PATH,
+        first.excess.remaining
+    );
+    halved.warnings.push(format!(
+        "judged with {} = {dt} s, half the model's step: at {own_step} s the step's own error hid the verdict; run the extended model at {dt} s",
+        STEP_PATH
+    ));
+    halved.final_overrides.push((STEP_PATH.to_string(), dt));
+    Ok(halved)
+}
 
 /// Held-out cost sum(r^2), summed over `folds`, of `best` refitted on each
 /// fold's estimation data with the model's step halved (started at its
