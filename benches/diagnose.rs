@@ -1,30 +1,61 @@
-//! Benchmark of a diagnosis (issue 4, "Speed"): the default three-experiment
-//! data set of the boom (52 s of data at 100 Hz) with a planted effect,
-//! diagnosed with the full cause library; candidate fits run in parallel.
+//! Benchmark of a diagnosis (issue 4, "Speed"; issue 11: "three 22 s
+//! experiments with cross-validation under 30 s on 2 cores"). Two data
+//! sets of the boom at 100 Hz, each diagnosed with the defaults (the full
+//! cause library, leave-one-out over the three experiments, step error):
+//! the default three experiments (full, low and high strokes: 52 s), and
+//! three full-stroke experiments of 22 s at 3000, 4000 and 5000 kg, each
+//! load known (66 s, the issue's case). Candidate fits run in parallel.
 //!
 //! Run: `cargo bench --bench diagnose`.
 
 use scenarios::diagnose::{diagnose, DiagnoseOptions};
-use scenarios::synth::{default_experiments, realistic_noise, synthesize, PlantSpec};
+use scenarios::synth::{default_experiments, realistic_noise, synthesize, ExperimentSpec, PlantSpec};
 use std::time::Instant;
+
+/// A bench case: label, planted effects (path, value), experiments.
+type Case = (&'static str, Vec<(String, f64)>, Vec<ExperimentSpec>);
+
+/// Three full-stroke experiments (22 s each) at 3000, 4000 and 5000 kg.
+fn three_loads() -> Vec<ExperimentSpec> {
+    [3000.0, 4000.0, 5000.0]
+        .iter()
+        .map(|&m| ExperimentSpec {
+            name: format!("full-stroke-{m:.0}kg"),
+            settings: vec![("geometry.mass".to_string(), m)],
+        })
+        .collect()
+}
 
 fn main() {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let model = scenarios::models::find("boom").unwrap();
-    for (label, effects) in [
-        ("nothing planted", vec![]),
-        (
-            "bulk modulus 6e8 Pa",
-            vec![("fluid.bulk_modulus".to_string(), 6e8)],
-        ),
+    let bulk = || vec![("fluid.bulk_modulus".to_string(), 6e8)];
+    let cases: Vec<Case> = vec![
+        ("nothing planted", vec![], default_experiments()),
+        ("bulk modulus 6e8 Pa", bulk(), default_experiments()),
         (
             "bulk modulus + static friction",
             vec![
                 ("fluid.bulk_modulus".to_string(), 6e8),
                 ("cylinder.friction.fs".to_string(), 4000.0),
             ],
+            default_experiments(),
         ),
-    ] {
+        ("3 x 22 s, loads known: nothing", vec![], three_loads()),
+        ("3 x 22 s, loads known: bulk 6e8", bulk(), three_loads()),
+    ];
+    for (label, effects, experiments) in cases {
+        // The known loads are the diagnosis's per-experiment settings.
+        let known: Vec<Vec<(String, f64)>> = experiments
+            .iter()
+            .map(|e| {
+                e.settings
+                    .iter()
+                    .filter(|(p, _)| p == "geometry.mass")
+                    .cloned()
+                    .collect()
+            })
+            .collect();
         let spec = PlantSpec {
             effects,
             noise: realistic_noise(),
@@ -32,25 +63,19 @@ fn main() {
             seed: 1,
             sample_dt: 0.01,
             plant_dt: 5e-3,
-            experiments: default_experiments(),
+            experiments,
         };
         let data = synthesize(model, &spec).unwrap();
         let secs: f64 = data.iter().map(|e| e.time.last().unwrap()).sum();
         let t = Instant::now();
-        let d = diagnose(
-            model,
-            &data,
-            vec![vec![]; data.len()],
-            &DiagnoseOptions::default(),
-        )
-        .unwrap();
+        let d = diagnose(model, &data, known, &DiagnoseOptions::default()).unwrap();
         let wall = t.elapsed().as_secs_f64();
         let evals: usize = d.causes.iter().map(|c| c.evaluations).sum::<usize>()
             + d.combined.as_ref().map(|c| c.evaluations).unwrap_or(0);
+        let verdict: String = d.verdict.chars().take(90).collect();
         println!(
-            "{label:<32} {secs:.0} s of data, {} experiments: {wall:.1} s wall on {cores} cores, {evals} candidate replays of the estimation set; verdict: {}",
+            "{label:<32} {secs:.0} s of data, {} experiments: {wall:.1} s wall on {cores} cores, {evals} candidate replays of the estimation set; verdict: {verdict}...",
             data.len(),
-            d.verdict
         );
     }
 }

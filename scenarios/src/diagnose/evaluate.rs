@@ -6,6 +6,7 @@
 use crate::measured::sanity::robust_span;
 use crate::measured::Experiment;
 use engine::sim::{Model, ReplayInput, RunOptions};
+use rayon::prelude::*;
 
 pub use crate::measured::sanity::noise_std_oscillating;
 
@@ -293,21 +294,45 @@ impl<'a> Evaluator<'a> {
 
     /// Normalised residuals of experiments `which` with `overrides`, one
     /// vector per channel (experiments concatenated); None if a replay failed.
+    /// The experiments replay in parallel (a one-parameter fit hands the
+    /// fitter batches of one point, so this is where its second core
+    /// works); they are concatenated in the order of `which`.
     pub fn raw_residuals(&self, which: &[usize], overrides: &[(String, f64)]) -> Option<Vec<Vec<f64>>> {
+        let parts: Vec<Vec<Vec<f64>>> = which
+            .par_iter()
+            .map(|&i| {
+                let mut r = vec![Vec::new(); self.channels.len()];
+                self.append_raw_residuals(i, overrides, &mut r).map(|_| r)
+            })
+            .collect::<Option<_>>()?;
         let mut r = vec![Vec::new(); self.channels.len()];
-        for &i in which {
-            let sim = self.replay(i, overrides)?;
-            let e = &self.experiments[i];
-            for (c, ((name, sigma), y_sim)) in self.channels.iter().zip(&sim.outputs).enumerate() {
-                let y = e.output(name)?;
-                r[c].extend(
-                    (0..y.len())
-                        .filter(|&k| e.mask[k])
-                        .map(|k| (y[k] - y_sim[k]) / sigma),
-                );
+        for part in parts {
+            for (all, p) in r.iter_mut().zip(part) {
+                all.extend(p);
             }
         }
         Some(r)
+    }
+
+    /// Appends the normalised residuals of experiment `i` to `r` (one
+    /// vector per channel); None if the replay failed.
+    pub fn append_raw_residuals(
+        &self,
+        i: usize,
+        overrides: &[(String, f64)],
+        r: &mut [Vec<f64>],
+    ) -> Option<()> {
+        let sim = self.replay(i, overrides)?;
+        let e = &self.experiments[i];
+        for (c, ((name, sigma), y_sim)) in self.channels.iter().zip(&sim.outputs).enumerate() {
+            let y = e.output(name)?;
+            r[c].extend(
+                (0..y.len())
+                    .filter(|&k| e.mask[k])
+                    .map(|k| (y[k] - y_sim[k]) / sigma),
+            );
+        }
+        Some(())
     }
 
     /// Residuals with per-channel sensor offsets removed: the offsets
@@ -322,25 +347,7 @@ impl<'a> Evaluator<'a> {
         offsets: Option<&[f64]>,
     ) -> Option<(Vec<f64>, Vec<f64>)> {
         let raw = self.raw_residuals(which, overrides)?;
-        let o: Vec<f64> = match offsets {
-            Some(o) => o.to_vec(),
-            None => raw
-                .iter()
-                .map(|r| {
-                    if r.is_empty() {
-                        0.0
-                    } else {
-                        r.iter().sum::<f64>() / r.len() as f64
-                    }
-                })
-                .collect(),
-        };
-        let flat = raw
-            .iter()
-            .zip(&o)
-            .flat_map(|(r, oc)| r.iter().map(move |v| v - oc))
-            .collect();
-        Some((flat, o))
+        Some(without_offsets(raw, offsets))
     }
 
     /// The measured series of channel `c` of experiment `i`.
@@ -352,4 +359,29 @@ impl<'a> Evaluator<'a> {
     pub fn experiment(&self, i: usize) -> &Experiment {
         &self.experiments[i]
     }
+}
+
+/// Residuals, flattened channel by channel, with per-channel offsets
+/// removed: `offsets` if given, else each channel's mean (the closed-form
+/// nuisance estimate); returns them and the offsets used.
+pub fn without_offsets(raw: Vec<Vec<f64>>, offsets: Option<&[f64]>) -> (Vec<f64>, Vec<f64>) {
+    let o: Vec<f64> = match offsets {
+        Some(o) => o.to_vec(),
+        None => raw
+            .iter()
+            .map(|r| {
+                if r.is_empty() {
+                    0.0
+                } else {
+                    r.iter().sum::<f64>() / r.len() as f64
+                }
+            })
+            .collect(),
+    };
+    let flat = raw
+        .iter()
+        .zip(&o)
+        .flat_map(|(r, oc)| r.iter().map(move |v| v - oc))
+        .collect();
+    (flat, o)
 }

@@ -2,10 +2,11 @@
 //! and parameter intervals that include autocorrelated residuals and the
 //! uncertainty of the initial state.
 
-use super::evaluate::Evaluator;
+use super::evaluate::{without_offsets, Evaluator};
 use super::DiagnoseOptions;
 use engine::identify::fit::{confidence_interval, inflate, levenberg_marquardt, Bound, FitOptions, Scale};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// A fitted candidate.
 pub struct Fitted {
@@ -125,9 +126,21 @@ pub fn scan(
     scan_from: usize,
 ) -> (Vec<f64>, f64, usize) {
     let grid = scan_grid(bounds, start, scan_from);
+    // The least full cost found so far (bits of a non-negative f64, whose
+    // order is the numbers' order).
+    let best_so_far = AtomicU64::new(f64::INFINITY.to_bits());
     let costs: Vec<f64> = grid
         .par_iter()
-        .map(|x| sum_sq(&ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r)))
+        .map(|x| {
+            let cost = cost_unless_above(
+                ev,
+                est,
+                &overrides(paths, x),
+                f64::from_bits(best_so_far.load(Ordering::Relaxed)),
+            );
+            best_so_far.fetch_min(cost.to_bits(), Ordering::Relaxed);
+            cost
+        })
         .collect();
     let best = costs
         .iter()
@@ -136,6 +149,27 @@ pub fn scan(
         .map(|(k, _)| k)
         .unwrap_or(0);
     (grid[best].clone(), costs[best], grid.len())
+}
+
+/// The estimation cost sum(r^2) of `overrides` on the experiments `est`
+/// (offsets estimated, as [`Evaluator::residuals`]), or infinity as soon as
+/// the experiments replayed so far prove it above `bound`: the cost of a
+/// subset of the experiments, its offsets fitted to that subset alone, is
+/// at most its share of the whole (the channel mean minimises a sum of
+/// squares), which is at most the whole. A scan point that cannot win is
+/// not replayed to the end; the winner, and its cost, are those of full
+/// replays of every point.
+fn cost_unless_above(ev: &Evaluator, est: &[usize], overrides: &[(String, f64)], bound: f64) -> f64 {
+    let mut raw = vec![Vec::new(); ev.channels.len()];
+    for (k, &i) in est.iter().enumerate() {
+        if ev.append_raw_residuals(i, overrides, &mut raw).is_none() {
+            return f64::INFINITY;
+        }
+        if k + 1 < est.len() && sum_sq(&Some(without_offsets(raw.clone(), None).0)) > bound {
+            return f64::INFINITY;
+        }
+    }
+    sum_sq(&Some(without_offsets(raw, None).0))
 }
 
 /// Fits `paths` (bounds, start values) on the estimation experiments `est`,
@@ -166,7 +200,13 @@ pub fn fit(
     // Oscillating records make the cost multimodal in the parameters that
     // set a frequency (a phase error wraps): scan a coarse grid first and
     // start the local fit from its best point.
-    let (from_point, _, scanned) = scan(ev, est, paths, bounds, start, scan_from);
+    // (Nothing to scan: the fit's first batch evaluates the start itself.)
+    let (from_point, scanned) = if scan_from >= paths.len() {
+        (start.to_vec(), 0)
+    } else {
+        let (point, _, spent) = scan(ev, est, paths, bounds, start, scan_from);
+        (point, spent)
+    };
     let mut res = levenberg_marquardt(&from_point, bounds, &batch, &fo);
     res.evaluations += scanned;
     let inflation = correlation_inflation(&res.residuals);

@@ -20,7 +20,8 @@
 //!    relevant first, then by held-out cost plus a BIC penalty k ln(N).
 //! 4. The best cause is then combined with each other one (a coarse scan of
 //!    the second with the first at its fit screens them; the
-//!    [`PAIR_CANDIDATES`] best are fitted in full); a pair whose
+//!    [`PAIR_CANDIDATES`] best are fitted in full; not sought when the
+//!    first cause alone brings the model within `agree_excess`); a pair whose
 //!    second cause is relevant and explains another `min_share` of what
 //!    the first leaves names both. A relevant runner-up within `ambiguity`
 //!    of the winner is reported as not separable with these experiments.
@@ -530,82 +531,93 @@ pub(crate) fn diagnose_at_step(
                 }
             }
         }
-        // Second effect: the best cause combined with each other one (not
-        // only those relevant alone: a second effect can hide behind the
-        // first until that is fitted). Also when nothing is named yet: a
-        // pair within tolerance may be what brings the model to the noise.
-        let cause_of = |name: &str| {
-            causes
-                .iter()
-                .find(|c| c.name == name)
-                .expect("fitted causes come from the list")
-        };
-        let c1 = cause_of(&best.name);
-        let others: Vec<&CauseResult> = results.iter().filter(|r| r.name != best.name).collect();
-        // Screening: every other cause's coarse scan with the first held at
-        // its fit (on the first fold's estimation data); only the
-        // `PAIR_CANDIDATES` that lower that cost most are fitted in full.
-        let pair_of = |other: &CauseResult| {
-            let c2 = cause_of(&other.name);
-            let mut cp: Vec<(&Cause, usize)> = (0..c1.params.len()).map(|i| (c1, i)).collect();
-            cp.extend((0..c2.params.len()).map(|i| (c2, i)));
-            let start: Vec<f64> = best
-                .params
-                .iter()
-                .map(|p| p.value)
-                .chain(c2.params.iter().map(|p| p.start))
+        // A first cause that brings the model to agreement leaves no
+        // second one to name (the rule below: a second cause is sought only
+        // while the first leaves more than `agree_excess`), so its pairs
+        // are not fitted.
+        let first_leaves = (best.cost_heldout - n_held as f64) / n_held as f64;
+        if best.relevant && first_leaves <= opts.agree_excess {
+            stages.stage(&format!(
+                "{} leaves {first_leaves:.2} noise variances per sample (at most {} agrees): no second cause sought",
+                best.name, opts.agree_excess
+            ));
+        } else {
+            // Second effect: the best cause combined with each other one (not
+            // only those relevant alone: a second effect can hide behind the
+            // first until that is fitted). Also when nothing is named yet: a
+            // pair within tolerance may be what brings the model to the noise.
+            let cause_of = |name: &str| {
+                causes
+                    .iter()
+                    .find(|c| c.name == name)
+                    .expect("fitted causes come from the list")
+            };
+            let c1 = cause_of(&best.name);
+            let others: Vec<&CauseResult> = results.iter().filter(|r| r.name != best.name).collect();
+            // Screening: every other cause's coarse scan with the first held at
+            // its fit (on the first fold's estimation data); only the
+            // `PAIR_CANDIDATES` that lower that cost most are fitted in full.
+            let pair_of = |other: &CauseResult| {
+                let c2 = cause_of(&other.name);
+                let mut cp: Vec<(&Cause, usize)> = (0..c1.params.len()).map(|i| (c1, i)).collect();
+                cp.extend((0..c2.params.len()).map(|i| (c2, i)));
+                let start: Vec<f64> = best
+                    .params
+                    .iter()
+                    .map(|p| p.value)
+                    .chain(c2.params.iter().map(|p| p.start))
+                    .collect();
+                (c2, cp, start)
+            };
+            stages.stage(&format!(
+                "screening {} second causes beside {}",
+                others.len(),
+                best.name
+            ));
+            let mut screened: Vec<(f64, &CauseResult, Vec<f64>)> = others
+                .par_iter()
+                .map(|other| {
+                    let (_, cp, start) = pair_of(other);
+                    let paths: Vec<&str> = cp.iter().map(|(c, i)| c.params[*i].path).collect();
+                    let bounds: Vec<Bound> = cp.iter().map(|(c, i)| bound_of(&c.params[*i])).collect();
+                    let (point, cost, _) =
+                        fitting::scan(&ev, &folds[0].est, &paths, &bounds, &start, c1.params.len());
+                    (cost, *other, point)
+                })
                 .collect();
-            (c2, cp, start)
-        };
-        stages.stage(&format!(
-            "screening {} second causes beside {}",
-            others.len(),
-            best.name
-        ));
-        let mut screened: Vec<(f64, &CauseResult, Vec<f64>)> = others
-            .par_iter()
-            .map(|other| {
-                let (_, cp, start) = pair_of(other);
-                let paths: Vec<&str> = cp.iter().map(|(c, i)| c.params[*i].path).collect();
-                let bounds: Vec<Bound> = cp.iter().map(|(c, i)| bound_of(&c.params[*i])).collect();
-                let (point, cost, _) =
-                    fitting::scan(&ev, &folds[0].est, &paths, &bounds, &start, c1.params.len());
-                (cost, *other, point)
-            })
-            .collect();
-        screened.sort_by(|a, b| a.0.total_cmp(&b.0));
-        screened.truncate(PAIR_CANDIDATES);
-        stages.stage(&format!("fitting the {} best pairs", screened.len()));
-        let pairs: Vec<CauseResult> = screened
-            .par_iter()
-            .map(|(_, other, point)| {
-                let (c2, cp, _) = pair_of(other);
-                let name = format!("{}+{}", c1.name, c2.name);
-                let n = cp.len();
-                let r = evaluate(name.clone(), c2.description, c2.signature, cp, point.clone(), n);
-                stages.item(&name, screened.len());
-                r
-            })
-            .collect();
-        if let Some(mut pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
-            let extra = (best.cost_heldout - pair.cost_heldout) / n_held as f64;
-            // The second cause against what the first leaves, or what the
-            // tolerances allow if that is less.
-            let before = best.cost_heldout.min(allowed_single.min(pair.cost_allowed));
-            judge(&mut pair, before, c1.params.len());
-            // Sought only while the first leaves more than an agreeing
-            // model would: a model that agrees needs no second cause.
-            let first_leaves = (best.cost_heldout - n_held as f64) / n_held as f64;
-            let second_relevant =
-                pair.relevant && extra >= opts.noise_floor && first_leaves > opts.agree_excess;
-            pair.relevant = best.relevant && second_relevant;
-            if best.relevant && second_relevant {
-                named.push(pair.name.split('+').nth(1).unwrap_or_default().to_string());
-                final_overrides = pair.params.iter().map(|p| (p.path.clone(), p.value)).collect();
-                final_cost = pair.cost_heldout;
-                ambiguous_with = None;
+            screened.sort_by(|a, b| a.0.total_cmp(&b.0));
+            screened.truncate(PAIR_CANDIDATES);
+            stages.stage(&format!("fitting the {} best pairs", screened.len()));
+            let pairs: Vec<CauseResult> = screened
+                .par_iter()
+                .map(|(_, other, point)| {
+                    let (c2, cp, _) = pair_of(other);
+                    let name = format!("{}+{}", c1.name, c2.name);
+                    let n = cp.len();
+                    let r = evaluate(name.clone(), c2.description, c2.signature, cp, point.clone(), n);
+                    stages.item(&name, screened.len());
+                    r
+                })
+                .collect();
+            if let Some(mut pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
+                let extra = (best.cost_heldout - pair.cost_heldout) / n_held as f64;
+                // The second cause against what the first leaves, or what the
+                // tolerances allow if that is less.
+                let before = best.cost_heldout.min(allowed_single.min(pair.cost_allowed));
+                judge(&mut pair, before, c1.params.len());
+                // Sought only while the first leaves more than an agreeing
+                // model would: a model that agrees needs no second cause.
+                let second_relevant =
+                    pair.relevant && extra >= opts.noise_floor && first_leaves > opts.agree_excess;
+                pair.relevant = best.relevant && second_relevant;
+                if best.relevant && second_relevant {
+                    named.push(pair.name.split('+').nth(1).unwrap_or_default().to_string());
+                    final_overrides = pair.params.iter().map(|p| (p.path.clone(), p.value)).collect();
+                    final_cost = pair.cost_heldout;
+                    ambiguous_with = None;
+                }
+                combined = Some(pair);
             }
-            combined = Some(pair);
         }
     }
     // The named causes' intervals widened by the spread of per-experiment

@@ -31,15 +31,18 @@
 //! * **Damping.** `(JᵀJ + λ·D) δ = −Jᵀr` with Moré's scaling `D = diag(JᵀJ)`
 //!   (running maximum over the iterations), starting at
 //!   `λ = initial_lambda`, updated with Nielsen's rule (accept: `λ ·=
-//!   max(1/3, 1 − (2ρ − 1)³)`, reject: `λ ·= ν, ν ·= 2`). On rejection only
-//!   the single trial point is evaluated; the Jacobian is not recomputed.
+//!   max(1/3, 1 − (2ρ − 1)³)`, reject: `λ ·= ν, ν ·= 2`, repeated without
+//!   an evaluation until the trial step is at most half the rejected one).
+//!   On rejection only the single trial point is evaluated; the Jacobian is
+//!   not recomputed.
 //! * **Failed evaluations** (`None`, non-finite entries, or a residual vector
 //!   of a different length) count as infinite cost: the trial is rejected.
 //! * **Stopping.** (a) `max_evaluations` reached (never exceeded; counts every
 //!   parameter vector handed to the caller), (b) an accepted step decreased
 //!   the cost by less than `tolerance` (relative), (c) the undamped
 //!   Gauss–Newton model predicts a relative decrease below `tolerance`
-//!   (checked before spending an evaluation), (d) the step is below `1e-9`
+//!   (checked before spending an evaluation; after a rejected trial, the
+//!   same for the damped step), (d) the step is below `1e-9`
 //!   of the bound range, (e) the cost is zero to machine precision, (f) every
 //!   parameter sits on a bound with the gradient pointing outward.
 //!   (b)–(f) report `converged = true`.
@@ -142,6 +145,14 @@ pub fn inflate(result: &mut FitResult, factor: f64) {
 const STEP_TOL: f64 = 1e-9;
 /// Consecutive rejections that cost no evaluation before giving up.
 const MAX_FREE_REJECTIONS: usize = 60;
+/// Largest ratio of a trial step's length to that of the trial rejected
+/// before it. Nielsen's update raises λ by ν = 2, 4, 8, ... per rejection;
+/// after a run of accepted steps λ may be 1e-9, and the first few raises
+/// then leave the step unchanged to ten digits: evaluations of the same
+/// point (the diagnosis saw 7 in a row). Halving the step per evaluation
+/// is the trust-region rule (Moré 1978, "The Levenberg–Marquardt
+/// algorithm: implementation and theory", the radius update).
+const SHRINK_AFTER_REJECTION: f64 = 0.5;
 
 /// The batch residual callback: `&dyn Fn(&[Vec<f64>]) -> Vec<Option<Vec<f64>>>`.
 pub type BatchFn<'a> = &'a dyn Fn(&[Vec<f64>]) -> Vec<Option<Vec<f64>>>;
@@ -331,6 +342,15 @@ fn failure(x0: &[f64], bounds: &[Bound], evaluations: usize, message: String) ->
     }
 }
 
+/// A rejection that costs no evaluation: λ ·= ν, ν ·= 2 (Nielsen); true
+/// once more than [`MAX_FREE_REJECTIONS`] such rejections ran in a row.
+fn damp_more(lambda: &mut f64, nu: &mut f64, free_rejections: &mut usize) -> bool {
+    *lambda *= *nu;
+    *nu *= 2.0;
+    *free_rejections += 1;
+    *free_rejections > MAX_FREE_REJECTIONS
+}
+
 /// Bounded Levenberg–Marquardt (see the module documentation).
 ///
 /// `residuals(batch)` evaluates a BATCH of parameter vectors and returns one
@@ -465,14 +485,14 @@ pub fn levenberg_marquardt(x0: &[f64], bounds: &[Bound], residuals: BatchFn, opt
             }
         }
         let mut free_rejections = 0;
+        // Length of the last rejected trial step (normalised space): the
+        // next evaluated trial is at most half as long.
+        let mut rejected_len = f64::INFINITY;
         loop {
             let step = match solve_free(&a, &(-&g), Some((&d, lambda)), &free) {
                 Some(s) => s,
                 None => {
-                    lambda *= nu;
-                    nu *= 2.0;
-                    free_rejections += 1;
-                    if free_rejections > MAX_FREE_REJECTIONS {
+                    if damp_more(&mut lambda, &mut nu, &mut free_rejections) {
                         message = "damped system could not be solved".into();
                         break 'outer;
                     }
@@ -486,13 +506,27 @@ pub fn levenberg_marquardt(x0: &[f64], bounds: &[Bound], residuals: BatchFn, opt
                 message = "step below tolerance".into();
                 break 'outer;
             }
+            if hstep.norm() > SHRINK_AFTER_REJECTION * rejected_len {
+                // Barely shorter than the step just rejected: damp more
+                // before spending an evaluation on (almost) the same point.
+                if damp_more(&mut lambda, &mut nu, &mut free_rejections) {
+                    message = "no shorter step found".into();
+                    break 'outer;
+                }
+                continue;
+            }
             let predicted = -hstep.dot(&g) - 0.5 * hstep.dot(&(&a * &hstep));
+            if rejected_len.is_finite() && predicted > 0.0 && predicted <= tol * cost {
+                // After a rejection, a trial predicting less than the
+                // tolerance would, accepted, stop the fit by (b); rejected,
+                // the next one would predict less still.
+                converged = true;
+                message = "predicted relative cost decrease below tolerance".into();
+                break 'outer;
+            }
             if predicted.is_nan() || predicted <= 0.0 {
                 // The projection destroyed the descent: damp more, no evaluation.
-                lambda *= nu;
-                nu *= 2.0;
-                free_rejections += 1;
-                if free_rejections > MAX_FREE_REJECTIONS {
+                if damp_more(&mut lambda, &mut nu, &mut free_rejections) {
                     message = "no descent step found".into();
                     break 'outer;
                 }
@@ -525,6 +559,7 @@ pub fn levenberg_marquardt(x0: &[f64], bounds: &[Bound], residuals: BatchFn, opt
             lambda *= nu;
             nu *= 2.0;
             free_rejections = 0;
+            rejected_len = hstep.norm();
         }
         // Accepted step: new Jacobian (base residuals already known).
         if ev.count + n > max_evals {

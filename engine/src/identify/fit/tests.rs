@@ -381,3 +381,42 @@ fn golden_section_on_abs() {
     assert!(n.get() <= 25);
     assert!(x <= 0.8 && x > 0.75);
 }
+
+/// After a rejected trial the next evaluated trial is at most half as long
+/// (`SHRINK_AFTER_REJECTION`): no evaluation is spent on (almost) the point
+/// just rejected. The cost has a ripple (a simulation's discrete events
+/// make it so) that rejects steps, and λ starts tiny, as it is after a run
+/// of accepted steps; Nielsen's raises alone (×2, ×4, ...) would then
+/// retry the rejected point to ten digits.
+#[test]
+fn a_rejected_trial_is_not_repeated() {
+    let points = RefCell::new(Vec::<f64>::new());
+    let f = |b: &[Vec<f64>]| {
+        points.borrow_mut().extend(b.iter().map(|p| p[0]));
+        b.iter()
+            .map(|p| Some(vec![10.0 * (p[0] - 1.0) + 2.0 * (5.0 * p[0]).sin(), 0.1 * p[0]]))
+            .collect()
+    };
+    let bounds = vec![Bound::linear(-5.0, 5.0)];
+    let opts = FitOptions {
+        max_evaluations: 100,
+        initial_lambda: 1e-12,
+        ..Default::default()
+    };
+    let res = levenberg_marquardt(&[-4.0], &bounds, &f, &opts);
+    let points = points.into_inner();
+    let closest = points
+        .windows(2)
+        .map(|w| (w[0] - w[1]).abs())
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "{} evaluations, closest consecutive {closest:.3e} ({})",
+        points.len(),
+        res.message
+    );
+    assert!(
+        closest > 1e-6,
+        "an evaluation {closest:.3e} from the one before: {points:?}"
+    );
+    assert!(res.converged, "{}", res.message);
+}
