@@ -138,7 +138,9 @@ def test_the_gil_is_released_while_simulating():
     try:
         time.sleep(0.05)
         start = time.perf_counter()
-        cranesim.simulate("boom", set={"cycle.hold_time": 60})
+        # The longest hold the parameter allows (1000 s, ~1 s of wall time on
+        # a fast day): a 60 s hold once ran in 0.099 s, under the threshold.
+        cranesim.simulate("boom", set={"cycle.hold_time": 1000})
         end = time.perf_counter()
     finally:
         done.set()

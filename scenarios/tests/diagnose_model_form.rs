@@ -293,6 +293,18 @@ fn confusion_table_through_the_smooth_valve_plant() {
     confusion_table(&[SMOOTH_VALVE], OWN, 60);
 }
 
+/// Plant (ii)'s rounded edges integrated at the finer plant's step, as a
+/// rig's continuous physics: through plant (ii) at the model's 5 ms the
+/// two friction rows read *unexplained*, and that step does not resolve
+/// the stick-slip they cause, in the plant as in the model (README). Run
+/// `CONFUSION_ONLY=friction_static,friction_stribeck` for those rows; the
+/// seeds are plant (ii)'s.
+#[test]
+#[ignore = "the full library, 14 diagnoses: run on request (README has the friction rows)"]
+fn confusion_table_through_the_smooth_valve_plant_at_the_finer_step() {
+    confusion_table(&[SMOOTH_VALVE], FINE, 60);
+}
+
 /// Plants each cause of [`LIBRARY`] alone beside the plant's own
 /// `formulation` effects at step `plant_dt`, diagnoses each with the
 /// defaults, prints the Markdown table and fails unless every planted
