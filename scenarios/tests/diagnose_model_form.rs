@@ -298,7 +298,9 @@ fn confusion_table_through_the_smooth_valve_plant() {
 /// two friction rows read *unexplained*, and that step does not resolve
 /// the stick-slip they cause, in the plant as in the model (README). Run
 /// `CONFUSION_ONLY=friction_static,friction_stribeck` for those rows; the
-/// seeds are plant (ii)'s.
+/// seeds are plant (ii)'s. Measured (2026-12-22): static friction named
+/// alone, 4838 N [2804, 6871] for 3464; the Stribeck hump still
+/// *unexplained*, 8181 N [0, 19590] for 4899, so this test fails.
 #[test]
 #[ignore = "the full library, 14 diagnoses: run on request (README has the friction rows)"]
 fn confusion_table_through_the_smooth_valve_plant_at_the_finer_step() {
