@@ -172,6 +172,26 @@ fn independent_plant_names_a_common_load_error() {
     assert!(lo <= 1.03 && 1.03 <= hi, "{v} [{lo}, {hi}]");
 }
 
+/// A flexible boom (bending compliance 1.55e-7 1/(N m^2), the value of
+/// the finer plant's table; the plant's chain of four segments is
+/// `tests/plants/segment_chain.py`): flexibility named first and alone,
+/// the planted compliance inside its interval.
+#[test]
+fn independent_plant_names_the_flexibility() {
+    let planted = 1.55e-7;
+    let j = diagnose(
+        "flex",
+        json!({"geometry.bending_compliance": planted}),
+        |m| m,
+        None,
+        35,
+    );
+    eprintln!("{}", verdict(&j));
+    assert_eq!(named(&j), ["flexibility"], "{}", verdict(&j));
+    let (v, lo, hi) = fitted(&j, "flexibility", "geometry.bending_compliance");
+    assert!(lo <= planted && planted <= hi, "{v} [{lo}, {hi}]");
+}
+
 /// An effect outside the library: 200 kg of each known load hang on a
 /// 2 m rope from the boom tip (a pendulum of 0.35 Hz), the rest is rigid.
 /// The statics are right (the known load includes the rope's). Measured:
@@ -210,17 +230,16 @@ fn a_load_on_a_rope_is_unexplained_and_points_at_the_lowering() {
     );
 }
 
-/// One planted value per cause the independent plant can express (all
-/// but flexibility: its boom is rigid), the values of
+/// One planted value per cause of the library, the values of
 /// `scenarios/tests/diagnose_model_form.rs`'s table; payload_mass as a
 /// common scale on the known loads (3969 / 5000). Prints the Markdown
 /// rows and requires each planted cause named first and alone with its
 /// value inside its interval. README has the table:
 /// `cargo test --release --test diagnose_independent_plant -- --ignored --nocapture`.
 #[test]
-#[ignore = "13 diagnoses (~10 min on 2 cores): run on request (README has the table)"]
+#[ignore = "14 diagnoses (~12 min on 2 cores): run on request (README has the table)"]
 fn confusion_table_through_the_independent_plant() {
-    let library: [(&str, &str, f64); 13] = [
+    let library: [(&str, &str, f64); 14] = [
         ("bulk_modulus", "fluid.bulk_modulus", 5.66e8),
         ("hose_compliance", "hoses.compliance", 1.22e-12),
         ("friction_static", "cylinder.friction.fs", 3464.0),
@@ -234,11 +253,21 @@ fn confusion_table_through_the_independent_plant() {
         ("payload_cog", "geometry.cog_distance", 4.397),
         ("internal_leakage", "cylinder.leakage", 2.24e-12),
         ("sensor_lag", "sensors.lag", 0.04),
+        // Last, so the other rows keep the seeds of the 13-row table.
+        ("flexibility", "geometry.bending_compliance", 1.55e-7),
     ];
     let mut failures = Vec::new();
     println!("| planted | value | verdict | named | fitted [95 % interval] |");
     println!("|---|---|---|---|---|");
+    // CONFUSION_ONLY=flexibility,bulk_modulus runs only those rows (each keeps its seed).
+    let only = std::env::var("CONFUSION_ONLY").ok();
     for (k, (cause, path, value)) in library.iter().enumerate() {
+        if only
+            .as_deref()
+            .is_some_and(|o| !o.split(',').any(|c| c.trim() == *cause))
+        {
+            continue;
+        }
         let seed = 50 + k as u64;
         let j = if *cause == "payload_mass" {
             diagnose(cause, json!({}), |m| value * m, None, seed)

@@ -57,19 +57,37 @@ fn holding_pressure_matches_moment_balance() {
 }
 
 /// Started in equilibrium the boom does not move before the lift starts
-/// (catches forces acting on not-yet-initialised masses in the first step).
+/// (catches forces acting on not-yet-initialised masses in the first step),
+/// rigid or flexible (the flexible boom settled into its static sag first:
+/// started from the rigid boom's holding force, its p2 drifted by 0.25 bar
+/// in the first 0.5 s).
 #[test]
 fn starts_at_rest() {
-    let out = run(&BoomParams::default(), Some(0.005));
-    let rec = &out.recording;
-    let x = rec.channel("x").unwrap();
-    let t = &rec.time;
-    let drift = (0..t.len())
-        .filter(|&k| t[k] < 0.9)
-        .map(|k| (x[k] - x[0]).abs())
-        .fold(0.0, f64::max);
-    // 1 um: the oil column alone would settle a 1 % load error by ~0.01 mm.
-    assert!(drift < 1e-6, "x drifts {drift} m while holding");
+    for compliance in [0.0, 1.55e-7] {
+        let prm = with(&[("geometry.bending_compliance", compliance)]);
+        let out = run(&prm, Some(0.005));
+        let rec = &out.recording;
+        let (x, p2) = (rec.channel("x").unwrap(), rec.channel("p2").unwrap());
+        let t = &rec.time;
+        let drift = |c: &[f64]| {
+            (0..t.len())
+                .filter(|&k| t[k] < 0.9)
+                .map(|k| (c[k] - c[0]).abs())
+                .fold(0.0, f64::max)
+        };
+        // 1 um: the oil column alone would settle a 1 % load error by ~0.01 mm.
+        assert!(
+            drift(x) < 1e-6,
+            "compliance {compliance}: x drifts {} m while holding",
+            drift(x)
+        );
+        // 10 Pa: 1e-5 of the 1 bar sensor noise's square would show; 1e-6 of p2.
+        assert!(
+            drift(p2) < 10.0,
+            "compliance {compliance}: p2 drifts {} Pa while holding",
+            drift(p2)
+        );
+    }
 }
 
 /// Lifting at constant command: the metering flow is the spool opening times
@@ -230,4 +248,28 @@ fn end_stops_hold_without_explosion() {
     // Back inside the stroke range at the end (the loop lowers to 0.9 m).
     let x_end = *rec.channel("x").unwrap().last().unwrap();
     assert!(x_end > 0.0 && x_end < cyl.stroke, "x at the end {x_end}");
+}
+
+/// A flexible boom whose mechanical step cannot resolve its light root
+/// part on the oil column is refused with the field to change, not run
+/// into a numerical oscillation: at 300 kg the root part's frequency is
+/// 1255 rad/s, and 5 ms over the default 4 sub-steps is 2.3 times the
+/// limit. With the sub-steps the message asks for, it holds still.
+#[test]
+fn a_flexible_boom_too_light_for_its_step_is_refused() {
+    let light = [("geometry.bending_compliance", 1.55e-7), ("geometry.mass", 300.0)];
+    let err = simulate(&with(&light), &RunOptions::recording(None))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("numerics.flexible_substeps"), "{err}");
+    assert!(err.contains("at least 12"), "{err}");
+    let mut prm = with(&light);
+    prm.set("numerics.flexible_substeps", 12.0).unwrap();
+    let out = run(&prm, Some(0.005));
+    let (t, p2) = (&out.recording.time, out.recording.channel("p2").unwrap());
+    let drift = (0..t.len())
+        .filter(|&k| t[k] < 0.9)
+        .map(|k| (p2[k] - p2[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(drift < 10.0, "p2 drifts {drift} Pa while holding");
 }

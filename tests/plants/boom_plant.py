@@ -17,7 +17,10 @@ differs from a model:
   sampled one; cavitation is a floor on the pressure rates, not a clamp of
   the state after each step;
 - optionally, an effect no cause of cranesim's library has: a second load
-  swinging on a rope from the boom tip (`rope_mass`, `rope_length`).
+  swinging on a rope from the boom tip (`rope_mass`, `rope_length`);
+- with `geometry.bending_compliance` > 0, the boom beyond the rod eye is a
+  chain of finite segments (tests/plants/segment_chain.py: paper I's
+  springs, Lagrange's equations in absolute angles), not rapier's.
 
 Usage: boom_plant.py SPEC.json OUT.csv. SPEC holds `experiments` (each a
 `name`, `load` [kg] the true mass of boom and load, `known_load` [kg] the
@@ -38,6 +41,8 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from segment_chain import SegmentChain
+
 G = 9.80665  # standard gravity [m/s^2] (ISO 80000-3)
 MAX_EVALUATIONS = 2_000_000  # guard: a normal 22 s experiment takes ~30 000
 VAPOUR_BAND = 1.0e3  # [Pa] width of the vapour floor (assumption: 0.01 bar, far below the 1 bar noise)
@@ -50,6 +55,9 @@ DEFAULTS = {
     "geometry.cylinder_min_length": 1.536,  # l_min, paper III Table 1
     "geometry.mass": 5000.0,  # boom and load, paper III §2
     "geometry.cog_distance": 4.0,  # paper III §2
+    "geometry.bending_compliance": 0.0,  # 1/(E I) [1/(N m^2)]; 0: rigid, as paper III §3.1
+    "geometry.flexible_segments": 4.0,  # paper IV §3.2 uses 4-5 segments per jib
+    "geometry.structural_damping": 2.0e-3,  # beta_k [s], assumption: ~2 % at a 3 Hz bending mode (paper IV eq. 4)
     "cylinder.piston_diameter": 0.125,  # Table 1
     "cylinder.rod_diameter": 0.08,  # Table 1
     "cylinder.stroke": 1.0,  # Table 1
@@ -137,10 +145,33 @@ class Boom:
         self.k_ext = self.ap / qmax
         self.k_ret = self.aa / qmax
         self.lag = p["sensors.lag"]
+        self.chain = None
+        if p["geometry.bending_compliance"] > 0:
+            if rope_mass > 0:
+                raise SystemExit("boom_plant.py: a rope load on the flexible boom is not modelled")
+            self.chain = SegmentChain(self.m, self.r, self.d, p["geometry.bending_compliance"],
+                                      p["geometry.flexible_segments"], p["geometry.structural_damping"])
         # State layout: theta, omega, p1, p2, p3, spool, spool rate; then
-        # phi, phi' with the rope; then the four lagged sensor readings.
-        self.sensor_index = 9 if rope_mass > 0 else 7
+        # phi, phi' with the rope, or the segments' absolute angles and
+        # rates with the flexible boom; then the four lagged sensor readings.
+        self.sensor_index = 7 + self.mechanical_extra()
         self.evaluations = 0
+
+    def mechanical_extra(self):
+        """Number of mechanical states beyond theta and omega."""
+        if self.chain is not None:
+            return 2 * self.chain.n
+        return 2 if self.m2 > 0 else 0
+
+    def extra_atol(self):
+        """Absolute tolerances of the extra mechanical states. The segments'
+        rates get 1e-5 rad/s (a tip speed of 2.5e-5 m/s, far below what the
+        0.5 mm sensor sees): at 1e-8 the solver's finite-difference Jacobian
+        steps (~sqrt(eps) atol) drown the stiff damping's columns in the
+        round-off of the gravity moments, and LSODA stalls at t ~ 0.1 s."""
+        if self.chain is not None:
+            return [1e-9] * self.chain.n + [1e-5] * self.chain.n
+        return [1e-9, 1e-8] if self.m2 > 0 else []
 
     # --- duty cycle (DESIGN.md): trapezoidal lift then lower -----------
     def moves(self):
@@ -292,7 +323,16 @@ class Boom:
         tau = f * dl - self.m * G * self.d * math.cos(th)
         J = self.m * self.d * self.d
         out = [om, 0.0, dp[0], dp[1], dp[2], dus, acc_s]
-        if self.m2 > 0:
+        if self.chain is not None:
+            # Flexible boom: the cylinder's torque f dl/dtheta drives link 0;
+            # gravity, springs and inertia come from the chain.
+            n = self.chain.n
+            alpha = np.concatenate(([th], y[7:7 + n]))
+            rate = np.concatenate(([om], y[7 + n:7 + 2 * n]))
+            acc = self.chain.accelerations(alpha, rate, f * dl, G)
+            out[1] = acc[0]
+            out += list(rate[1:]) + list(acc[1:])
+        elif self.m2 > 0:
             # Second load on a rope of length L from the boom tip (distance d),
             # angle phi from the vertical: M [th'', phi''] = rhs (Lagrange).
             phi, dphi = y[7], y[8]
@@ -319,9 +359,15 @@ class Boom:
         l = self.lmin + x0
         # At rest holding boom, load and the rope's load: moment balance about A.
         f = (self.m + self.m2) * G * self.d * l / (self.r * self.b)
-        y = [th, 0.0, 0.0, f / self.ap, 0.0, 0.0, 0.0]
-        if self.m2 > 0:
-            y += [0.0, 0.0]
+        extra = [0.0, 0.0] if self.m2 > 0 else []
+        if self.chain is not None:
+            # The chain's exact static deflection; the cylinder holds its moment.
+            phi = self.chain.static_relative_angles(th, G)
+            alpha = th + np.concatenate(([0.0], np.cumsum(phi)))
+            dl = self.r * self.b * math.cos(th) / l
+            f = -self.chain.gravity_moment(alpha, G) / dl
+            extra = list(alpha[1:]) + [0.0] * self.chain.n
+        y = [th, 0.0, 0.0, f / self.ap, 0.0, 0.0, 0.0] + extra
         if self.lag > 0:
             y += [x0, 0.0, f / self.ap, 0.0]
         return y
@@ -335,7 +381,7 @@ class Boom:
         breaks = [0.0] + [c for c in self.corners() if 0 < c < T] + [T]
         states = []
         pv = self.q["fluid.vapour_pressure"]
-        atol = [1e-9, 1e-8, 1.0, 1.0, 1.0, 1e-7, 1e-5] + ([1e-9, 1e-8] if self.m2 > 0 else []) + ([1e-9, 1.0, 1.0, 1.0] if self.lag > 0 else [])
+        atol = [1e-9, 1e-8, 1.0, 1.0, 1.0, 1e-7, 1e-5] + self.extra_atol() + ([1e-9, 1.0, 1.0, 1.0] if self.lag > 0 else [])
         for a, b in zip(breaks[:-1], breaks[1:]):
             sel = ts[(ts >= a) & ((ts < b) if b < T else (ts <= b))]
             sol = solve_ivp(self.rhs, (a, b), y, method="LSODA", dense_output=True, rtol=1e-7, atol=atol, max_step=2e-3)

@@ -5,7 +5,7 @@
 use super::channels::{channel_infos, Ch};
 use super::circuit::{circuit_flows, P1, P2, P3, PC, STATES};
 use super::drive::{Command, Commander, Drive};
-use super::mechanism::build_mechanism;
+use super::mechanism::{build_mechanism, root_oil_column_frequency, FLEXIBLE_STABLE_OMEGA_H};
 use super::metrics::{collect_metrics, Accumulators, Windows};
 use super::params::BoomParams;
 use super::sensors::SensorModel;
@@ -60,6 +60,38 @@ pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
     Ok(())
 }
 
+/// The flexible boom's parameters with its own, shorter mechanical step:
+/// numerics.dt / numerics.flexible_substeps, and as many hydraulic substeps
+/// per mechanical step as keep the hydraulic step at most numerics.dt /
+/// numerics.substeps. Halving numerics.dt still halves every step, so the
+/// step-halving checks keep their meaning.
+fn flexible_stepping(prm: &BoomParams) -> BoomParams {
+    let mut p = prm.clone();
+    let n = prm.numerics.flexible_substeps.round().max(1.0);
+    p.numerics.dt = prm.numerics.dt / n;
+    p.numerics.substeps = (prm.numerics.substeps.round().max(1.0) / n).ceil();
+    p
+}
+
+/// The flexible boom's mechanical step must resolve its root part on the
+/// oil column ([`root_oil_column_frequency`]): beyond
+/// [`FLEXIBLE_STABLE_OMEGA_H`] the explicit coupling grows from round-off
+/// at rest (measured at dt = 5 ms without sub-steps: p2 swings by 14 bar
+/// within 1 s of holding still).
+fn check_flexible_step(prm: &BoomParams, x0: f64) -> Result<(), ModelError> {
+    let omega = root_oil_column_frequency(prm, x0);
+    let h = prm.numerics.dt;
+    if omega * h <= FLEXIBLE_STABLE_OMEGA_H {
+        return Ok(());
+    }
+    let needed =
+        (omega * h * prm.numerics.flexible_substeps.round().max(1.0) / FLEXIBLE_STABLE_OMEGA_H).ceil();
+    Err(ModelError::Invalid(format!(
+        "the flexible boom's mechanical step {h:.3e} s (numerics.dt / numerics.flexible_substeps) is above the stability limit {:.3e} s of its root part on the oil column ({omega:.0} rad/s at stroke {x0} m): raise numerics.flexible_substeps to at least {needed} (allowed [1, 100]) or lower numerics.dt",
+        FLEXIBLE_STABLE_OMEGA_H / omega
+    )))
+}
+
 /// Runs one duty cycle.
 pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
     simulate_with(prm, Drive::DutyCycle, opts)
@@ -68,6 +100,13 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
 /// Runs the boom driven by `drive`.
 pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
     validate(prm)?;
+    let substepped;
+    let prm = if prm.geometry.bending_compliance > 0.0 {
+        substepped = flexible_stepping(prm);
+        &substepped
+    } else {
+        prm
+    };
     let cyl = &prm.cylinder;
     let (ap, aa) = (cyl.piston_area(), cyl.rod_side_area());
     let dt = prm.numerics.dt;
@@ -79,11 +118,14 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     let duration = commander.duration(prm);
     let steps = (duration / dt).round() as usize;
     let x0 = commander.initial_stroke(prm);
+    if prm.geometry.bending_compliance > 0.0 {
+        check_flexible_step(prm, x0)?;
+    }
     let mut boom = build_mechanism(prm, x0);
     let beta = prm.fluid.bulk_modulus;
     let pv = prm.fluid.vapour_pressure;
     let mut p = [0.0; STATES];
-    p[P2] = prm.initial.piston_pressure_scale * prm.geometry.static_cylinder_force(x0, GRAVITY) / ap;
+    p[P2] = prm.initial.piston_pressure_scale * boom.holding_force(prm, x0) / ap;
     // Full compensator at rest: closed, p_c = p_LS + p0 + K_c (paper II eq. 9 with u_c = 0).
     p[PC] = prm.dcv.p0 + prm.dcv.k_c;
     let mut spool = SpoolState::default();
