@@ -20,7 +20,6 @@
 //! single fit cannot see.
 
 use super::fitting::Fitted;
-use super::split_holdout;
 use crate::measured::Experiment;
 use engine::identify::fit::Bound;
 
@@ -170,6 +169,67 @@ pub fn combine_folds(fits: &[Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, 
             )
         })
         .unzip()
+}
+
+/// The estimation and held-out experiment indices for `holdout` (default:
+/// the last experiment held out). Refused: an index out of range, the same
+/// experiment twice, every experiment held out (nothing left to fit), any
+/// holdout of a single experiment. A single experiment without `holdout`
+/// is both estimation and held-out data, with a warning.
+pub fn split_holdout(
+    experiments: &[Experiment],
+    holdout: Option<&[usize]>,
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<usize>, Vec<usize>), String> {
+    let n = experiments.len();
+    let names = || {
+        experiments
+            .iter()
+            .map(|e| format!("`{}`", e.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let held: Vec<usize> = match holdout {
+        Some(h) if !h.is_empty() => {
+            if let Some(bad) = h.iter().find(|&&i| i >= n) {
+                return Err(format!(
+                    "held-out experiment index {bad} out of range (the data has {n}: {})",
+                    names()
+                ));
+            }
+            if let Some((k, &i)) = h.iter().enumerate().find(|(k, i)| h[..*k].contains(i)) {
+                return Err(format!(
+                    "held-out experiment `{}` is named twice (positions {} and {k}); name each held-out experiment once",
+                    experiments[i].name,
+                    h.iter().position(|&j| j == i).unwrap_or(0)
+                ));
+            }
+            if n == 1 {
+                return Err(format!(
+                    "the data has only one experiment ({}); holding it out leaves none to fit — record at least two experiments, or give no holdout to fit and judge on the same one (no independent check)",
+                    names()
+                ));
+            }
+            if h.len() == n {
+                return Err(format!(
+                    "every experiment is held out ({}), which leaves zero estimation samples; hold out at most {} of the {n}",
+                    names(),
+                    n - 1
+                ));
+            }
+            h.to_vec()
+        }
+        _ if n >= 2 => vec![n - 1],
+        _ => {
+            warnings.push(format!(
+                "only one experiment ({}): it is both estimation and held-out data, so the held-out gains and significance are optimistic (no independent check); record at least two experiments",
+                names()
+            ));
+            return Ok((vec![0], vec![0]));
+        }
+    };
+    let est = (0..n).filter(|i| !held.contains(i)).collect();
+    Ok((est, held))
 }
 
 #[cfg(test)]

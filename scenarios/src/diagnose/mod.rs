@@ -37,12 +37,16 @@
 //! sample count; `gain_over_noise` is (J0 - J) / N, in noise variances per
 //! sample.
 
+mod cause_fit;
 pub mod evaluate;
 pub mod fitting;
 pub mod folds;
+mod library;
 pub mod offsets;
+mod pairs;
 pub mod sanity;
 pub mod signature;
+mod spread;
 pub mod stages;
 mod step;
 pub mod verdict;
@@ -52,8 +56,8 @@ use engine::identify::cause::{Cause, Tolerance};
 use engine::identify::fit::{Bound, Scale};
 use engine::sim::Model;
 use evaluate::Evaluator;
-use fitting::{fit, sum_sq};
-pub use folds::CrossValidation;
+use fitting::sum_sq;
+pub use folds::{split_holdout, CrossValidation};
 use rayon::prelude::*;
 pub use signature::ResidualSignature;
 pub use verdict::VerdictKind;
@@ -371,100 +375,20 @@ pub(crate) fn diagnose_at_step(
             partly.join(", ")
         ));
     }
-    let causes = as_deviations(with_tolerances(model, opts)?, &ev);
+    let causes = library::as_deviations(library::with_tolerances(model, opts)?, &ev);
     // The excess misfit the causes compete for: above the noise's 1 per sample.
     // Floored at the smallest gain that counts (`noise_floor` per sample),
     // so a model that already agrees gives shares near 0, not 1e300.
     let excess_floor = opts.noise_floor.max(1e-3) * n_held as f64;
     let excess0 = (j0_held - n_held as f64).max(excess_floor);
-    // Held-out cost of fold k's fit (its overrides and sensor offsets).
-    let held_cost = |k: usize, overrides: &[(String, f64)], offsets: &[f64]| {
-        sum_sq(
-            &ev.residuals(&folds[k].held, overrides, Some(offsets))
-                .map(|(r, _)| r),
-        )
-    };
-    let evaluate = |name: String,
-                    desc: &str,
-                    sig: &str,
-                    cause_params: Vec<(&Cause, usize)>,
-                    start: Vec<f64>,
-                    scan_from: usize| {
-        let paths: Vec<&str> = cause_params.iter().map(|(c, i)| c.params[*i].path).collect();
-        let bounds: Vec<Bound> = cause_params.iter().map(|(c, i)| bounds_of(c)[*i]).collect();
-        // The first fold scans for a start; the others start from its
-        // solution (their data overlap, the optimum moves little).
-        let first = fit(&ev, &folds[0].est, &paths, &bounds, &start, scan_from, opts);
-        let mut fits = vec![first];
-        for f in &folds[1..] {
-            let from = fits[0].values.clone();
-            fits.push(fit(&ev, &f.est, &paths, &bounds, &from, paths.len(), opts));
-        }
-        let fold_overrides = |values: &[f64]| -> Vec<(String, f64)> {
-            paths
-                .iter()
-                .map(|p| p.to_string())
-                .zip(values.iter().copied())
-                .collect()
-        };
-        let j_held: f64 = fits
-            .iter()
-            .enumerate()
-            .map(|(k, f)| held_cost(k, &fold_overrides(&f.values), &f.offsets))
-            .sum();
-        let (values, intervals) = folds::combine_folds(&fits, &bounds);
-        let params: Vec<FittedParam> = cause_params
-            .iter()
-            .enumerate()
-            .map(|(k, (c, i))| {
-                let cp = &c.params[*i];
-                FittedParam {
-                    path: cp.path.to_string(),
-                    value: values[k],
-                    interval: intervals[k],
-                    no_effect: cp.no_effect,
-                    covers_no_effect: c.covers_no_effect(*i, intervals[k]),
-                    tolerance: cp.tolerance_band(),
-                    outside_tolerance: cp.outside_tolerance(intervals[k]),
-                    deviation: ev.deviation(cp.path).map(|d| d.as_str()),
-                }
-            })
-            .collect();
-        // Each fold's fit moved only as far as the tolerances allow.
-        let clamp = |values: &[f64]| -> Vec<(String, f64)> {
-            cause_params
-                .iter()
-                .zip(fold_overrides(values))
-                .map(|((c, i), (p, v))| (p, c.params[*i].clamp_to_tolerance(v)))
-                .collect()
-        };
-        let unclamped = fits.iter().all(|f| clamp(&f.values) == fold_overrides(&f.values));
-        let cost_allowed = if unclamped {
-            j_held
-        } else {
-            fits.iter()
-                .enumerate()
-                .map(|(k, f)| held_cost(k, &clamp(&f.values), &f.offsets))
-                .sum()
-        };
-        let gain_over_noise = (j0_held - j_held) / n_held as f64;
-        let heldout_gain = (j0_held - j_held) / excess0;
-        let significant = gain_over_noise >= opts.noise_floor && params.iter().any(|p| !p.covers_no_effect);
-        CauseResult {
-            name,
-            description: desc.to_string(),
-            signature: sig.to_string(),
-            params,
-            cost_estimation: fits.iter().map(|f| f.cost_estimation).sum(),
-            cost_heldout: j_held,
-            heldout_gain,
-            gain_over_noise,
-            score: j_held + paths.len() as f64 * (n_held as f64).ln(),
-            significant,
-            relevant: false, // judged against what the tolerances allow, below
-            cost_allowed,
-            evaluations: fits.iter().map(|f| f.evaluations).sum(),
-        }
+    let fitter = cause_fit::CauseFitter {
+        ev: &ev,
+        folds: &folds,
+        opts,
+        j0_held,
+        n_held,
+        excess0,
+        excess_floor,
     };
     let split = if folds.len() > 1 {
         format!("{} folds, each experiment held out in turn", folds.len())
@@ -481,28 +405,16 @@ pub(crate) fn diagnose_at_step(
         .map(|c| {
             let pairs: Vec<(&Cause, usize)> = (0..c.params.len()).map(|i| (c, i)).collect();
             let start = c.params.iter().map(|p| p.start).collect();
-            let r = evaluate(c.name.to_string(), c.description, c.signature, pairs, start, 0);
+            let r = fitter.fit(c.name.to_string(), c.description, c.signature, pairs, start, 0);
             stages.item(c.name, causes.len());
             r
         })
         .collect();
     // What the tolerances allow without naming anything: the least held-out
-    // cost of any cause moved only within its band. A cause is relevant
-    // when it beats that by `min_share` of what it leaves above the noise
-    // (a model-form error that a 0.6 % bulk-modulus shift absorbs better
-    // than a 6 kN friction hump names no friction hump).
+    // cost of any cause moved only within its band ([`CauseFitter::judge`]).
     let allowed_single = results.iter().map(|r| r.cost_allowed).fold(j0_held, f64::min);
-    let judge = |r: &mut CauseResult, allowed: f64, from: usize| {
-        let beyond = (allowed - n_held as f64).max(excess_floor);
-        r.relevant = r.significant
-            && r.params[from..]
-                .iter()
-                .any(|p| p.outside_tolerance && !p.covers_no_effect)
-            && r.heldout_gain >= opts.min_share
-            && (allowed - r.cost_heldout) / beyond >= opts.min_share;
-    };
     for r in results.iter_mut() {
-        judge(r, allowed_single, 0);
+        fitter.judge(r, allowed_single, 0);
     }
     let rank = |a: &CauseResult, b: &CauseResult| {
         b.relevant
@@ -542,69 +454,15 @@ pub(crate) fn diagnose_at_step(
                 best.name, opts.agree_excess
             ));
         } else {
-            // Second effect: the best cause combined with each other one (not
-            // only those relevant alone: a second effect can hide behind the
-            // first until that is fitted). Also when nothing is named yet: a
+            // Second effect (`pairs`). Also when nothing is named yet: a
             // pair within tolerance may be what brings the model to the noise.
-            let cause_of = |name: &str| {
-                causes
-                    .iter()
-                    .find(|c| c.name == name)
-                    .expect("fitted causes come from the list")
-            };
-            let c1 = cause_of(&best.name);
-            let others: Vec<&CauseResult> = results.iter().filter(|r| r.name != best.name).collect();
-            // Screening: every other cause's coarse scan with the first held at
-            // its fit (on the first fold's estimation data); only the
-            // `PAIR_CANDIDATES` that lower that cost most are fitted in full.
-            let pair_of = |other: &CauseResult| {
-                let c2 = cause_of(&other.name);
-                let mut cp: Vec<(&Cause, usize)> = (0..c1.params.len()).map(|i| (c1, i)).collect();
-                cp.extend((0..c2.params.len()).map(|i| (c2, i)));
-                let start: Vec<f64> = best
-                    .params
-                    .iter()
-                    .map(|p| p.value)
-                    .chain(c2.params.iter().map(|p| p.start))
-                    .collect();
-                (c2, cp, start)
-            };
-            stages.stage(&format!(
-                "screening {} second causes beside {}",
-                others.len(),
-                best.name
-            ));
-            let mut screened: Vec<(f64, &CauseResult, Vec<f64>)> = others
-                .par_iter()
-                .map(|other| {
-                    let (_, cp, start) = pair_of(other);
-                    let paths: Vec<&str> = cp.iter().map(|(c, i)| c.params[*i].path).collect();
-                    let bounds: Vec<Bound> = cp.iter().map(|(c, i)| bound_of(&c.params[*i])).collect();
-                    let (point, cost, _) =
-                        fitting::scan(&ev, &folds[0].est, &paths, &bounds, &start, c1.params.len());
-                    (cost, *other, point)
-                })
-                .collect();
-            screened.sort_by(|a, b| a.0.total_cmp(&b.0));
-            screened.truncate(PAIR_CANDIDATES);
-            stages.stage(&format!("fitting the {} best pairs", screened.len()));
-            let pairs: Vec<CauseResult> = screened
-                .par_iter()
-                .map(|(_, other, point)| {
-                    let (c2, cp, _) = pair_of(other);
-                    let name = format!("{}+{}", c1.name, c2.name);
-                    let n = cp.len();
-                    let r = evaluate(name.clone(), c2.description, c2.signature, cp, point.clone(), n);
-                    stages.item(&name, screened.len());
-                    r
-                })
-                .collect();
-            if let Some(mut pair) = pairs.into_iter().min_by(|a, b| a.score.total_cmp(&b.score)) {
+            let c1_params = best.params.len();
+            if let Some(mut pair) = pairs::best_pair(&fitter, &causes, &results, best, &stages) {
                 let extra = (best.cost_heldout - pair.cost_heldout) / n_held as f64;
                 // The second cause against what the first leaves, or what the
                 // tolerances allow if that is less.
                 let before = best.cost_heldout.min(allowed_single.min(pair.cost_allowed));
-                judge(&mut pair, before, c1.params.len());
+                fitter.judge(&mut pair, before, c1_params);
                 // Sought only while the first leaves more than an agreeing
                 // model would: a model that agrees needs no second cause.
                 let second_relevant =
@@ -620,62 +478,20 @@ pub(crate) fn diagnose_at_step(
             }
         }
     }
-    // The named causes' intervals widened by the spread of per-experiment
-    // fits (model-form error); a cause no longer shown outside its
-    // tolerance is not named.
-    let mut demoted = false;
-    if !named.is_empty() && folds.len() == 1 {
-        let final_result = if named.len() == 2 {
-            combined.as_mut()
-        } else {
-            results.iter_mut().find(|r| r.name == named[0])
-        };
-        if let Some(r) = final_result {
-            let cause_params: Vec<&engine::identify::cause::CauseParam> = r
-                .params
-                .iter()
-                .map(|p| cause_param(&causes, &p.path).expect("fitted parameters come from the causes"))
-                .collect();
-            let paths: Vec<&str> = cause_params.iter().map(|p| p.path).collect();
-            let bounds: Vec<Bound> = cause_params.iter().map(|p| bound_of(p)).collect();
-            let values: Vec<f64> = r.params.iter().map(|p| p.value).collect();
-            let spread = fitting::experiment_spread(&ev, &folds[0].est, &paths, &bounds, &values, opts);
-            for ((p, cp), h) in r.params.iter_mut().zip(&cause_params).zip(spread) {
-                let stat = 0.5 * (p.interval.1 - p.interval.0);
-                let half = (stat * stat + h * h).sqrt();
-                p.interval = (
-                    (p.value - half).max(cp.lo).min(p.interval.0),
-                    (p.value + half).min(cp.hi).max(p.interval.1),
-                );
-                p.covers_no_effect = p.interval.0 <= p.no_effect && p.interval.1 >= p.no_effect;
-                p.outside_tolerance = cp.outside_tolerance(p.interval);
-            }
-            // A second cause was judged only beside the first: once the
-            // first is demoted, it is not named either (take_while).
-            let still: Vec<String> = named
-                .iter()
-                .take_while(|n| {
-                    let c = causes
-                        .iter()
-                        .find(|c| c.name == n.as_str())
-                        .expect("named causes are fitted");
-                    r.params
-                        .iter()
-                        .filter(|p| c.params.iter().any(|q| q.path == p.path))
-                        .any(|p| p.outside_tolerance && !p.covers_no_effect)
-                })
-                .cloned()
-                .collect();
-            if still.len() < named.len() {
-                warnings.push(format!(
-                    "{} no longer shown outside the tolerance once the spread of per-experiment fits (model-form error) widens the interval; not named",
-                    named.iter().filter(|n| !still.contains(n)).cloned().collect::<Vec<_>>().join(", ")
-                ));
-                named = still;
-                demoted = true;
-            }
-        }
-    }
+    // One split: the named causes' intervals widened by the spread of
+    // per-experiment fits (model-form error).
+    let demoted = !named.is_empty()
+        && folds.len() == 1
+        && spread::widen_by_experiment_spread(
+            &ev,
+            &folds[0],
+            &causes,
+            &mut named,
+            &mut results,
+            &mut combined,
+            opts,
+            &mut warnings,
+        );
     if demoted {
         // The final model is what remains named: the single cause alone, or the nominal.
         match named.first().and_then(|n| results.iter().find(|r| &r.name == n)) {
@@ -763,132 +579,4 @@ pub(crate) fn diagnose_at_step(
         final_overrides,
         warnings,
     })
-}
-
-/// The causes with every parameter that is a known setting of all
-/// experiments turned into a common deviation from the known values
-/// (issue 11 item 3): a factor (no effect 1; bounds and tolerance divided
-/// by the nominal value) or, for a known 0, an offset.
-fn as_deviations(mut causes: Vec<Cause>, ev: &Evaluator) -> Vec<Cause> {
-    for p in causes.iter_mut().flat_map(|c| c.params.iter_mut()) {
-        if ev.deviation(p.path) == Some(evaluate::Deviation::Scale) {
-            let n = p.no_effect;
-            p.lo /= n;
-            p.hi /= n;
-            p.start /= n;
-            p.no_effect = 1.0;
-            p.tolerance = match p.tolerance {
-                Tolerance::Relative(f) => Tolerance::Absolute(f),
-                Tolerance::Absolute(a) => Tolerance::Absolute(a / n.abs()),
-            };
-        } else if ev.deviation(p.path) == Some(evaluate::Deviation::Offset) {
-            let n = p.no_effect;
-            p.lo -= n;
-            p.hi -= n;
-            p.start -= n;
-            p.no_effect = 0.0;
-            p.log = false; // an offset may be negative
-        }
-    }
-    causes
-}
-
-/// The causes of `model` (those of `opts.only`) with `opts.tolerances`
-/// applied; a tolerance for a path no cause frees (nor `offset.CHANNEL`)
-/// is refused, naming the paths that have one.
-fn with_tolerances(model: &dyn Model, opts: &DiagnoseOptions) -> Result<Vec<Cause>, String> {
-    let mut causes: Vec<Cause> = model
-        .causes()
-        .into_iter()
-        .filter(|c| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == c.name)))
-        .collect();
-    if causes.is_empty() {
-        return Err(format!(
-            "model `{}` has no causes to fit (or none matched)",
-            model.name()
-        ));
-    }
-    let all = model.causes();
-    for (path, tol) in &opts.tolerances {
-        if path.starts_with("offset.") {
-            continue;
-        }
-        if !all.iter().any(|c| c.params.iter().any(|p| p.path == path)) {
-            let known: Vec<&str> = all.iter().flat_map(|c| c.params.iter().map(|p| p.path)).collect();
-            return Err(format!(
-                "--tolerance {path}: no cause of `{}` frees this parameter; tolerances apply to {} (and offset.CHANNEL for a sensor's accuracy)",
-                model.name(),
-                known.join(", ")
-            ));
-        }
-        for p in causes
-            .iter_mut()
-            .flat_map(|c| c.params.iter_mut())
-            .filter(|p| p.path == path)
-        {
-            p.tolerance = *tol;
-        }
-    }
-    Ok(causes)
-}
-
-/// The estimation and held-out experiment indices for `holdout` (default:
-/// the last experiment held out). Refused: an index out of range, the same
-/// experiment twice, every experiment held out (nothing left to fit), any
-/// holdout of a single experiment. A single experiment without `holdout`
-/// is both estimation and held-out data, with a warning.
-pub fn split_holdout(
-    experiments: &[Experiment],
-    holdout: Option<&[usize]>,
-    warnings: &mut Vec<String>,
-) -> Result<(Vec<usize>, Vec<usize>), String> {
-    let n = experiments.len();
-    let names = || {
-        experiments
-            .iter()
-            .map(|e| format!("`{}`", e.name))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let held: Vec<usize> = match holdout {
-        Some(h) if !h.is_empty() => {
-            if let Some(bad) = h.iter().find(|&&i| i >= n) {
-                return Err(format!(
-                    "held-out experiment index {bad} out of range (the data has {n}: {})",
-                    names()
-                ));
-            }
-            if let Some((k, &i)) = h.iter().enumerate().find(|(k, i)| h[..*k].contains(i)) {
-                return Err(format!(
-                    "held-out experiment `{}` is named twice (positions {} and {k}); name each held-out experiment once",
-                    experiments[i].name,
-                    h.iter().position(|&j| j == i).unwrap_or(0)
-                ));
-            }
-            if n == 1 {
-                return Err(format!(
-                    "the data has only one experiment ({}); holding it out leaves none to fit — record at least two experiments, or give no holdout to fit and judge on the same one (no independent check)",
-                    names()
-                ));
-            }
-            if h.len() == n {
-                return Err(format!(
-                    "every experiment is held out ({}), which leaves zero estimation samples; hold out at most {} of the {n}",
-                    names(),
-                    n - 1
-                ));
-            }
-            h.to_vec()
-        }
-        _ if n >= 2 => vec![n - 1],
-        _ => {
-            warnings.push(format!(
-                "only one experiment ({}): it is both estimation and held-out data, so the held-out gains and significance are optimistic (no independent check); record at least two experiments",
-                names()
-            ));
-            return Ok((vec![0], vec![0]));
-        }
-    };
-    let est = (0..n).filter(|i| !held.contains(i)).collect();
-    Ok((est, held))
 }

@@ -58,10 +58,14 @@
 //!
 //! [`golden_section`] is a derivative-free alternative for 1-parameter fits.
 
-use nalgebra::{DMatrix, DVector};
+use evaluator::{cost_of, jacobian, Evaluator};
+use nalgebra::DVector;
+use normal_equations::{covariance, solve_free};
 
 mod bounds;
+mod evaluator;
 mod golden;
+mod normal_equations;
 pub use bounds::{Bound, Scale};
 pub use golden::golden_section;
 
@@ -156,176 +160,6 @@ const SHRINK_AFTER_REJECTION: f64 = 0.5;
 
 /// The batch residual callback: `&dyn Fn(&[Vec<f64>]) -> Vec<Option<Vec<f64>>>`.
 pub type BatchFn<'a> = &'a dyn Fn(&[Vec<f64>]) -> Vec<Option<Vec<f64>>>;
-
-struct Evaluator<'a> {
-    f: BatchFn<'a>,
-    bounds: &'a [Bound],
-    count: usize,
-    m: Option<usize>,
-}
-
-impl<'a> Evaluator<'a> {
-    fn params(&self, u: &DVector<f64>) -> Vec<f64> {
-        self.bounds
-            .iter()
-            .zip(u.iter())
-            .map(|(b, &ui)| b.from_unit(ui))
-            .collect()
-    }
-
-    /// Evaluates a batch of normalised points; invalid results become `None`.
-    fn eval(&mut self, us: &[DVector<f64>]) -> Vec<Option<DVector<f64>>> {
-        if us.is_empty() {
-            return Vec::new();
-        }
-        let ps: Vec<Vec<f64>> = us.iter().map(|u| self.params(u)).collect();
-        self.count += ps.len();
-        let mut out = (self.f)(&ps);
-        out.resize(ps.len(), None);
-        out.into_iter()
-            .map(|r| {
-                let r = r?;
-                if r.is_empty() || r.iter().any(|v| !v.is_finite()) {
-                    return None;
-                }
-                match self.m {
-                    Some(m) if m != r.len() => return None,
-                    None => self.m = Some(r.len()),
-                    _ => {}
-                }
-                Some(DVector::from_vec(r))
-            })
-            .collect()
-    }
-}
-
-fn cost_of(r: &DVector<f64>) -> f64 {
-    0.5 * r.norm_squared()
-}
-
-/// Forward-difference Jacobian in the normalised space. If `base` is `None`
-/// the base point is evaluated in the same batch. Returns the base residuals,
-/// the Jacobian and the number of columns that could not be evaluated.
-fn jacobian(
-    ev: &mut Evaluator,
-    u: &DVector<f64>,
-    base: Option<&DVector<f64>>,
-    h: f64,
-    max_evals: usize,
-) -> Result<(DVector<f64>, DMatrix<f64>, usize), String> {
-    let n = u.len();
-    let steps: Vec<f64> = (0..n).map(|j| if u[j] + h <= 1.0 { h } else { -h }).collect();
-    let mut pts = Vec::with_capacity(n + 1);
-    if base.is_none() {
-        pts.push(u.clone());
-    }
-    for j in 0..n {
-        let mut p = u.clone();
-        p[j] = (p[j] + steps[j]).clamp(0.0, 1.0);
-        pts.push(p);
-    }
-    let mut res = ev.eval(&pts);
-    let r0 = match base {
-        Some(r) => r.clone(),
-        None => match res.remove(0) {
-            Some(r) => r,
-            None => {
-                return Err("evaluation at the starting point failed \
-                            (None, non-finite or empty residuals)"
-                    .to_string())
-            }
-        },
-    };
-    let m = r0.len();
-    let mut jac = DMatrix::zeros(m, n);
-    let mut failed = Vec::new();
-    for (j, r) in res.into_iter().enumerate() {
-        match r {
-            Some(r) => jac.set_column(j, &((r - &r0) / steps[j])),
-            None => failed.push(j),
-        }
-    }
-    let mut zeroed = 0;
-    if !failed.is_empty() {
-        if ev.count + failed.len() <= max_evals {
-            let pts: Vec<DVector<f64>> = failed
-                .iter()
-                .map(|&j| {
-                    let mut p = u.clone();
-                    p[j] = (p[j] - steps[j]).clamp(0.0, 1.0);
-                    p
-                })
-                .collect();
-            let res = ev.eval(&pts);
-            for (&j, r) in failed.iter().zip(res) {
-                match r {
-                    Some(r) => jac.set_column(j, &((r - &r0) / -steps[j])),
-                    None => zeroed += 1,
-                }
-            }
-        } else {
-            zeroed = failed.len();
-        }
-    }
-    Ok((r0, jac, zeroed))
-}
-
-/// Solves `(A_FF + λ diag(d_F)) x = rhs_F` on the free set; returns the full
-/// vector (zeros on fixed entries).
-fn solve_free(
-    a: &DMatrix<f64>,
-    rhs: &DVector<f64>,
-    d: Option<(&DVector<f64>, f64)>,
-    free: &[usize],
-) -> Option<DVector<f64>> {
-    let k = free.len();
-    let mut mat = DMatrix::zeros(k, k);
-    let mut b = DVector::zeros(k);
-    for (i, &fi) in free.iter().enumerate() {
-        b[i] = rhs[fi];
-        for (j, &fj) in free.iter().enumerate() {
-            mat[(i, j)] = a[(fi, fj)];
-        }
-        if let Some((d, lambda)) = d {
-            mat[(i, i)] += lambda * d[fi];
-        }
-    }
-    let x = match mat.clone().cholesky() {
-        Some(c) => c.solve(&b),
-        None => mat.lu().solve(&b)?,
-    };
-    if x.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let mut full = DVector::zeros(a.nrows());
-    for (i, &fi) in free.iter().enumerate() {
-        full[fi] = x[i];
-    }
-    Some(full)
-}
-
-fn covariance(jac: &DMatrix<f64>, cost: f64, bounds: &[Bound], u: &DVector<f64>) -> Option<Vec<Vec<f64>>> {
-    let (m, n) = jac.shape();
-    if m <= n || !cost.is_finite() {
-        return None;
-    }
-    let s2 = 2.0 * cost / (m - n) as f64;
-    let inv = jac.tr_mul(jac).cholesky()?.inverse();
-    let t: Vec<f64> = (0..n).map(|i| bounds[i].dp_du(u[i])).collect();
-    let mut c = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for k in 0..n {
-            c[i][k] = s2 * inv[(i, k)] * t[i] * t[k];
-            if !c[i][k].is_finite() {
-                return None;
-            }
-        }
-        if c[i][i] < 0.0 {
-            return None;
-        }
-    }
-    Some(c)
-}
 
 fn failure(x0: &[f64], bounds: &[Bound], evaluations: usize, message: String) -> FitResult {
     FitResult {
