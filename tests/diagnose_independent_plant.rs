@@ -175,7 +175,10 @@ fn independent_plant_names_a_common_load_error() {
 /// A flexible boom (bending compliance 1.55e-7 1/(N m^2), the value of
 /// the finer plant's table; the plant's chain of four segments is
 /// `tests/plants/segment_chain.py`): flexibility named first and alone,
-/// the planted compliance inside its interval.
+/// the planted compliance inside its interval. Measured: 1.5590e-7
+/// [1.5479e-7, 1.5701e-7], 99 % of the excess explained (1210.8 -> 14.4
+/// noise variances per sample); before the model's flexible boom got its
+/// own mechanical sub-steps, 1.5678e-7 and 93 % (-> 78.9).
 #[test]
 fn independent_plant_names_the_flexibility() {
     let planted = 1.55e-7;
