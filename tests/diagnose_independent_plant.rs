@@ -9,9 +9,14 @@
 //! user runs it: `cranesim diagnose --model boom --measured plant.csv --map
 //! map.toml --json`.
 //!
+//! With `geometry.bending_compliance` planted the plant's boom beyond the
+//! rod eye is its own chain of finite segments
+//! (`tests/plants/segment_chain.py`, Lagrange in absolute angles).
+//!
 //! Without anything planted the independent plant and cranesim's boom at a
 //! 0.5 ms step differ by 0.92 bar rms in p2 over the full-stroke cycle
-//! (1.5 bar while lowering, the limit cycle), 0.06 mm in x (README).
+//! (1.5 bar while lowering, the limit cycle), 0.06 mm in x; flexible at
+//! 1.55e-7 1/(N m^2), by 0.88 bar and 0.04 mm (README).
 
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};

@@ -23,9 +23,12 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 BIN = os.environ.get("CRANESIM_BIN", "cranesim")
 DRIVER = ROOT / "examples" / "dask" / "run_shards.py"
-# 4 shards of 32 boom cycles: ~2 s each on one core (16 cycles/s), long
-# enough to kill a worker inside one after its first 0.3 s checkpoint.
-SCENARIO, CYCLES, SHARDS = "boom-robustness", 128, 4
+# 4 shards of 64 boom cycles, checkpoints every 0.1 s: a kill lands inside
+# a shard after its first checkpoint whatever the machine's speed. With 32
+# cycles and 0.3 s, a fast moment of the CI machine (64 cycles/s per core,
+# 0.5 s a shard) left a window too short for the 20 Hz poll below, and the
+# test timed out waiting for it.
+SCENARIO, CYCLES, SHARDS, CHECKPOINT_S = "boom-robustness", 256, 4, 0.1
 
 
 def _data(table):
@@ -104,7 +107,7 @@ def test_shards_on_dask_with_a_killed_worker_equal_the_single_machine_run(tmp_pa
     driver = subprocess.Popen(
         [
             sys.executable, str(DRIVER), SCENARIO, "--cycles", str(CYCLES), "--shards", str(SHARDS),
-            "--outdir", str(outdir), "--scheduler", address, "--checkpoint-interval", "0.3", "--json",
+            "--outdir", str(outdir), "--scheduler", address, "--checkpoint-interval", str(CHECKPOINT_S), "--json",
         ],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
