@@ -18,7 +18,10 @@
 //!   more than [`SPIKE_RANGE_FACTOR`] × that range and by more than
 //!   [`SPIKE_SIGMAS`] robust noise sigmas ([`spikes`]); the range is
 //!   floored at [`SPIKE_SPAN_FRACTION`] × the robust span and at twice the
-//!   series' resolution (noise-free or quantised data). Physics stays
+//!   series' resolution (noise-free or quantised data). Within
+//!   [`SPIKE_REACH`] of either end, where one side is cut short, the
+//!   neighbourhood keeps the nearest samples of the other side too (there
+//!   only a one-sample glitch is found). Physics stays
 //!   inside: a step, a ramp or an oscillation, even one aliased by coarse
 //!   sampling, spans its neighbourhood; the sharpest transients of the
 //!   boom's replays (p1 when the valves open) exceed it by at most 2.0 x,
@@ -131,9 +134,23 @@ fn resolution(y: &[f64]) -> f64 {
 
 /// The neighbourhood of sample `i` in the spike test: the samples
 /// [`SPIKE_GAP`] + 1 to [`SPIKE_REACH`] steps away on either side.
+///
+/// Within [`SPIKE_REACH`] of an end of the series one side is cut short;
+/// there the other side keeps its nearest samples too. A one-sided range
+/// taken beyond the gap misreads a smooth turn near the end: the flexible
+/// boom ringing at 1.9 Hz as the record ends put its last p2 sample 4.1
+/// ranges above samples 4 to 10 before it. So at an end only a glitch of
+/// one sample is found.
 fn neighbourhood(y: &[f64], i: usize) -> Vec<f64> {
-    let left = i.saturating_sub(SPIKE_REACH)..i.saturating_sub(SPIKE_GAP);
-    let right = (i + SPIKE_GAP + 1).min(y.len())..(i + SPIKE_REACH + 1).min(y.len());
+    let n = y.len();
+    let left_end = if i + SPIKE_REACH >= n {
+        i
+    } else {
+        i.saturating_sub(SPIKE_GAP)
+    };
+    let right_start = if i < SPIKE_REACH { i + 1 } else { i + SPIKE_GAP + 1 };
+    let left = i.saturating_sub(SPIKE_REACH)..left_end;
+    let right = right_start.min(n)..(i + SPIKE_REACH + 1).min(n);
     y[left].iter().chain(&y[right]).copied().collect()
 }
 
