@@ -10,6 +10,17 @@ fn run(prm: &BoomParams, record: Option<f64>) -> CycleOutput {
     simulate(prm, &RunOptions::recording(record)).expect("cycle completes")
 }
 
+/// Largest change of `channel` from its first sample before the lift
+/// starts (t < 0.9 s; the duty cycle moves at 1 s).
+fn drift_while_holding(out: &CycleOutput, channel: &str) -> f64 {
+    let rec = &out.recording;
+    let (t, c) = (&rec.time, rec.channel(channel).unwrap());
+    (0..t.len())
+        .filter(|&k| t[k] < 0.9)
+        .map(|k| (c[k] - c[0]).abs())
+        .fold(0.0, f64::max)
+}
+
 fn with(sets: &[(&str, f64)]) -> BoomParams {
     let mut p = BoomParams::default();
     for (k, v) in sets {
@@ -66,26 +77,13 @@ fn starts_at_rest() {
     for compliance in [0.0, 1.55e-7] {
         let prm = with(&[("geometry.bending_compliance", compliance)]);
         let out = run(&prm, Some(0.005));
-        let rec = &out.recording;
-        let (x, p2) = (rec.channel("x").unwrap(), rec.channel("p2").unwrap());
-        let t = &rec.time;
-        let drift = |c: &[f64]| {
-            (0..t.len())
-                .filter(|&k| t[k] < 0.9)
-                .map(|k| (c[k] - c[0]).abs())
-                .fold(0.0, f64::max)
-        };
+        let (x, p2) = (drift_while_holding(&out, "x"), drift_while_holding(&out, "p2"));
         // 1 um: the oil column alone would settle a 1 % load error by ~0.01 mm.
-        assert!(
-            drift(x) < 1e-6,
-            "compliance {compliance}: x drifts {} m while holding",
-            drift(x)
-        );
+        assert!(x < 1e-6, "compliance {compliance}: x drifts {x} m while holding");
         // 10 Pa: 1e-5 of the 1 bar sensor noise's square would show; 1e-6 of p2.
         assert!(
-            drift(p2) < 10.0,
-            "compliance {compliance}: p2 drifts {} Pa while holding",
-            drift(p2)
+            p2 < 10.0,
+            "compliance {compliance}: p2 drifts {p2} Pa while holding"
         );
     }
 }
@@ -265,11 +263,6 @@ fn a_flexible_boom_too_light_for_its_step_is_refused() {
     assert!(err.contains("at least 12"), "{err}");
     let mut prm = with(&light);
     prm.set("numerics.flexible_substeps", 12.0).unwrap();
-    let out = run(&prm, Some(0.005));
-    let (t, p2) = (&out.recording.time, out.recording.channel("p2").unwrap());
-    let drift = (0..t.len())
-        .filter(|&k| t[k] < 0.9)
-        .map(|k| (p2[k] - p2[0]).abs())
-        .fold(0.0, f64::max);
+    let drift = drift_while_holding(&run(&prm, Some(0.005)), "p2");
     assert!(drift < 10.0, "p2 drifts {drift} Pa while holding");
 }

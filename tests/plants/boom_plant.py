@@ -215,6 +215,10 @@ class Boom:
         r, b = self.r, self.b
         return math.sqrt(r * r + b * b + 2 * r * b * math.sin(th))
 
+    def dl_dtheta(self, th):
+        """Lever of the cylinder about A: dl/dtheta [m]."""
+        return self.r * self.b * math.cos(th) / self.length(th)
+
     def angle(self, x):
         r, b = self.r, self.b
         l = self.lmin + x
@@ -287,9 +291,8 @@ class Boom:
         th, om, p1, p2, p3, us, vs = y[:7]
         pv = q["fluid.vapour_pressure"]
         p1e, p2e, p3e = max(p1, pv), max(p2, pv), max(p3, pv)
-        l = self.length(th)
-        dl = self.r * self.b * math.cos(th) / l  # dl/dtheta [m]
-        x, v = l - self.lmin, dl * om
+        dl = self.dl_dtheta(th)
+        x, v = self.length(th) - self.lmin, dl * om
         # Spool, paper II eq. 1 (second order, limiter at +-1), after the dead band.
         u = self.u_ref(t)
         db = q["dcv.command_deadband"]
@@ -364,8 +367,7 @@ class Boom:
             # The chain's exact static deflection; the cylinder holds its moment.
             phi = self.chain.static_relative_angles(th, G)
             alpha = th + np.concatenate(([0.0], np.cumsum(phi)))
-            dl = self.r * self.b * math.cos(th) / l
-            f = -self.chain.gravity_moment(alpha, G) / dl
+            f = -self.chain.gravity_moment(alpha, G) / self.dl_dtheta(th)
             extra = list(alpha[1:]) + [0.0] * self.chain.n
         y = [th, 0.0, 0.0, f / self.ap, 0.0, 0.0, 0.0] + extra
         if self.lag > 0:

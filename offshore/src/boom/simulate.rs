@@ -60,6 +60,11 @@ pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
     Ok(())
 }
 
+/// Mechanical steps per numerics.dt of the flexible boom (at least 1).
+fn flexible_substeps(prm: &BoomParams) -> f64 {
+    prm.numerics.flexible_substeps.round().max(1.0)
+}
+
 /// The flexible boom's parameters with its own, shorter mechanical step:
 /// numerics.dt / numerics.flexible_substeps, and as many hydraulic substeps
 /// per mechanical step as keep the hydraulic step at most numerics.dt /
@@ -67,7 +72,7 @@ pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
 /// step-halving checks keep their meaning.
 fn flexible_stepping(prm: &BoomParams) -> BoomParams {
     let mut p = prm.clone();
-    let n = prm.numerics.flexible_substeps.round().max(1.0);
+    let n = flexible_substeps(prm);
     p.numerics.dt = prm.numerics.dt / n;
     p.numerics.substeps = (prm.numerics.substeps.round().max(1.0) / n).ceil();
     p
@@ -84,8 +89,7 @@ fn check_flexible_step(prm: &BoomParams, x0: f64) -> Result<(), ModelError> {
     if omega * h <= FLEXIBLE_STABLE_OMEGA_H {
         return Ok(());
     }
-    let needed =
-        (omega * h * prm.numerics.flexible_substeps.round().max(1.0) / FLEXIBLE_STABLE_OMEGA_H).ceil();
+    let needed = (omega * h * flexible_substeps(prm) / FLEXIBLE_STABLE_OMEGA_H).ceil();
     Err(ModelError::Invalid(format!(
         "the flexible boom's mechanical step {h:.3e} s (numerics.dt / numerics.flexible_substeps) is above the stability limit {:.3e} s of its root part on the oil column ({omega:.0} rad/s at stroke {x0} m): raise numerics.flexible_substeps to at least {needed} (allowed [1, 100]) or lower numerics.dt",
         FLEXIBLE_STABLE_OMEGA_H / omega
@@ -100,8 +104,9 @@ pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, Mode
 /// Runs the boom driven by `drive`.
 pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
     validate(prm)?;
+    let flexible = prm.geometry.bending_compliance > 0.0;
     let substepped;
-    let prm = if prm.geometry.bending_compliance > 0.0 {
+    let prm = if flexible {
         substepped = flexible_stepping(prm);
         &substepped
     } else {
@@ -118,7 +123,7 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     let duration = commander.duration(prm);
     let steps = (duration / dt).round() as usize;
     let x0 = commander.initial_stroke(prm);
-    if prm.geometry.bending_compliance > 0.0 {
+    if flexible {
         check_flexible_step(prm, x0)?;
     }
     let mut boom = build_mechanism(prm, x0);
