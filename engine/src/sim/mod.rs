@@ -5,8 +5,9 @@
 //! Stepping scheme (used by every crane model; DESIGN.md Numerics):
 //! 1. read the cylinder strokes and stroke rates from the rapier bodies at t_n;
 //! 2. integrate the hydraulic states over [t_n, t_n + dt] in `substeps`
-//!    linearly implicit Euler steps ([`implicit`]), the strokes moving
-//!    linearly at the rate of step 1;
+//!    linearly implicit Euler steps ([`implicit`]; the boom's default is
+//!    the second-order [`Rosenbrock2`] with its inputs moving within each
+//!    substep), the strokes moving linearly at the rate of step 1;
 //! 3. apply the cylinder forces from the new pressures and step rapier.
 //!
 //! Steps 2–3 form a symplectic-Euler-like partitioned scheme for the
@@ -22,7 +23,7 @@ pub mod model;
 pub mod recorder;
 pub mod stream;
 
-pub use implicit::LinearlyImplicitEuler;
+pub use implicit::{LinearlyImplicitEuler, Rosenbrock2, StiffScheme};
 pub use model::{
     preset_overrides, CycleOutput, Metric, Model, ModelError, PlausibleRange, Preset, ReplayChannels,
     ReplayInput, RunOptions, DEFAULT_MAX_RECORDED_VALUES,

@@ -53,6 +53,8 @@ pub struct Commander<'a> {
     profile: TrapezoidalProfile,
     feedforward: Feedforward,
     pi: PiController,
+    /// The PI's output of the latest [`Commander::command`] [-], held until the next.
+    feedback: f64,
 }
 
 /// Reference and command at one instant.
@@ -79,6 +81,7 @@ impl<'a> Commander<'a> {
             profile: reference_profile(prm),
             feedforward,
             pi,
+            feedback: 0.0,
         }
     }
 
@@ -104,26 +107,39 @@ impl<'a> Commander<'a> {
             Drive::DutyCycle => {
                 let x_ref = self.profile.position(t);
                 let v_ref = self.profile.velocity(t);
-                let u = self.feedforward.command(v_ref) + self.pi.update(x_ref - x, dt);
+                self.feedback = self.pi.update(x_ref - x, dt);
+                let u = self.feedforward.command(v_ref) + self.feedback;
                 Command {
                     x_ref,
                     v_ref,
                     u_ref: u.clamp(-1.0, 1.0),
                 }
             }
+            Drive::Replay { .. } => Command {
+                x_ref: f64::NAN,
+                v_ref: f64::NAN,
+                u_ref: self.valve_command(t),
+            },
+        }
+    }
+
+    /// The valve command [-] at time `t` [s] within the current step: the
+    /// feedforward of the reference velocity at `t` with the PI's output of
+    /// the latest [`Commander::command`] held, or the recorded command
+    /// interpolated linearly at `t`. The hydraulic substeps evaluate it at
+    /// their midpoints, so the sampled command is second order in the step
+    /// (a command held from the step's start lags by half a step).
+    pub fn valve_command(&self, t: f64) -> f64 {
+        let u = match self.drive {
+            Drive::DutyCycle => self.feedforward.command(self.profile.velocity(t)) + self.feedback,
             Drive::Replay { dt: ts, u_ref, .. } => {
-                // Linear interpolation of the recorded command.
                 let s = (t / ts).max(0.0);
                 let k = (s.floor() as usize).min(u_ref.len() - 1);
                 let k1 = (k + 1).min(u_ref.len() - 1);
                 let w = (s - k as f64).clamp(0.0, 1.0);
-                let u = u_ref[k] * (1.0 - w) + u_ref[k1] * w;
-                Command {
-                    x_ref: f64::NAN,
-                    v_ref: f64::NAN,
-                    u_ref: u.clamp(-1.0, 1.0),
-                }
+                u_ref[k] * (1.0 - w) + u_ref[k1] * w
             }
-        }
+        };
+        u.clamp(-1.0, 1.0)
     }
 }

@@ -11,7 +11,7 @@ use super::params::BoomParams;
 use super::sensors::SensorModel;
 use engine::control::Feedforward;
 use engine::hydraulics::{apply_command_deadband, cbv_flow, Cavitation, SpoolState, SpoolStepCoefficients};
-use engine::sim::{CycleOutput, LinearlyImplicitEuler, ModelError, Recorder, RunOptions};
+use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions, StiffScheme};
 
 /// Standard gravity [m/s^2] (ISO 80000-3).
 pub const GRAVITY: f64 = 9.80665;
@@ -96,6 +96,15 @@ fn check_flexible_step(prm: &BoomParams, x0: f64) -> Result<(), ModelError> {
     )))
 }
 
+/// The order (1 or 2) of the hydraulic-mechanical stepping, numerics.scheme.
+fn scheme_order(prm: &BoomParams) -> usize {
+    if prm.numerics.scheme >= 1.5 {
+        2
+    } else {
+        1
+    }
+}
+
 /// Runs one duty cycle.
 pub fn simulate(prm: &BoomParams, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
     simulate_with(prm, Drive::DutyCycle, opts)
@@ -135,7 +144,8 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     p[PC] = prm.dcv.p0 + prm.dcv.k_c;
     let mut spool = SpoolState::default();
     let spool_k = SpoolStepCoefficients::new(h, &prm.dcv.spool);
-    let integrator = LinearlyImplicitEuler { scale: [1e5; STATES] };
+    let integrator = StiffScheme::of_order(scheme_order(prm), [1e5; STATES]);
+    let second_order = integrator.order() >= 2;
     let mut cav = [Cavitation::default(); 3];
     let mut acc = Accumulators::new(&boom.mech);
     let windows = Windows::new(prm);
@@ -148,9 +158,13 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     let mut sensors = SensorModel::new(&prm.sensors, [x0, p[P1], p[P2], p[P3]]);
 
     let mut kin = boom.cylinder.kinematics(&boom.mech);
+    // The stroke rate of the step before, for the second-order rate at t.
+    let mut v_before = kin.rate;
     for n in 0..steps {
         let t = n as f64 * dt;
         opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
+        // kin.rate is the rate over the step just taken, v(t - dt/2) in
+        // the leapfrog's staggering.
         let (x, v) = (kin.length - l_min, kin.rate);
         let Command { x_ref, v_ref, u_ref } = commander.command(t, x, dt);
         let u_valve = apply_command_deadband(u_ref, prm.dcv.command_deadband);
@@ -189,9 +203,18 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
 
         // Mechanics over [t, t + dt] with the cylinder force of the pressures
         // at t (a kick with forces at integer times, as Stormer-Verlet).
+        // The velocity-dependent forces (friction, end-stop damping) take
+        // the rate at t: second order, v(t) = (3 v(t - dt/2) - v(t - 3dt/2))/2
+        // (linear extrapolation of the half-step rates, O(dt^2)); first
+        // order, v(t - dt/2) itself, half a step late. Measured through
+        // plant (iii) at 5 ms: a planted Stribeck hump's effect on p2 is
+        // 27-31 % off in the first-order scheme (1.64 of 5.30 bar rms in
+        // the full stroke) and 15-21 % in this one.
+        let v_now = if second_order { 1.5 * v - 0.5 * v_before } else { v };
+        v_before = v;
         let fh = cyl.hydraulic_force(p[P2], p[P3]);
-        let f_fric = cyl.friction_force(v, fh);
-        let f_end = cyl.end_stop_force(x, v);
+        let f_fric = cyl.friction_force(v_now, fh);
+        let f_end = cyl.end_stop_force(x, v_now);
         boom.mech.clear_forces();
         boom.cylinder.apply(&mut boom.mech, &kin, fh + f_fric + f_end);
         boom.mech.step();
@@ -213,11 +236,27 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
         // pressures at integer times, stroke rate at half steps).
         let v_half = dx / dt;
         for k in 0..substeps {
-            let x_end = x + v_half * ((k + 1) as f64 * h);
+            let x_start = x + v_half * (k as f64 * h);
+            let x_end = x_start + v_half * h;
+            // Second order: the command at the substep's midpoint (held
+            // over the substep, the midpoint rule); first order, the
+            // command at t held over the whole step.
+            let u_valve = if second_order {
+                let t_mid = t + (k as f64 + 0.5) * h;
+                apply_command_deadband(commander.valve_command(t_mid), prm.dcv.command_deadband)
+            } else {
+                u_valve
+            };
+            let u_start = spool.position;
             spool.step_with(u_valve, &spool_k);
             let u = spool.position;
             let before = p;
-            if !integrator.step(&mut p, h, |s| circuit_flows(prm, s, u, x_end, v_half).rates) {
+            // Spool and stroke move linearly within the substep (exact at its ends).
+            let rates = |s: f64, state: &[f64; STATES]| {
+                let (us, xs) = (u_start + s * (u - u_start), x_start + s * (x_end - x_start));
+                circuit_flows(prm, state, us, xs, v_half).rates
+            };
+            if !integrator.step(&mut p, h, rates) {
                 return Err(ModelError::Diverged {
                     time: t,
                     reason: "singular hydraulic Jacobian".into(),
