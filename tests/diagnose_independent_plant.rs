@@ -180,14 +180,10 @@ fn independent_plant_names_a_common_load_error() {
 /// A flexible boom (bending compliance 1.55e-7 1/(N m^2), the value of
 /// the finer plant's table; the plant's chain of four segments is
 /// `tests/plants/segment_chain.py`): flexibility named first and alone,
-/// the planted compliance inside its interval. Measured: 1.5593e-7
-/// [1.5492e-7, 1.5694e-7], 99 % of the excess explained (1219.9 -> 14.0
-/// noise variances per sample); with the first-order scheme 1.5590e-7
-/// [1.5479e-7, 1.5701e-7]; before the model's flexible boom got its own
-/// mechanical sub-steps, 1.5678e-7 and 93 % (-> 78.9). The second-order
-/// scheme narrowed the step error (the fit at 2.5 ms: 1.5556e-7) until
-/// the planted value fell outside; the step error of two Gauss-Newton
-/// steps and the largest of the folds' (not their mean) bring it back in.
+/// the planted compliance inside its interval. Measured: 1.5590e-7
+/// [1.5479e-7, 1.5701e-7], 99 % of the excess explained (1210.8 -> 14.4
+/// noise variances per sample); before the model's flexible boom got its
+/// own mechanical sub-steps, 1.5678e-7 and 93 % (-> 78.9).
 #[test]
 fn independent_plant_names_the_flexibility() {
     let planted = 1.55e-7;

@@ -266,3 +266,49 @@ fn a_flexible_boom_too_light_for_its_step_is_refused() {
     let drift = drift_while_holding(&run(&prm, Some(0.005)), "p2");
     assert!(drift < 10.0, "p2 drifts {drift} Pa while holding");
 }
+
+/// The second-order scheme (numerics.scheme = 2: ROS2 hydraulic substeps,
+/// the command at their midpoints, friction at the extrapolated rate)
+/// converges faster than the first-order one. The p2 trace of the
+/// default cycle against a reference at 0.3125 ms (order 2): measured rms
+/// 9.76 / 4.55 / 2.07 bar for order 1 and 5.43 / 2.12 / 0.84 bar for
+/// order 2 at 5 / 2.5 / 1.25 ms. Asserted: order 2 below 0.6 x order 1's
+/// error at each step (measured 0.56, 0.47, 0.41), and its error falling
+/// by more than 2.35 x from 2.5 to 1.25 ms (measured 2.53; order 1 2.20,
+/// which the bound separates: exactly first order would be 2, second 4,
+/// the non-smooth valves and cavitation keep it between).
+#[test]
+fn the_second_order_scheme_converges_faster() {
+    let p2 = |dt: f64, scheme: f64| {
+        let prm = with(&[("numerics.dt", dt), ("numerics.scheme", scheme)]);
+        run(&prm, Some(0.01)).recording.channel("p2").unwrap().to_vec()
+    };
+    let reference = p2(3.125e-4, 2.0);
+    let error = |y: Vec<f64>| {
+        let n = y.len().min(reference.len());
+        let ss: f64 = (0..n).map(|k| (y[k] - reference[k]).powi(2)).sum();
+        (ss / n as f64).sqrt()
+    };
+    let steps = [5e-3, 2.5e-3, 1.25e-3];
+    let first: Vec<f64> = steps.iter().map(|&dt| error(p2(dt, 1.0))).collect();
+    let second: Vec<f64> = steps.iter().map(|&dt| error(p2(dt, 2.0))).collect();
+    for k in 0..steps.len() {
+        assert!(
+            second[k] < 0.6 * first[k],
+            "at {} s: order 2 {} Pa, order 1 {} Pa",
+            steps[k],
+            second[k],
+            first[k]
+        );
+    }
+    let fall = second[1] / second[2];
+    assert!(
+        fall > 2.35,
+        "order 2 error falls {fall} x per halving ({second:?})"
+    );
+    assert!(
+        first[1] / first[2] < 2.35,
+        "order 1 falls {} x",
+        first[1] / first[2]
+    );
+}

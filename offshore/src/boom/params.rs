@@ -84,12 +84,12 @@ parameters! {
     pub struct Numerics {
         /// Mechanical (rapier) step
         dt: "s" = 5.0e-3, [1.0e-5, 2.0e-2], "convergence test: halving changes headline metrics < 1 % (oscillation levels < 5 %)";
-        /// Order of the stepping (1 or 2). 2: Rosenbrock ROS2 hydraulic
-        /// substeps with the command at their midpoints and the friction at
-        /// the rate extrapolated to the step's start; 1: linearly implicit
-        /// Euler with the inputs held, the friction at the rate half a step
-        /// late (the scheme before 2026-12-24)
-        scheme: "-" = 2.0, [1.0, 2.0], "measured through plant (iii), full/low/high strokes: p2 within 2.7/0.8/4.2 bar rms of the plant at 5 ms and 0.9/0.3/1.7 at 2.5 ms (order 1: 4.0/0.5/8.1 and 1.6/0.3/3.8); a planted Stribeck hump's effect on p2 15-21 % off at 5 ms (order 1: 27-31 %); README Numerics";
+        /// Order of the stepping (1 or 2). 1: linearly implicit Euler
+        /// hydraulic substeps with the inputs held, the friction at the rate
+        /// half a step late; 2: Rosenbrock ROS2 substeps with the command at
+        /// their midpoints and the friction at the rate extrapolated to the
+        /// step's start (README Numerics)
+        scheme: "-" = 1.0, [1.0, 2.0], "measured through plant (iii), full/low/high strokes: order 2 brings p2 within 2.7/0.8/4.2 bar rms of the plant at 5 ms (order 1: 4.0/0.5/8.1), but the diagnosis's intervals, which carry no model-form term, then narrow below three model-form biases of its confusion tables (a wrong cause named once); 1 stays the default the diagnosis was validated with, README Numerics";
         /// Hydraulic substeps per mechanical step (linearly implicit Euler or ROS2)
         substeps: "-" = 5.0, [1.0, 1000.0], "convergence test: hydraulic substep 1 ms resolves the 30 rad/s spool and the CBV; implicit, so the stiff check-valve modes stay stable";
         /// Mechanical steps per numerics.dt of the flexible boom (geometry.bending_compliance > 0)

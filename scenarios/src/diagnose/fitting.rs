@@ -258,18 +258,17 @@ pub fn fit(
         intervals,
         step_error,
         cost_estimation: 2.0 * res.cost,
-        evaluations: res.evaluations + paths.len() + 3 + 2 * usize::from(has_step),
+        evaluations: res.evaluations + paths.len() + 2 + usize::from(has_step),
     }
 }
 
 /// Change of the fitted parameters [their units] when the replay changes
 /// from `ev` to each of `perturbed` (the initial state moved by one
-/// standard uncertainty; the step halved): two Gauss–Newton steps of the
-/// refit, theta_1 = theta - (J^T J)^-1 J^T (r_perturbed(theta) - r0) and
-/// theta_2 from theta_1 alike, J by forward differences at the solution
-/// `theta`, `r0` the residuals there. One Jacobian (n replays) for all,
-/// then two replays per perturbation, in parallel; infinite where a
-/// replay fails.
+/// standard uncertainty; the step halved): the Gauss–Newton response
+/// (J^T J)^-1 J^T (r_perturbed - r0), J by forward differences at the
+/// solution `theta`, `r0` the residuals there. One Jacobian (n replays)
+/// for all, then one replay per perturbation, in parallel; infinite where
+/// a replay fails.
 fn sensitivity(
     ev: &Evaluator,
     est: &[usize],
@@ -324,34 +323,17 @@ fn sensitivity(
     let normal: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| dot(&cols[i], &cols[j])).collect())
         .collect();
-    // One Gauss-Newton step of the refit under a perturbation from theta,
-    // the Jacobian of the unperturbed fit (J^T r0 = 0 at its minimum).
-    let gauss_newton = |from: &[f64], r: &[f64]| -> Option<Vec<f64>> {
-        let d: Vec<f64> = r.iter().zip(&r0).map(|(a, b)| a - b).collect();
-        let mut a = normal.clone();
-        let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
-        let step = solve_small(&mut a, &mut b)?;
-        Some(from.iter().zip(&step).map(|(t, s)| t - s).collect())
-    };
-    let first: Vec<Option<Vec<f64>>> = moved
+    moved
         .into_iter()
-        .map(|rs| rs.and_then(|rs| gauss_newton(theta, &rs)))
-        .collect();
-    // A second step, replayed at the first one's point: the refit's cost
-    // is not quadratic in the oscillating records (the flexible boom
-    // through plant (iii): the second step raised two folds' estimates
-    // from 1.4e-10 to 2.5e-10 1/(N m^2), the third from 7.7e-10 to 7.9e-10).
-    perturbed
-        .par_iter()
-        .zip(first)
-        .map(|(p, th1)| {
-            let th1 = th1?;
-            let inside: Vec<f64> = th1.iter().zip(bounds).map(|(t, b)| t.clamp(b.lo, b.hi)).collect();
-            let (r1, _) = p.residuals(est, &overrides(paths, &inside), None)?;
-            gauss_newton(&inside, &r1)
-        })
-        .map(|th2| {
-            th2.map(|t| t.iter().zip(theta).map(|(a, b)| (a - b).abs()).collect())
+        .map(|rs| {
+            let Some(rs) = rs else {
+                return vec![f64::INFINITY; n];
+            };
+            let d: Vec<f64> = rs.iter().zip(&r0).map(|(a, b)| a - b).collect();
+            let mut a = normal.clone();
+            let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
+            solve_small(&mut a, &mut b)
+                .map(|x| x.iter().map(|v| v.abs()).collect())
                 .unwrap_or_else(|| vec![f64::INFINITY; n])
         })
         .collect()

@@ -143,8 +143,7 @@ pub fn jackknife_half_width(values: &[f64]) -> f64 {
 /// folds: one fold as fitted; several (cross-validation) the mean of the
 /// fold values, the interval's half-width the mean statistical half-width
 /// of the folds and the jackknife spread of their values added in
-/// quadrature ([`jackknife_half_width`]), plus the largest step error of
-/// the folds, within the bounds.
+/// quadrature ([`jackknife_half_width`]), within the bounds.
 pub fn combine_folds(fits: &[Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, f64)>) {
     if let [only] = fits {
         return (only.values.clone(), only.intervals.clone());
@@ -156,12 +155,8 @@ pub fn combine_folds(fits: &[Fitted], bounds: &[Bound]) -> (Vec<f64>, Vec<(f64, 
             let mean = vals.iter().sum::<f64>() / k;
             // The folds' random parts (statistical, initial state) with
             // their jackknife spread in quadrature; the step error, a bias
-            // common to every fold, added linearly: the largest of the
-            // folds' estimates, as a bias is bounded, not averaged (the
-            // flexible boom through plant (iii): 2.5e-10, 7.9e-10 and
-            // 2.5e-10 1/(N m^2) in the three folds, the whole data's refit
-            // at half the step moving 3.7e-10, i.e. 7.4e-10 at first order).
-            let step = fits.iter().map(|f| f.step_error[j]).fold(0.0, f64::max);
+            // common to every fold, added linearly.
+            let step = fits.iter().map(|f| f.step_error[j]).sum::<f64>() / k;
             let stat = fits
                 .iter()
                 .map(|f| 0.5 * (f.intervals[j].1 - f.intervals[j].0) - f.step_error[j])
