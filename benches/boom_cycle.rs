@@ -20,6 +20,7 @@ fn main() {
     for (label, sets) in [
         ("default (dt 5 ms, 5 substeps)", vec![]),
         ("dt 2.5 ms, 5 substeps", vec![("numerics.dt", 2.5e-3)]),
+        ("dt 5 ms, second order (scheme 2)", vec![("numerics.scheme", 2.0)]),
         (
             "dt 5 ms, full compensator",
             vec![("dcv.compensator_model", 1.0), ("numerics.substeps", 50.0)],
