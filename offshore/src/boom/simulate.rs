@@ -237,7 +237,7 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
         let v_half = dx / dt;
         for k in 0..substeps {
             let x_start = x + v_half * (k as f64 * h);
-            let x_end = x_start + v_half * h;
+            let x_end = x + v_half * ((k + 1) as f64 * h);
             // Second order: the command at the substep's midpoint (held
             // over the substep, the midpoint rule); first order, the
             // command at t held over the whole step.
@@ -251,10 +251,12 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
             spool.step_with(u_valve, &spool_k);
             let u = spool.position;
             let before = p;
-            // Spool and stroke move linearly within the substep (exact at its ends).
+            // Spool and stroke move linearly within the substep; the form
+            // (1 - s) a + s b is exact at both ends, so the first-order
+            // scheme, which takes s = 1, sees u and x_end themselves.
             let rates = |s: f64, state: &[f64; STATES]| {
-                let (us, xs) = (u_start + s * (u - u_start), x_start + s * (x_end - x_start));
-                circuit_flows(prm, state, us, xs, v_half).rates
+                let lerp = |a: f64, b: f64| (1.0 - s) * a + s * b;
+                circuit_flows(prm, state, lerp(u_start, u), lerp(x_start, x_end), v_half).rates
             };
             if !integrator.step(&mut p, h, rates) {
                 return Err(ModelError::Diverged {
