@@ -130,14 +130,17 @@ fn simulate_writes_parquet_channels_with_units() {
 #[test]
 fn a_closed_stdout_pipe_ends_quietly() {
     use std::os::unix::process::ExitStatusExt;
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cranesim"))
+    // The reader is closed before the child starts: with a reader closed
+    // only after spawn, a fast child may fit its whole output in the pipe's
+    // buffer first and exit 0 (seen on CI's machine).
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_cranesim"))
         .args(["params", "knuckle"])
-        .stdout(std::process::Stdio::piped())
+        .stdout(writer)
         .stderr(std::process::Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(child.stdout.take()); // the reader closes before anything is read
-    let o = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
     const SIGPIPE: i32 = 13; // Linux
