@@ -350,6 +350,16 @@ impl<'a> Evaluator<'a> {
         Some(without_offsets(raw, offsets))
     }
 
+    /// The samples each of the experiments `which` contributes per
+    /// channel (its mask's), in the order [`Evaluator::residuals`] lays them
+    /// out within each channel's block.
+    pub fn record_lengths(&self, which: &[usize]) -> Vec<usize> {
+        which
+            .iter()
+            .map(|&i| self.experiments[i].mask.iter().filter(|&&m| m).count())
+            .collect()
+    }
+
     /// The measured series of channel `c` of experiment `i`.
     pub fn measured(&self, i: usize, c: usize) -> &[f64] {
         self.experiments[i].output(&self.channels[c].0).unwrap_or(&[])

@@ -4,7 +4,10 @@
 
 use super::evaluate::{without_offsets, Evaluator};
 use super::DiagnoseOptions;
-use engine::identify::fit::{confidence_interval, inflate, levenberg_marquardt, Bound, FitOptions, Scale};
+use engine::identify::fit::{
+    confidence_interval, hac_covariance, inflate, levenberg_marquardt, Bound, FitOptions, FitResult,
+    ResidualLayout, Scale,
+};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -62,6 +65,43 @@ pub fn correlation_inflation(r: &[f64]) -> f64 {
         f += 2.0 * c;
     }
     f
+}
+
+/// The fit's standard errors made to hold for the residuals it leaves,
+/// which through a rig are never white: what the model cannot reproduce
+/// (model-form error, a limit cycle's phase drift) stays as a slow,
+/// coherent misfit. Each standard error becomes the larger of the
+/// classical `s² (JᵀJ)⁻¹` one and the HAC sandwich's over the scores of
+/// all channels at each sample ([`hac_covariance`]: Newey–West with
+/// Andrews' bandwidth, lags within each experiment). Before, the whole
+/// covariance was scaled by the residuals' integrated autocorrelation
+/// ([`correlation_inflation`]), which stops at the first negative lag: an
+/// oscillating misfit gave a factor near 1 whatever its coherence, and the
+/// channels' common misfit counted once per channel.
+fn widen_for_correlated_residuals(res: &mut FitResult, ev: &Evaluator, est: &[usize]) {
+    let lengths = ev.record_lengths(est);
+    let layout = ResidualLayout {
+        channels: ev.channels.len(),
+        segments: &lengths,
+    };
+    match hac_covariance(res, layout) {
+        Some(hac) => {
+            for (i, se) in res.std_errors.iter_mut().enumerate() {
+                let ratio = (hac.std_errors[i] / *se).max(1.0);
+                if ratio.is_finite() {
+                    *se *= ratio;
+                    if let Some(c) = res.covariance.as_mut() {
+                        c[i].iter_mut().for_each(|v| *v *= ratio);
+                        c.iter_mut().for_each(|row| row[i] *= ratio);
+                    }
+                }
+            }
+        }
+        None => {
+            let inflation = correlation_inflation(&res.residuals);
+            inflate(res, inflation);
+        }
+    }
 }
 
 /// Points per parameter of the start scan (fewer for more parameters, so a
@@ -209,8 +249,7 @@ pub fn fit(
     };
     let mut res = levenberg_marquardt(&from_point, bounds, &batch, &fo);
     res.evaluations += scanned;
-    let inflation = correlation_inflation(&res.residuals);
-    inflate(&mut res, inflation);
+    widen_for_correlated_residuals(&mut res, ev, est);
     let at_solution = ev.residuals(est, &overrides(paths, &res.params), None);
     let offsets = at_solution
         .as_ref()
@@ -229,7 +268,9 @@ pub fn fit(
     let (has_shift, has_step) = (shifted.is_some(), halved.is_some());
     let perturbed: Vec<Evaluator> = shifted.into_iter().chain(halved).collect();
     // One response per perturbation present, in that order.
-    let mut moved = sensitivity(ev, est, paths, bounds, &res.params, r0, &perturbed).into_iter();
+    let columns = jacobian_columns(&res);
+    let own_jacobian = columns.is_some();
+    let mut moved = sensitivity(ev, est, paths, bounds, &res.params, r0, &perturbed, columns).into_iter();
     let mut response = |present: bool| {
         present
             .then(|| moved.next())
@@ -258,17 +299,41 @@ pub fn fit(
         intervals,
         step_error,
         cost_estimation: 2.0 * res.cost,
-        evaluations: res.evaluations + paths.len() + 2 + usize::from(has_step),
+        evaluations: res.evaluations + if own_jacobian { 0 } else { paths.len() } + 2 + usize::from(has_step),
     }
+}
+
+/// The fit's own Jacobian, column by column in parameter units
+/// (`∂r/∂p_i = ∂r/∂u_i / (dp_i/du_i)`), or `None` without one.
+fn jacobian_columns(res: &FitResult) -> Option<Vec<Vec<f64>>> {
+    let jac = res.jacobian.as_ref()?;
+    let cols: Vec<Vec<f64>> = (0..jac.ncols())
+        .map(|i| {
+            let b = &res.bounds[i];
+            let dp_du = b.dp_du(b.to_unit(res.params[i]));
+            jac.column(i).iter().map(|v| v / dp_du).collect()
+        })
+        .collect();
+    cols.iter().flatten().all(|v| v.is_finite()).then_some(cols)
 }
 
 /// Change of the fitted parameters [their units] when the replay changes
 /// from `ev` to each of `perturbed` (the initial state moved by one
 /// standard uncertainty; the step halved): the Gauss–Newton response
-/// (J^T J)^-1 J^T (r_perturbed - r0), J by forward differences at the
-/// solution `theta`, `r0` the residuals there. One Jacobian (n replays)
-/// for all, then one replay per perturbation, in parallel; infinite where
-/// a replay fails.
+/// (J^T J)^-1 J^T (r_perturbed - r0), `r0` the residuals at the solution
+/// `theta`. J is the fit's own (`columns`, forward differences over
+/// 1e-3 of each parameter's (log-)range, the scale the fit resolved the
+/// cost on); without it, forward differences of 1e-4 relative at `theta`
+/// (n replays). Then one replay per perturbation, in parallel; infinite
+/// where a replay fails.
+///
+/// Why not the narrow local step: through stick-slip and the valve's dead
+/// band the residuals are not smooth in the parameters at 1e-4, and a
+/// local slope steeper than the secant shrinks the response. Scheme 2
+/// through plant (iii), the dead band planted at 8.66e-2: the 5 ms fit
+/// gave 8.778e-2 and the 2.5 ms fit 8.703e-2, a shift of 7.5e-4 that the
+/// 1e-4 Jacobian's response put at about 3e-5.
+#[allow(clippy::too_many_arguments)] // the fit's parts, each needed once
 fn sensitivity(
     ev: &Evaluator,
     est: &[usize],
@@ -277,12 +342,55 @@ fn sensitivity(
     theta: &[f64],
     r0: Option<Vec<f64>>,
     perturbed: &[Evaluator],
+    columns: Option<Vec<Vec<f64>>>,
 ) -> Vec<Vec<f64>> {
     let n = theta.len();
     let unknown = vec![vec![f64::INFINITY; n]; perturbed.len()];
     if perturbed.is_empty() {
         return unknown;
     }
+    let cols = match columns {
+        Some(c) => Some(c),
+        None => local_columns(ev, est, paths, bounds, theta, r0.as_deref()),
+    };
+    let moved: Vec<Option<Vec<f64>>> = perturbed
+        .par_iter()
+        .map(|p| p.residuals(est, &overrides(paths, theta), None).map(|(r, _)| r))
+        .collect();
+    let (Some(r0), Some(cols)) = (r0, cols) else {
+        return unknown;
+    };
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let normal: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| dot(&cols[i], &cols[j])).collect())
+        .collect();
+    moved
+        .into_iter()
+        .map(|rs| {
+            let Some(rs) = rs else {
+                return vec![f64::INFINITY; n];
+            };
+            let d: Vec<f64> = rs.iter().zip(&r0).map(|(a, b)| a - b).collect();
+            let mut a = normal.clone();
+            let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
+            solve_small(&mut a, &mut b)
+                .map(|x| x.iter().map(|v| v.abs()).collect())
+                .unwrap_or_else(|| vec![f64::INFINITY; n])
+        })
+        .collect()
+}
+
+/// Forward differences of the residuals at `theta`, 1e-4 relative (n
+/// replays, in parallel), column by column; `None` if one fails.
+fn local_columns(
+    ev: &Evaluator,
+    est: &[usize],
+    paths: &[&str],
+    bounds: &[Bound],
+    theta: &[f64],
+    r0: Option<&[f64]>,
+) -> Option<Vec<Vec<f64>>> {
+    let n = theta.len();
     let steps: Vec<f64> = (0..n)
         .map(|i| {
             let h = 1e-4
@@ -306,36 +414,10 @@ fn sensitivity(
         .par_iter()
         .map(|x| ev.residuals(est, &overrides(paths, x), None).map(|(r, _)| r))
         .collect();
-    let moved: Vec<Option<Vec<f64>>> = perturbed
-        .par_iter()
-        .map(|p| p.residuals(est, &overrides(paths, theta), None).map(|(r, _)| r))
-        .collect();
-    let Some(r0) = r0 else { return unknown };
-    let Some(cols) = runs
-        .into_iter()
+    let r0 = r0?;
+    runs.into_iter()
         .zip(&steps)
-        .map(|(r, h)| r.map(|r| r.iter().zip(&r0).map(|(a, b)| (a - b) / h).collect::<Vec<f64>>()))
-        .collect::<Option<Vec<_>>>()
-    else {
-        return unknown;
-    };
-    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    let normal: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|j| dot(&cols[i], &cols[j])).collect())
-        .collect();
-    moved
-        .into_iter()
-        .map(|rs| {
-            let Some(rs) = rs else {
-                return vec![f64::INFINITY; n];
-            };
-            let d: Vec<f64> = rs.iter().zip(&r0).map(|(a, b)| a - b).collect();
-            let mut a = normal.clone();
-            let mut b: Vec<f64> = (0..n).map(|i| dot(&cols[i], &d)).collect();
-            solve_small(&mut a, &mut b)
-                .map(|x| x.iter().map(|v| v.abs()).collect())
-                .unwrap_or_else(|| vec![f64::INFINITY; n])
-        })
+        .map(|(r, h)| r.map(|r| r.iter().zip(r0).map(|(a, b)| (a - b) / h).collect::<Vec<f64>>()))
         .collect()
 }
 

@@ -55,19 +55,23 @@
 //!   `C_p = T C_u T`, `T = diag(dp/du)`. `None` if `m ≤ n` or `JᵀJ` is
 //!   singular (std errors are then NaN). With a parameter on an active bound
 //!   the covariance is the local linearisation and should be read with care.
+//!   For residuals correlated in time (model-form error), [`hac_covariance`]
+//!   gives the sandwich estimate (`robust`).
 //!
 //! [`golden_section`] is a derivative-free alternative for 1-parameter fits.
 
 use evaluator::{cost_of, jacobian, Evaluator};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use normal_equations::{covariance, solve_free};
 
 mod bounds;
 mod evaluator;
 mod golden;
 mod normal_equations;
+mod robust;
 pub use bounds::{Bound, Scale};
 pub use golden::golden_section;
+pub use robust::{hac_covariance, ResidualLayout, RobustCovariance};
 
 #[derive(Clone, Debug)]
 pub struct FitOptions {
@@ -103,6 +107,10 @@ pub struct FitResult {
     pub covariance: Option<Vec<Vec<f64>>>,
     /// `sqrt(diag(covariance))`, NaN when the covariance is `None`.
     pub std_errors: Vec<f64>,
+    /// The most recent Jacobian `∂r/∂u` in the normalised coordinates `u`
+    /// (the covariance's; `None` if none was computed), for
+    /// [`hac_covariance`].
+    pub jacobian: Option<DMatrix<f64>>,
     /// Number of parameter vectors evaluated (sum of batch sizes).
     pub evaluations: usize,
     pub converged: bool,
@@ -168,6 +176,7 @@ fn failure(x0: &[f64], bounds: &[Bound], evaluations: usize, message: String) ->
         residuals: Vec::new(),
         covariance: None,
         std_errors: vec![f64::NAN; x0.len()],
+        jacobian: None,
         evaluations,
         converged: false,
         message,
@@ -251,6 +260,7 @@ pub fn levenberg_marquardt(x0: &[f64], bounds: &[Bound], residuals: BatchFn, opt
                 params: x,
                 covariance: None,
                 std_errors: vec![f64::NAN; n],
+                jacobian: None,
                 evaluations: ev.count,
                 converged: false,
                 message: "max_evaluations too small for a Jacobian".into(),
@@ -427,6 +437,7 @@ pub fn levenberg_marquardt(x0: &[f64], bounds: &[Bound], residuals: BatchFn, opt
         residuals: r.iter().copied().collect(),
         covariance,
         std_errors,
+        jacobian: Some(jac),
         evaluations: ev.count,
         converged,
         message: message + &notes,

@@ -420,3 +420,119 @@ fn a_rejected_trial_is_not_repeated() {
     );
     assert!(res.converged, "{}", res.message);
 }
+
+/// A straight line `a + b s`, `s` in [0, 1] over `len` samples, plus AR(1)
+/// noise of coefficient `rho` and unit marginal variance; fitted by
+/// [`levenberg_marquardt`] with `channels` identical copies of the record.
+fn line_through_ar1(rho: f64, len: usize, channels: usize, seed: u64) -> FitResult {
+    let mut rng = Lcg(seed.wrapping_mul(0x9E3779B97F4A7C15).wrapping_add(777));
+    let innovation = (1.0 - rho * rho).sqrt();
+    let mut e = rng.normal();
+    let y: Vec<f64> = (0..len)
+        .map(|k| {
+            if k > 0 {
+                e = rho * e + innovation * rng.normal();
+            }
+            1.0 + 2.0 * (k as f64 / len as f64) + e
+        })
+        .collect();
+    let f = batch(|p: &[f64]| {
+        let one: Vec<f64> = (0..len)
+            .map(|k| p[0] + p[1] * (k as f64 / len as f64) - y[k])
+            .collect();
+        Some(one.repeat(channels))
+    });
+    let bounds = [Bound::linear(-10.0, 10.0), Bound::linear(-10.0, 10.0)];
+    let opts = FitOptions {
+        tolerance: 1e-12,
+        ..FitOptions::default()
+    };
+    levenberg_marquardt(&[0.0, 0.0], &bounds, &f, &opts)
+}
+
+/// Residuals correlated in time (an AR(1) with ρ = 0.9, as a slow
+/// model-form misfit is): the classical `s² (JᵀJ)⁻¹` makes the slope's
+/// standard error √((1+ρ)/(1−ρ)) ≈ 4.4 times too small, so its 95 %
+/// interval covers the true slope about 35 % of the time; the HAC sandwich
+/// must come near 95 %. Bartlett's kernel at Andrews' bandwidth (~65 lags
+/// here) underestimates the long-run variance by about 2ρ/((1−ρ²)(L+1)) ≈
+/// 15 %, so coverage ≈ 93 %; 300 replications give a binomial standard
+/// deviation of 1.5 %, and 0.85 is five of them below.
+#[test]
+fn hac_intervals_cover_under_correlated_residuals() {
+    let reps = 300;
+    let (mut classical, mut robust) = (0, 0);
+    for seed in 0..reps {
+        let res = line_through_ar1(0.9, 2000, 1, seed);
+        let hac = hac_covariance(
+            &res,
+            ResidualLayout {
+                channels: 1,
+                segments: &[2000],
+            },
+        )
+        .expect("a HAC covariance");
+        assert!(hac.bandwidth > 20 && hac.bandwidth <= 500, "{}", hac.bandwidth);
+        let err = (res.params[1] - 2.0).abs();
+        classical += usize::from(err < 1.96 * res.std_errors[1]);
+        robust += usize::from(err < 1.96 * hac.std_errors[1]);
+    }
+    let (classical, robust) = (classical as f64 / reps as f64, robust as f64 / reps as f64);
+    eprintln!("95 % interval coverage: classical {classical}, HAC {robust}");
+    assert!(classical < 0.6, "classical coverage {classical}");
+    assert!(robust > 0.85, "HAC coverage {robust} (classical {classical})");
+}
+
+/// White residuals: the sandwich estimates the same variance as `s² (JᵀJ)⁻¹`
+/// (the mean ratio of the slope's standard errors within 10 %; Bartlett at
+/// a small bandwidth adds a few per cent of sampling spread).
+#[test]
+fn hac_equals_the_classical_covariance_for_white_residuals() {
+    let reps = 100;
+    let mut ratio = 0.0;
+    for seed in 0..reps {
+        let res = line_through_ar1(0.0, 2000, 1, seed);
+        let layout = ResidualLayout {
+            channels: 1,
+            segments: &[1000, 1000],
+        };
+        let hac = hac_covariance(&res, layout).expect("a HAC covariance");
+        ratio += hac.std_errors[1] / res.std_errors[1] / reps as f64;
+    }
+    eprintln!("mean HAC / classical standard error {ratio}");
+    assert!((ratio - 1.0).abs() < 0.1, "mean HAC / classical {ratio}");
+}
+
+/// Channels sharing one misfit at each sample are one piece of
+/// information, not several: a record repeated in two channels leaves the
+/// HAC standard errors as they are (up to m/(m−n), 1e-3 here), while the
+/// classical ones shrink by √2.
+#[test]
+fn a_repeated_channel_adds_no_information_to_hac() {
+    let one = line_through_ar1(0.5, 1000, 1, 3);
+    let two = line_through_ar1(0.5, 1000, 2, 3);
+    let hac = |res: &FitResult, channels| {
+        hac_covariance(
+            res,
+            ResidualLayout {
+                channels,
+                segments: &[1000],
+            },
+        )
+        .unwrap()
+        .std_errors[1]
+    };
+    let (h1, h2) = (hac(&one, 1), hac(&two, 2));
+    assert!((h2 / h1 - 1.0).abs() < 1e-3, "{h1} {h2}");
+    let classical = one.std_errors[1] / two.std_errors[1];
+    assert!((classical - 2f64.sqrt()).abs() < 0.01, "{classical}");
+    // A layout that does not match the residuals gives no covariance.
+    assert!(hac_covariance(
+        &two,
+        ResidualLayout {
+            channels: 1,
+            segments: &[1000]
+        }
+    )
+    .is_none());
+}
