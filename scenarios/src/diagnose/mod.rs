@@ -25,6 +25,9 @@
 //!    second cause is relevant and explains another `min_share` of what
 //!    the first leaves names both. A relevant runner-up within `ambiguity`
 //!    of the winner is reported as not separable with these experiments.
+//!    A relevant cause is not named while a significant one that is not
+//!    relevant (its interval reaches its band) explains the held-out data
+//!    better by more than `ambiguity` ([`rival`]).
 //! 5. The verdict ([`VerdictKind`]): *explained* when a cause is named;
 //!    else *agrees* when the misfit, with every cause's parameters moved
 //!    as far as their tolerances allow, is within `agree_excess` noise
@@ -44,6 +47,7 @@ pub mod folds;
 mod library;
 pub mod offsets;
 mod pairs;
+mod rival;
 pub mod sanity;
 pub mod signature;
 mod spread;
@@ -416,6 +420,7 @@ pub(crate) fn diagnose_at_step(
     for r in results.iter_mut() {
         fitter.judge(r, allowed_single, 0);
     }
+    warnings.extend(rival::demote_outexplained(&mut results, n_held, opts));
     let rank = |a: &CauseResult, b: &CauseResult| {
         b.relevant
             .cmp(&a.relevant)
