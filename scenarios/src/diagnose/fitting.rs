@@ -5,8 +5,8 @@
 use super::evaluate::{without_offsets, Evaluator};
 use super::DiagnoseOptions;
 use engine::identify::fit::{
-    confidence_interval, hac_covariance, inflate, levenberg_marquardt, Bound, FitOptions, FitResult,
-    ResidualLayout, Scale,
+    confidence_interval, hac_covariance, levenberg_marquardt, Bound, FitOptions, FitResult, ResidualLayout,
+    Scale,
 };
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -84,22 +84,19 @@ fn widen_for_correlated_residuals(res: &mut FitResult, ev: &Evaluator, est: &[us
         channels: ev.channels.len(),
         segments: &lengths,
     };
-    match hac_covariance(res, layout) {
-        Some(hac) => {
-            for (i, se) in res.std_errors.iter_mut().enumerate() {
-                let ratio = (hac.std_errors[i] / *se).max(1.0);
-                if ratio.is_finite() {
-                    *se *= ratio;
-                    if let Some(c) = res.covariance.as_mut() {
-                        c[i].iter_mut().for_each(|v| *v *= ratio);
-                        c.iter_mut().for_each(|row| row[i] *= ratio);
-                    }
-                }
+    // No HAC covariance means no Jacobian or a singular JᵀJ, and then no
+    // classical one either: nothing to widen.
+    let Some(hac) = hac_covariance(res, layout) else {
+        return;
+    };
+    for (i, se) in res.std_errors.iter_mut().enumerate() {
+        let ratio = (hac.std_errors[i] / *se).max(1.0);
+        if ratio.is_finite() {
+            *se *= ratio;
+            if let Some(c) = res.covariance.as_mut() {
+                c[i].iter_mut().for_each(|v| *v *= ratio);
+                c.iter_mut().for_each(|row| row[i] *= ratio);
             }
-        }
-        None => {
-            let inflation = correlation_inflation(&res.residuals);
-            inflate(res, inflation);
         }
     }
 }
@@ -307,12 +304,11 @@ pub fn fit(
 /// (`∂r/∂p_i = ∂r/∂u_i / (dp_i/du_i)`), or `None` without one.
 fn jacobian_columns(res: &FitResult) -> Option<Vec<Vec<f64>>> {
     let jac = res.jacobian.as_ref()?;
-    let cols: Vec<Vec<f64>> = (0..jac.ncols())
-        .map(|i| {
-            let b = &res.bounds[i];
-            let dp_du = b.dp_du(b.to_unit(res.params[i]));
-            jac.column(i).iter().map(|v| v / dp_du).collect()
-        })
+    let cols: Vec<Vec<f64>> = res
+        .unit_scales()
+        .iter()
+        .enumerate()
+        .map(|(i, dp_du)| jac.column(i).iter().map(|v| v / dp_du).collect())
         .collect();
     cols.iter().flatten().all(|v| v.is_finite()).then_some(cols)
 }

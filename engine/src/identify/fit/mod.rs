@@ -121,6 +121,19 @@ pub struct FitResult {
     pub at_bound: Vec<bool>,
 }
 
+impl FitResult {
+    /// `dp_i/du_i` at the fitted parameters: the factor from the
+    /// normalised coordinates (those of [`FitResult::jacobian`]) to
+    /// parameter units.
+    pub fn unit_scales(&self) -> Vec<f64> {
+        self.bounds
+            .iter()
+            .zip(&self.params)
+            .map(|(b, &p)| b.dp_du(b.to_unit(p)))
+            .collect()
+    }
+}
+
 /// `param[i] ± z·se[i]`, clipped to the bounds. With no standard error
 /// available the whole bound interval is returned.
 pub fn confidence_interval(result: &FitResult, i: usize, z: f64) -> (f64, f64) {

@@ -53,17 +53,17 @@ pub(super) fn covariance(
     let s2 = 2.0 * cost / (m - n) as f64;
     let inv = jac.tr_mul(jac).cholesky()?.inverse();
     let t: Vec<f64> = (0..n).map(|i| bounds[i].dp_du(u[i])).collect();
-    let mut c = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for k in 0..n {
-            c[i][k] = s2 * inv[(i, k)] * t[i] * t[k];
-            if !c[i][k].is_finite() {
-                return None;
-            }
-        }
-        if c[i][i] < 0.0 {
-            return None;
-        }
-    }
-    Some(c)
+    in_parameter_units(&(inv * s2), &t)
+}
+
+/// A covariance in the normalised coordinates mapped to parameter units,
+/// `C_p = T C_u T` with `t = diag(T) = dp/du`; `None` if an entry is not
+/// finite or a variance is negative.
+pub(super) fn in_parameter_units(c_u: &DMatrix<f64>, t: &[f64]) -> Option<Vec<Vec<f64>>> {
+    let n = t.len();
+    let c: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|k| c_u[(i, k)] * t[i] * t[k]).collect())
+        .collect();
+    let valid = c.iter().flatten().all(|v| v.is_finite()) && (0..n).all(|i| c[i][i] >= 0.0);
+    valid.then_some(c)
 }

@@ -19,6 +19,7 @@
 //! of the estimate under residuals with the residual's own autocovariance.
 //! With white residuals `S → s² JᵀJ` and it equals the classical one.
 
+use super::normal_equations::in_parameter_units;
 use super::FitResult;
 use nalgebra::DMatrix;
 
@@ -68,15 +69,7 @@ pub fn hac_covariance(res: &FitResult, layout: ResidualLayout) -> Option<RobustC
     let s = long_run_covariance(&scores, layout.segments, bandwidth);
     let a_inv = jac.tr_mul(jac).cholesky()?.inverse();
     let c_u = &a_inv * s * &a_inv * (m as f64 / (m - n) as f64);
-    let t: Vec<f64> = (0..n)
-        .map(|i| res.bounds[i].dp_du(res.bounds[i].to_unit(res.params[i])))
-        .collect();
-    let covariance: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|k| c_u[(i, k)] * t[i] * t[k]).collect())
-        .collect();
-    if covariance.iter().flatten().any(|v| !v.is_finite()) || (0..n).any(|i| covariance[i][i] < 0.0) {
-        return None;
-    }
+    let covariance = in_parameter_units(&c_u, &res.unit_scales())?;
     let std_errors = (0..n).map(|i| covariance[i][i].sqrt()).collect();
     Some(RobustCovariance {
         covariance,
