@@ -18,9 +18,9 @@ fn main() {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     println!("machine: {cores} cores; all numbers single-threaded");
     for (label, sets) in [
-        ("default (dt 5 ms, 5 substeps)", vec![]),
+        ("default (dt 5 ms, 5 substeps, order 2)", vec![]),
         ("dt 2.5 ms, 5 substeps", vec![("numerics.dt", 2.5e-3)]),
-        ("dt 5 ms, second order (scheme 2)", vec![("numerics.scheme", 2.0)]),
+        ("dt 5 ms, first order (scheme 1)", vec![("numerics.scheme", 1.0)]),
         (
             "dt 5 ms, full compensator",
             vec![("dcv.compensator_model", 1.0), ("numerics.substeps", 50.0)],
@@ -51,7 +51,7 @@ fn main() {
             std::hint::black_box(b.mech.joint_angle(b.joint));
         });
         println!(
-            "{label:<32} cycle {:.2} ms ({:.0}x real time, {:.1} cycles/s); rapier alone {:.2} ms = {:.2} us/step ({steps} steps); coupling {:.0} %",
+            "{label:<38} cycle {:.2} ms ({:.0}x real time, {:.1} cycles/s); rapier alone {:.2} ms = {:.2} us/step ({steps} steps); coupling {:.0} %",
             wall * 1e3,
             sim_time / wall,
             1.0 / wall,

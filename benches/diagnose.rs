@@ -6,7 +6,9 @@
 //! three full-stroke experiments of 22 s at 3000, 4000 and 5000 kg, each
 //! load known (66 s, the case). Candidate fits run in parallel.
 //!
-//! Run: `cargo bench --bench diagnose`.
+//! Run: `cargo bench --bench diagnose`. `BENCH_SET=numerics.scheme=1`
+//! (comma-separated `path=value`) sets parameters of plant and model alike,
+//! for paired runs against another setting on the same day.
 
 use scenarios::diagnose::{diagnose, DiagnoseOptions};
 use scenarios::synth::{default_experiments, realistic_noise, synthesize, ExperimentSpec, PlantSpec};
@@ -44,14 +46,29 @@ fn main() {
         ("3 x 22 s, loads known: nothing", vec![], three_loads()),
         ("3 x 22 s, loads known: bulk 6e8", bulk(), three_loads()),
     ];
-    for (label, effects, experiments) in cases {
-        // The known loads are the diagnosis's per-experiment settings.
+    let bench_set: Vec<(String, f64)> = std::env::var("BENCH_SET")
+        .unwrap_or_default()
+        .split(',')
+        .filter(|kv| !kv.is_empty())
+        .map(|kv| {
+            let (k, v) = kv.split_once('=').expect("BENCH_SET: path=value[,path=value]");
+            (k.to_string(), v.parse().expect("BENCH_SET: a number after ="))
+        })
+        .collect();
+    if !bench_set.is_empty() {
+        println!("BENCH_SET (plant and model): {bench_set:?}");
+    }
+    for (label, effects, mut experiments) in cases {
+        for e in &mut experiments {
+            e.settings.extend(bench_set.iter().cloned());
+        }
+        // The known loads, and BENCH_SET, are the diagnosis's per-experiment settings.
         let known: Vec<Vec<(String, f64)>> = experiments
             .iter()
             .map(|e| {
                 e.settings
                     .iter()
-                    .filter(|(p, _)| p == "geometry.mass")
+                    .filter(|(p, _)| p == "geometry.mass" || bench_set.iter().any(|(b, _)| b == p))
                     .cloned()
                     .collect()
             })

@@ -135,9 +135,10 @@ fn fitted(j: &Value, cause: &str, path: &str) -> (f64, f64, f64) {
     )
 }
 
-/// Nothing planted, three known loads: *agrees*, nothing named. Measured:
-/// the nominal model misses by 10.98 noise variances per sample, 2.92
-/// within the tolerances at its 5 ms step, 0.81 refitted at 2.5 ms.
+/// Nothing planted, three known loads: *agrees*, nothing named. Measured
+/// (second-order scheme, 2026-12-24): the nominal model misses by 3.84
+/// noise variances per sample, 2.37 within the tolerances at its 5 ms
+/// step, 0.29 refitted at 2.5 ms (first-order: 10.98, 2.92, 0.81).
 #[test]
 fn independent_plant_agrees() {
     let j = diagnose("agrees", json!({}), |m| m, None, 31);
@@ -180,10 +181,11 @@ fn independent_plant_names_a_common_load_error() {
 /// A flexible boom (bending compliance 1.55e-7 1/(N m^2), the value of
 /// the finer plant's table; the plant's chain of four segments is
 /// `tests/plants/segment_chain.py`): flexibility named first and alone,
-/// the planted compliance inside its interval. Measured: 1.5590e-7
-/// [1.5479e-7, 1.5701e-7], 99 % of the excess explained (1210.8 -> 14.4
-/// noise variances per sample); before the model's flexible boom got its
-/// own mechanical sub-steps, 1.5678e-7 and 93 % (-> 78.9).
+/// the planted compliance inside its interval. Measured (second-order
+/// scheme): 1.5593e-7 [1.5481e-7, 1.5704e-7], 99 % of the excess
+/// explained (1219.9 -> 14.0 noise variances per sample); first-order
+/// 1.5590e-7 [1.5479e-7, 1.5701e-7], and before the model's flexible boom
+/// got its own mechanical sub-steps, 1.5678e-7 and 93 % (-> 78.9).
 #[test]
 fn independent_plant_names_the_flexibility() {
     let planted = 1.55e-7;
@@ -202,14 +204,15 @@ fn independent_plant_names_the_flexibility() {
 
 /// An effect outside the library: 200 kg of each known load hang on a
 /// 2 m rope from the boom tip (a pendulum of 0.35 Hz), the rest is rigid.
-/// The statics are right (the known load includes the rope's). Measured:
-/// 6.2 noise variances per sample; the best cause (friction_stribeck)
-/// explains 31 %, the best pair (with friction_pressure) 70 %, but each of
-/// their intervals overlaps its tolerance band ([0, 8947] N against
-/// ±500 N), so nothing is named: *unexplained*. The signature: p2 while
-/// lowering; measured and model limit-cycle at 4.52 Hz alike, the
-/// residual's peaks at 4.13 and 4.65 Hz beside it (the pendulum's line
-/// itself, near 0.4 Hz, is twenty times weaker).
+/// The statics are right (the known load includes the rope's). Measured
+/// (second-order scheme): 3.0 noise variances per sample; the best cause
+/// (friction_stribeck) explains 60 %, the best pair (with friction_static)
+/// 55 %, but their intervals overlap their tolerance bands, so nothing is
+/// named: *unexplained*. The signature: p2 while lowering; measured and
+/// model limit-cycle at 4.52 Hz alike, the residual's peaks at 4.13 and
+/// 4.55 Hz beside it (first-order: 6.2, 31 %, 70 % with
+/// friction_pressure, peaks 4.13 and 4.65 Hz; the pendulum's line itself,
+/// near 0.4 Hz, was twenty times weaker).
 #[test]
 fn a_load_on_a_rope_is_unexplained_and_points_at_the_lowering() {
     let j = diagnose("rope", json!({}), |m| m, Some((200.0, 2.0)), 33);
@@ -245,7 +248,7 @@ fn a_load_on_a_rope_is_unexplained_and_points_at_the_lowering() {
 /// value inside its interval. README has the table:
 /// `cargo test --release --test diagnose_independent_plant -- --ignored --nocapture`.
 #[test]
-#[ignore = "14 diagnoses (~12 min on 2 cores): run on request (README has the table)"]
+#[ignore = "14 diagnoses (~15-25 min on 2 cores): run on request (README has the table)"]
 fn confusion_table_through_the_independent_plant() {
     let library: [(&str, &str, f64); 14] = [
         ("bulk_modulus", "fluid.bulk_modulus", 5.66e8),

@@ -109,10 +109,11 @@ fn nothing_planted_agrees() {
 
 /// A planted bulk modulus (6e8 against 1e9) through the model-form error:
 /// named first and alone, the planted value inside its interval. Measured
-/// under leave-one-out: 5.9804e8, [5.9511e8, 6.0097e8]; without the
-/// model's step error in the interval it was [5.9741e8, 5.9867e8], the
-/// 5 ms model biasing every fold by -0.33 % alike, which no resampling of
-/// the experiments sees.
+/// under leave-one-out (second-order scheme, 2026-12-24): 5.9882e8,
+/// [5.9717e8, 6.0048e8]. In the first-order scheme 5.9804e8, [5.9511e8,
+/// 6.0097e8]; without the model's step error in the interval it was
+/// [5.9741e8, 5.9867e8], the 5 ms model biasing every fold by -0.33 %
+/// alike, which no resampling of the experiments sees.
 #[test]
 fn planted_bulk_modulus_is_named_alone() {
     let d = run(&data(&[("fluid.bulk_modulus", 6e8)], None, FINE, 22, |_| {}));
@@ -184,9 +185,10 @@ fn an_effect_outside_the_library_is_unexplained() {
 }
 
 /// The finer plant at three known loads (3000, 4000, 5000 kg) with
-/// nothing planted agrees. Measured under leave-one-out: nominal excess
-/// 7.46 noise variances per sample, 1.93 within the tolerances at the
-/// model's 5 ms step, 0.41 refitted at 2.5 ms. Under one split, before
+/// nothing planted agrees. Measured under leave-one-out (second-order
+/// scheme): nominal excess 2.98 noise variances per sample, 1.86 within
+/// the tolerances at the model's 5 ms step, 0.24 refitted at 2.5 ms
+/// (first-order: 7.46, 1.93, 0.41). Under one split, before
 /// the step check, it read *unexplained* (19.5, 8.6 within the
 /// tolerances): the lowering's limit cycle (p2 at 3.3 Hz) drifts in phase
 /// differently at each load, and that drift is the model's step.
@@ -206,8 +208,8 @@ fn finer_plant_at_three_loads_agrees() {
 const SMOOTH_VALVE: (&str, f64) = ("dcv.opening_smoothing", 0.04);
 
 /// Through the formulation-variant plant, nothing planted agrees
-/// (measured: nominal excess 1.62 noise variances per sample, 0.12 within
-/// the tolerances).
+/// (measured, second-order scheme: nominal excess 1.41 noise variances
+/// per sample, 0.13 within the tolerances; first-order 1.62, 0.12).
 #[test]
 fn smooth_valve_plant_agrees() {
     let d = run(&data(&[SMOOTH_VALVE], None, OWN, 27, |_| {}));
@@ -237,8 +239,9 @@ fn smooth_valve_plant_names_the_bulk_modulus() {
 /// The same formulation with the edges rounded over 10 % of the stroke
 /// (as wide as the P-B overlap): the lowering, where the valve meters
 /// near its onset, limit-cycles differently, by more than the tolerances
-/// allow (measured: 90.6 noise variances per sample, 89 % of it
-/// explained by valve_bandwidth moved only within its tolerance). No cause
+/// allow (measured, second-order scheme: 88.1 noise variances per
+/// sample, 88 % of it explained by valve_bandwidth moved only within its
+/// tolerance; first-order 90.6 and 89 %). No cause
 /// of the library is the opening law, so the verdict is *unexplained*, and
 /// the residual points at p2 while lowering (the phase u_ref < 0).
 #[test]
@@ -276,8 +279,9 @@ const LIBRARY: [(&str, &str, f64); 14] = [
 /// one Markdown row per case (planted, verdict, named, fitted value and
 /// interval) and requires in each: the planted cause named first and
 /// alone, its planted value inside its interval. README has the table.
-/// 739 s on 2 cores: `cargo test --release -p scenarios --test
-/// diagnose_model_form -- --ignored confusion --nocapture`.
+/// 823 s on 2 cores beside other work (second-order scheme, 2026-12-24):
+/// `cargo test --release -p scenarios --test diagnose_model_form --
+/// --ignored --exact confusion_table_through_the_finer_plant --nocapture`.
 #[test]
 #[ignore = "the full library, 14 diagnoses: run on request (README has the table)"]
 fn confusion_table_through_the_finer_plant() {
@@ -298,11 +302,13 @@ fn confusion_table_through_the_smooth_valve_plant() {
 /// two friction rows read *unexplained*, and that step does not resolve
 /// the stick-slip they cause, in the plant as in the model (README). Run
 /// `CONFUSION_ONLY=friction_static,friction_stribeck` for those rows; the
-/// seeds are plant (ii)'s. Measured (2026-12-22): static friction named
-/// alone, 4838 N [2804, 6871] for 3464; the Stribeck hump still
-/// *unexplained*, 8181 N [0, 19590] for 4899, so this test fails.
+/// seeds are plant (ii)'s. Measured (2026-12-24, second-order scheme): all
+/// 14 named first and alone, the planted value inside each interval
+/// (static friction 4080 N [1199, 6960] for 3464, the Stribeck hump 3687 N
+/// [2367, 5006] for 4899), 671 s on 2 cores. In the first-order scheme
+/// (2026-12-22) the Stribeck hump read *unexplained*, 8181 N [0, 19590].
 #[test]
-#[ignore = "the full library, 14 diagnoses: run on request (README has the friction rows)"]
+#[ignore = "the full library, 14 diagnoses: run on request (README has the table)"]
 fn confusion_table_through_the_smooth_valve_plant_at_the_finer_step() {
     confusion_table(&[SMOOTH_VALVE], FINE, 60);
 }

@@ -5,10 +5,10 @@
 //! Stepping scheme (used by every crane model; DESIGN.md Numerics):
 //! 1. read the cylinder strokes and stroke rates from the rapier bodies at t_n;
 //! 2. integrate the hydraulic states over [t_n, t_n + dt] in `substeps`
-//!    linearly implicit Euler steps ([`implicit`]; the boom with
-//!    numerics.scheme = 2 takes the second-order [`Rosenbrock2`], its inputs
-//!    moving within each substep), the strokes moving linearly at the rate
-//!    of step 1;
+//!    linearly implicit Euler steps ([`implicit`]; the boom, by default
+//!    (numerics.scheme = 2), takes the second-order [`Rosenbrock2`], its
+//!    inputs moving within each substep), the strokes moving linearly at
+//!    the rate of step 1;
 //! 3. apply the cylinder forces from the new pressures and step rapier.
 //!
 //! Steps 2–3 form a symplectic-Euler-like partitioned scheme for the

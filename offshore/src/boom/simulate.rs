@@ -1,6 +1,7 @@
 //! One run of the single-boom crane: rapier boom + hydraulic circuit,
-//! stepped by the scheme of `engine::sim` (hydraulics sub-stepped with the
-//! linearly implicit Euler inside each rapier step).
+//! stepped by the scheme of `engine::sim` (hydraulics sub-stepped inside
+//! each rapier step: Rosenbrock ROS2 in the default second-order scheme,
+//! the linearly implicit Euler in the first-order one, numerics.scheme).
 
 use super::channels::{channel_infos, Ch};
 use super::circuit::{circuit_flows, P1, P2, P3, PC, STATES};

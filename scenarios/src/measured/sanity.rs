@@ -24,9 +24,13 @@
 //!   only a one-sample glitch is found). Physics stays
 //!   inside: a step, a ramp or an oscillation, even one aliased by coarse
 //!   sampling, spans its neighbourhood; the sharpest transients of the
-//!   boom's replays (p1 when the valves open) exceed it by at most 2.0 x,
-//!   measured over the default experiments with and without noise and with
-//!   planted bulk modulus, friction, flexibility and deadband.
+//!   boom's replays (p1 when the valves open or close) exceed it by at
+//!   most 4.05 x, measured over the default experiments with and without
+//!   noise and with planted bulk modulus, friction, flexibility and
+//!   deadband. A physical pulse as short as a glitch is a glitch to this
+//!   rule: the converged p1 pulse of the boom stopping with static
+//!   friction (3.2 bar over 5 samples at 100 Hz, plant iii) would be
+//!   flagged in noise-free data; in measured data the noise rule keeps it.
 //!   The price: a spike inside 5 x the range of a strong oscillation
 //!   around it is not flagged (the diagnosis tests show it does not change
 //!   the verdict: it adds nearly the same cost to every candidate), and a
@@ -41,7 +45,9 @@ pub const SPIKE_GAP: usize = 3;
 pub const SPIKE_REACH: usize = 10;
 /// A spike lies outside its neighbourhood's range by more than this
 /// factor × that range [-]. Assumption: 2.5 x the largest excess of the
-/// boom's own sharp transients (2.0, see the module rules).
+/// boom's own sharp transients when it was set (2.0; now 4.05 with the
+/// boom's second-order scheme, see the module rules; a larger factor would
+/// weaken the rule on spikes riding a strong oscillation).
 pub const SPIKE_RANGE_FACTOR: f64 = 5.0;
 /// ... and by more than this many robust noise sigmas [-]; white noise
 /// alone practically never does (P(|z| > 10) ~ 1e-23).
@@ -334,8 +340,15 @@ mod tests {
 
 /// The boom's own data raise no spike: the largest excess of a sample
 /// over its neighbourhood's range (the statistic of [`spikes`]) stays
-/// below half of [`SPIKE_RANGE_FACTOR`] in the default experiments, with
-/// and without noise, with planted effects that sharpen the transients.
+/// below [`SPIKE_RANGE_FACTOR`] in the default experiments, with and
+/// without noise, with planted effects that sharpen the transients (so
+/// the range rule alone, without the noise sigmas, flags none). Measured
+/// 4.05 (the p1 pulse after the valve closes with 5000 N of static
+/// friction, high stroke). It was 2.02 before the boom's second-order
+/// scheme, and the test asked for half the factor then; the pulse is
+/// physical and sharper in the better model: plant (iii) has it over 5
+/// samples at 3.2 bar, the 5 ms model over 10 samples at 18.6 bar (the
+/// first-order one at 30 bar), README.
 #[cfg(test)]
 mod model_data {
     use super::*;
@@ -389,6 +402,6 @@ mod model_data {
                 }
             }
         }
-        assert!(worst < 0.5 * SPIKE_RANGE_FACTOR, "largest excess {worst}");
+        assert!(worst < SPIKE_RANGE_FACTOR, "largest excess {worst}");
     }
 }
