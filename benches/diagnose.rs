@@ -46,31 +46,26 @@ fn main() {
         ("3 x 22 s, loads known: nothing", vec![], three_loads()),
         ("3 x 22 s, loads known: bulk 6e8", bulk(), three_loads()),
     ];
-    let bench_set: Vec<(String, f64)> = std::env::var("BENCH_SET")
+    let assignments: Vec<String> = std::env::var("BENCH_SET")
         .unwrap_or_default()
         .split(',')
         .filter(|kv| !kv.is_empty())
-        .map(|kv| {
-            let (k, v) = kv.split_once('=').expect("BENCH_SET: path=value[,path=value]");
-            (k.to_string(), v.parse().expect("BENCH_SET: a number after ="))
-        })
+        .map(str::to_string)
         .collect();
+    let bench_set = cranesim::simulate::parse_overrides(&assignments).expect("BENCH_SET");
     if !bench_set.is_empty() {
         println!("BENCH_SET (plant and model): {bench_set:?}");
     }
     for (label, effects, mut experiments) in cases {
-        for e in &mut experiments {
-            e.settings.extend(bench_set.iter().cloned());
-        }
-        // The known loads, and BENCH_SET, are the diagnosis's per-experiment settings.
+        // The known loads, and BENCH_SET, are the diagnosis's per-experiment
+        // settings; BENCH_SET is the plant's too.
         let known: Vec<Vec<(String, f64)>> = experiments
-            .iter()
+            .iter_mut()
             .map(|e| {
-                e.settings
-                    .iter()
-                    .filter(|(p, _)| p == "geometry.mass" || bench_set.iter().any(|(b, _)| b == p))
-                    .cloned()
-                    .collect()
+                let load = e.settings.iter().filter(|(p, _)| p == "geometry.mass");
+                let known: Vec<(String, f64)> = load.chain(&bench_set).cloned().collect();
+                e.settings.extend(bench_set.iter().cloned());
+                known
             })
             .collect();
         let spec = PlantSpec {
