@@ -195,7 +195,7 @@ fn main() -> ExitCode {
             force,
             record_interval,
             json,
-        } => simulate::run(
+        } => match simulate::run(
             &model,
             preset.as_deref(),
             set_file.as_deref(),
@@ -204,7 +204,11 @@ fn main() -> ExitCode {
             out.as_deref().map(|p| (p, force)),
             record_interval,
             json,
-        ),
+        ) {
+            Ok(0) => Ok(()),
+            Ok(code) => return ExitCode::from(code),
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -85,8 +85,15 @@ pub fn options(
     })
 }
 
+/// Exit code of `simulate` when the cycle finished but broke a physics
+/// bound (`engine::sim::guard`): its metrics and channels are printed and
+/// written, the reason goes to stderr. Distinct from the input-error code 1
+/// and from `run`'s too-many-failed 3.
+pub const INVALID_CYCLE_EXIT: u8 = 4;
+
 /// Runs one cycle (the model's defaults, then the preset, then `set`) and
 /// reports it; `out` is the channel file and whether it may be overwritten.
+/// Returns the exit code: 0, or [`INVALID_CYCLE_EXIT`].
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     model: &str,
@@ -97,7 +104,7 @@ pub fn run(
     out: Option<(&Path, bool)>,
     record_interval: f64,
     json: bool,
-) -> Result<(), String> {
+) -> Result<u8, String> {
     let model = crate::models::find(model)?;
     let overrides = overrides(model, preset, set_file, parse_overrides(set)?)?;
     if let Some((path, force)) = out {
@@ -163,5 +170,12 @@ pub fn run(
             println!("channels written to {}", path.display());
         }
     }
-    Ok(())
+    if result.violations.is_empty() {
+        return Ok(0);
+    }
+    eprintln!(
+        "invalid: the cycle broke physics ({}); its metrics above are not a result a real crane could produce",
+        engine::sim::guard::describe(&result.violations)
+    );
+    Ok(INVALID_CYCLE_EXIT)
 }

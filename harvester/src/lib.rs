@@ -7,6 +7,7 @@ pub mod c22;
 pub mod circuit;
 pub mod command;
 pub mod derive;
+pub mod guard;
 pub mod ledger;
 pub mod metrics;
 pub mod model;

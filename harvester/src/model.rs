@@ -67,8 +67,10 @@ pub fn simulate<C: Crane>(prm: &C, opts: &RunOptions) -> Result<CycleOutput, Mod
         slew_inertia: prm.slew_inertia(&raw.final_joints),
         slew_speed: c.slew_speed,
     };
+    let metrics = collect(&raw, &prm.metric_names(), &ctx);
     Ok(CycleOutput {
-        metrics: collect(&raw, &prm.metric_names(), &ctx),
+        violations: crate::guard::physics_guard(common).check(&metrics),
+        metrics,
         recording: raw.recording,
     })
 }

@@ -145,6 +145,8 @@ parameters! {
             "assumption: the hydraulics are integrated implicitly (L-stable); 2 substeps move the Table 9 metrics < 0.1 % (measured), step halving < 1 % (tests)";
         /// Largest credible cylinder speed before the cycle is declared diverged
         max_velocity: "m/s" = 5.0, [0.1, 100.0], "assumption: 5x the fastest harvester-cylinder speed";
+        /// Physics guard: largest |energy-ledger residual| over the supplied energy before the cycle is recorded `invalid`
+        energy_tolerance: "-" = engine::sim::ENERGY_TOLERANCE, [1.0e-6, 10.0], "assumption: 1 %, a factor three above the largest residual of a sound default cycle (engine::sim::guard, issue 32)";
         /// Largest credible pressure before the cycle is declared diverged
         max_pressure: "Pa" = 1.0e8, [1.0e7, 1.0e9], "assumption: 4x the relief setting";
     }

@@ -32,8 +32,11 @@ pub const CHUNK: u64 = 256;
 /// Outcome of a cycle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
-    /// Finished with finite metrics.
+    /// Finished with finite metrics within the model's physics guard.
     Ok,
+    /// Finished, its metrics kept, but it broke a bound no real crane can
+    /// (energy ledger, pressure, pump capacity; `engine::sim::guard`).
+    Invalid,
     /// Left a sanity bound or produced NaN/inf.
     Diverged,
     /// Failed otherwise (parameters, panic).
@@ -49,6 +52,7 @@ impl Status {
     pub fn as_str(&self) -> &'static str {
         match self {
             Status::Ok => "ok",
+            Status::Invalid => "invalid",
             Status::Diverged => "diverged",
             Status::Error => "error",
             Status::Timeout => "timeout",
@@ -204,6 +208,10 @@ fn simulate_into(
                 values.push(v);
             }
             rec.metrics = values;
+            if rec.status == Status::Ok && !out.violations.is_empty() {
+                rec.status = Status::Invalid;
+                rec.message = Some(engine::sim::guard::describe(&out.violations));
+            }
             if keep_series {
                 let samples = out.recording.time.len();
                 let missing = plan.channels.iter().zip(&pm.has_channel).find(|(c, &has)| {

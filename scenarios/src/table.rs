@@ -50,7 +50,11 @@ pub fn results_schema(plan: &Plan) -> SchemaRef {
             false,
         ),
         index_field("seed", "scenario seed of the per-cycle random streams"),
-        text_field("status", "ok | diverged | error | timeout | sampled", false),
+        text_field(
+            "status",
+            "ok | invalid | diverged | error | timeout | sampled",
+            false,
+        ),
         text_field("message", "why the cycle did not finish (null when ok)", true),
     ];
     // Varied and fixed columns carry the same field metadata, so the schemas
@@ -116,7 +120,7 @@ pub fn results_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -
         let v: Vec<Option<f64>> = records
             .iter()
             .map(|r| {
-                if r.status == Status::Ok && plan.models[r.model].has_metric[i] {
+                if matches!(r.status, Status::Ok | Status::Invalid) && plan.models[r.model].has_metric[i] {
                     r.metrics.get(i).copied()
                 } else {
                     None

@@ -181,7 +181,11 @@ impl Model for Mock {
                 time: vec![0.0, 0.1],
             },
         };
-        Ok(CycleOutput { metrics, recording })
+        Ok(CycleOutput {
+            metrics,
+            recording,
+            violations: Vec::new(),
+        })
     }
 }
 

@@ -2,7 +2,9 @@
 //! the fluid, orifices, volumes, the cylinder, the main spool dynamics, the
 //! pressure compensated directional control valve (DCV), the counterbalance
 //! valve (CBV), the supply, a relief valve and a variable-displacement pump
-//! (pressure compensated or load sensing, seed 002).
+//! (pressure compensated or load sensing, seed 002) with its flow limit, and
+//! the shock and anti-cavitation make-up valves of an actuator port
+//! ([`port_valves`]).
 //!
 //! Two CBV models return the same [`CbvFlow`]: the semi-physical pressure
 //! balance of paper III ([`counterbalance`], the engine's default, used by
@@ -39,6 +41,7 @@ pub mod dcv;
 pub mod fluid;
 pub mod frequency_response;
 pub mod orifice;
+pub mod port_valves;
 pub mod pump;
 pub mod relief;
 pub mod spool;
@@ -60,6 +63,7 @@ pub use dcv::{
 };
 pub use fluid::Fluid;
 pub use orifice::{flow_coefficient_from_nominal, orifice_flow, orifice_flow_derivative, orifice_power_loss};
+pub use port_valves::{port_flow, MakeupValve, PortFlow, PortValves, ShockValve};
 pub use pump::{PumpState, VariablePump};
 pub use relief::{relief_flow, relief_opening, ReliefValve};
 pub use spool::{SpoolDynamics, SpoolState, SpoolStepCoefficients};

@@ -16,6 +16,14 @@ pub struct EnergyLedger {
 }
 
 impl EnergyLedger {
+    /// The dissipated term `name` [J]; NaN if the ledger has none.
+    pub fn dissipated_term(&self, name: &str) -> f64 {
+        self.dissipated
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(f64::NAN, |(_, v)| *v)
+    }
+
     /// Total dissipation [J].
     pub fn total_dissipated(&self) -> f64 {
         self.dissipated.iter().map(|(_, e)| e).sum()

@@ -19,11 +19,13 @@
 //! integrated implicitly: L-stable at any substep, accurate when the substep
 //! resolves the valve and spool dynamics.
 
+pub mod guard;
 pub mod implicit;
 pub mod model;
 pub mod recorder;
 pub mod stream;
 
+pub use guard::{PhysicsGuard, Violation, ENERGY_TOLERANCE, OVERRIDE_ALLOWANCE};
 pub use implicit::{LinearlyImplicitEuler, Rosenbrock2, StiffScheme};
 pub use model::{
     preset_overrides, CycleOutput, Metric, Model, ModelError, PlausibleRange, Preset, ReplayChannels,

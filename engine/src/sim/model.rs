@@ -25,6 +25,9 @@ pub struct CycleOutput {
     pub metrics: Vec<Metric>,
     /// Recorded channels (empty if recording was off).
     pub recording: Recording,
+    /// The physical bounds the cycle broke ([`super::guard`]); a cycle
+    /// with any is recorded `invalid`, its metrics kept.
+    pub violations: Vec<super::guard::Violation>,
 }
 
 impl CycleOutput {

@@ -74,6 +74,8 @@ pub struct RunSummary {
     pub pump_flow_peak: f64,
     /// Peak winch motor pressure [Pa].
     pub winch_pressure_peak: f64,
+    /// Energy dumped over the ports' shock valves [J] (whole run).
+    pub relief_energy: f64,
     /// Energy delivered by the supply [J] (whole run).
     pub pump_energy: f64,
     /// Work of the oil on the winch motor's shaft [J] (whole run).
@@ -177,6 +179,7 @@ impl Samples {
             winch_flow_peak: self.winch_flow_peak,
             pump_flow_peak: self.pump_flow_peak,
             winch_pressure_peak: self.winch_pressure_peak,
+            relief_energy: 0.0,
             pump_energy,
             winch_shaft_work,
             landing: None,
@@ -212,6 +215,7 @@ pub fn declarations() -> Vec<Metric> {
         m("landing_velocity", "m/s", "with landing.depth > 0: the payload's approach speed to the surface at the first touch (left out if it never touched)"),
         m("landing_peak_force", "N", "with landing.depth > 0: highest force between payload and surface"),
         m("relift_count", "-", "with landing.depth > 0: times the payload lifted off the surface by more than 1 cm after the first touch (bounces, re-lifts by the heave)"),
+        m("relief_energy", "J", "energy dumped over the actuator ports' shock valves (boom, jib, slew and winch) over the run"),
     ]
 }
 
@@ -255,6 +259,7 @@ pub fn collect(s: &RunSummary, off: Option<&RunSummary>) -> Vec<Metric> {
         s.landing.map_or(f64::NAN, |l| l.velocity),
         s.landing.map_or(f64::NAN, |l| l.peak_force),
         s.landing.map_or(f64::NAN, |l| l.relifts as f64),
+        s.relief_energy,
     ];
     // Metrics that do not apply to the run are left out (the batch runner
     // writes null; a NaN it would take for a diverged run).

@@ -21,6 +21,7 @@
 pub mod channels;
 pub mod control;
 pub mod geometry;
+pub mod guard;
 pub mod kinematic;
 pub mod landing;
 pub mod mechanism;
@@ -46,6 +47,7 @@ pub const END_MARGIN: f64 = 0.03;
 /// Checks combinations the per-parameter ranges cannot express.
 pub fn validate(prm: &AhcParams) -> Result<(), ModelError> {
     let bad = |m: String| Err(ModelError::Invalid(m));
+    guard::check_settings(prm).map_err(ModelError::Invalid)?;
     for (name, sub, length) in [
         (
             "boom",

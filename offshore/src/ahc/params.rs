@@ -17,7 +17,9 @@
 
 use crate::knuckle::params::{Mounting, PcSubsystem};
 use crate::sea::Sea;
-use engine::hydraulics::{BlackBoxCbv, ConstantPressureSupply, Cylinder, DirectionalValve, Fluid};
+use engine::hydraulics::{
+    BlackBoxCbv, ConstantPressureSupply, Cylinder, DirectionalValve, Fluid, PortValves,
+};
 use engine::parameters;
 
 parameters! {
@@ -70,6 +72,8 @@ parameters! {
             dcv: DirectionalValve = winch_dcv();
             /// Black-box CBVs on both motor lines (seed 000 paper IV law)
             cbv: BlackBoxCbv;
+            /// Motor-port shock and anti-cavitation make-up valves (issue 32)
+            ports: PortValves = port_valves();
         }
     }
 }
@@ -96,6 +100,8 @@ parameters! {
             dcv: DirectionalValve = slew_dcv();
             /// Black-box CBVs on both motor lines (seed 000 paper IV law): they hold the slew against the vessel's roll and pitch
             cbv: BlackBoxCbv;
+            /// Motor-port shock and anti-cavitation make-up valves (issue 32)
+            ports: PortValves = port_valves();
         }
     }
 }
@@ -327,7 +333,20 @@ fn derrick_subsystem(mounting: Mounting) -> PcSubsystem {
         },
         dcv: pc_valve(140.0),
         cbv: BlackBoxCbv::default(),
+        ports: port_valves(),
     }
+}
+
+/// Setting [Pa] of every actuator port's shock valve: 10 % above the
+/// highest working pressure, the pump's 300 bar cut-off (seed 001 §3.5).
+pub const SHOCK_SETTING: f64 = 330.0 * BAR;
+
+/// Shock and make-up valves of an actuator port: seed 001's relief data
+/// (`engine::hydraulics::ShockValve`) at [`SHOCK_SETTING`].
+fn port_valves() -> PortValves {
+    let mut ports = PortValves::default();
+    ports.shock.p_crack = SHOCK_SETTING;
+    ports
 }
 
 fn pump_supply() -> ConstantPressureSupply {
@@ -369,7 +388,14 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("jib.cylinder.friction.fs", "assumption: seed 000 paper IV §4.3's rule F_s = A_p x 1 bar"),
     ("supply.pressure", "seed 001 §3.5 (pressure-compensated pump, maximum pressure 300 bar)"),
     ("sea.hs", "assumption: a working sea for an offshore lift, Hs 2 m"),
+    ("boom.ports.shock.p_crack", SHOCK_SOURCE),
+    ("jib.ports.shock.p_crack", SHOCK_SOURCE),
+    ("winch.ports.shock.p_crack", SHOCK_SOURCE),
+    ("slew.ports.shock.p_crack", SHOCK_SOURCE),
 ];
+
+/// Source of the ports' shock setting [`SHOCK_SETTING`].
+const SHOCK_SOURCE: &str = "assumption: 330 bar, 10 % above the pump's 300 bar cut-off (seed 001 §3.5), the usual margin of a port relief over the working pressure; seed 001's own relief (Fig. 3.4.3) is set at 250 bar on a line the seed does not name";
 
 /// Source of the DCVs' edges: seed 001 §3.5-3.7 (140 l/min for the derrick
 /// cylinders behind a 30 bar compensator); the winch's 200 l/min is an

@@ -46,8 +46,10 @@ pub fn simulate(prm: &AhcParams, opts: &RunOptions) -> Result<CycleOutput, Model
         };
         Some(run(prm, Mode::Off, sea, &quiet)?.0)
     };
+    let metrics = collect(&summary, reference.as_ref());
     Ok(CycleOutput {
-        metrics: collect(&summary, reference.as_ref()),
+        violations: super::guard::physics_guard(prm).check(&metrics),
+        metrics,
         recording,
     })
 }
@@ -528,6 +530,10 @@ pub fn run(
     let energy =
         axes[0].energy.supply + axes[1].energy.supply + slew_axis.energy.supply + winch_energy.supply;
     let mut summary = samples.finish(energy, winch_energy.shaft_work);
+    summary.relief_energy = axes[0].energy.relief_loss
+        + axes[1].energy.relief_loss
+        + slew_axis.energy.relief_loss
+        + winch_energy.relief_loss;
     summary.landing = site.map(|s| super::metrics::LandingSummary {
         velocity: s.landing_velocity,
         peak_force: s.peak_force,

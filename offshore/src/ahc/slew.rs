@@ -90,6 +90,7 @@ impl Subsystem<4> for SlewCircuit<'_> {
         let valves = PcValves {
             dcv: &s.dcv,
             cbv: &s.cbv,
+            ports: &s.ports,
             supply: self.supply,
         };
         motor.flows(valves, self.fluid, p, u, rate * per_radian(s))

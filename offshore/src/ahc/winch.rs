@@ -61,6 +61,7 @@ impl Subsystem<4> for WinchCircuit<'_> {
         let valves = PcValves {
             dcv: &wi.dcv,
             cbv: &wi.cbv,
+            ports: &wi.ports,
             supply: self.supply,
         };
         motor.flows(valves, self.fluid, p, u, w * self.per_radian())
@@ -126,10 +127,13 @@ impl Drum {
 /// Energies of the winch over a run [J].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WinchEnergy {
-    /// Delivered by the supply, p_s q_p - p_T q_T.
+    /// Delivered by the supply, p_s q_p - p_T q_T, and by the return line
+    /// to the port valves, p_T (q_makeup - q_relief).
     pub supply: f64,
     /// Work of the oil on the motor's shaft, int (p2 - p3) D/2pi w dt.
     pub shaft_work: f64,
+    /// Dumped over the motor ports' shock valves.
+    pub relief_loss: f64,
 }
 
 /// The winch's hydraulics and drum advanced together: states p1-p4, the
@@ -249,7 +253,8 @@ impl WinchAxis {
                 payout: y[5],
             };
             let f = sys.flows(&self.p, u, 0.0, self.drum.speed);
-            self.energy.supply += (ps * f.dcv.q_p - pt * f.dcv.q_t) * h;
+            self.energy.supply += (ps * f.dcv.q_p - pt * f.dcv.q_t + pt * f.return_inflow()) * h;
+            self.energy.relief_loss += f.relief_loss() * h;
             let dp = 0.5 * ((before.0[1] - before.0[2]) + (self.p[1] - self.p[2]));
             self.energy.shaft_work += dp * per_rad * 0.5 * (before.1 + self.drum.speed) * h;
         }

@@ -8,6 +8,7 @@ pub mod channels;
 pub mod circuit;
 pub mod drive;
 pub mod geometry;
+pub mod guard;
 pub mod mechanism;
 pub mod metrics;
 pub mod params;

@@ -94,6 +94,8 @@ parameters! {
         substeps: "-" = 5.0, [1.0, 1000.0], "convergence test: hydraulic substep 1 ms resolves the 30 rad/s spool and the CBV; implicit, so the stiff check-valve modes stay stable";
         /// Mechanical steps per numerics.dt of the flexible boom (geometry.bending_compliance > 0)
         flexible_substeps: "-" = 4.0, [1.0, 100.0], "measured: the explicit coupling of the flexible boom's light root part to its oil column grows from round-off at rest for omega h > 0.6 (boundary found at 300-5000 kg); 4 keeps omega h = 0.38 at 5000 kg and dt = 5 ms";
+        /// Physics guard: largest |energy-ledger residual| over the supplied energy before the cycle is recorded `invalid`
+        energy_tolerance: "-" = engine::sim::ENERGY_TOLERANCE, [1.0e-6, 10.0], "assumption: 1 %, a factor three above the largest residual of a sound default cycle (engine::sim::guard, issue 32)";
         /// Sanity bound on any pressure; beyond it the cycle is recorded as diverged
         max_pressure: "Pa" = 1.0e9, [1.0e6, 1.0e12], "assumption: 10x above any rating, only catches blow-ups";
         /// Sanity bound on the cylinder velocity

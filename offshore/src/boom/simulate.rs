@@ -296,6 +296,7 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     let final_stroke = kin.length - l_min;
     let metrics = collect_metrics(prm, &acc, &boom.mech, &cav, duration, final_stroke, &ff);
     Ok(CycleOutput {
+        violations: super::guard::physics_guard(prm).check(&metrics),
         metrics,
         recording: rec.finish(),
     })

@@ -13,10 +13,17 @@ use engine::sim::LinearlyImplicitEuler;
 /// Energies of one axis over a run [J].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AxisEnergy {
-    /// Delivered by the supply, p_s q_p - p_T q_T.
+    /// Delivered by the supply, p_s q_p - p_T q_T, and by the return line
+    /// to the port valves, p_T (q_makeup - q_relief).
     pub supply: f64,
-    /// Throttled in the DCV and the CBVs.
+    /// Throttled in the DCV, the CBVs and the make-up checks.
     pub valve_loss: f64,
+    /// Dumped over the chambers' shock valves (`relief_energy`).
+    pub relief_loss: f64,
+    /// Time any shock valve of the axis passed flow [s].
+    pub relief_time: f64,
+    /// Oil the make-up valves drew from the return line [m^3].
+    pub makeup_volume: f64,
     /// Lost through the internal leakage.
     pub leakage_loss: f64,
     /// Change of the oil's compression energy, int p (V/beta) dp.
@@ -100,8 +107,13 @@ impl<const N: usize> Axis<N> {
             }
             let f: Flows<N> = sys.flows(&self.p, u, x_end, v_half);
             let e = &mut self.energy;
-            e.supply += (ps * f.dcv.q_p - pt * f.dcv.q_t) * h;
+            e.supply += (ps * f.dcv.q_p - pt * f.dcv.q_t + pt * f.return_inflow()) * h;
             e.valve_loss += f.valve_loss() * h;
+            e.relief_loss += f.relief_loss() * h;
+            e.makeup_volume += f.makeup_flow() * h;
+            if f.relieving() {
+                e.relief_time += h;
+            }
             e.leakage_loss += f.q_leak * (self.p[P2] - self.p[P3]) * h;
             for ((b, a), c) in before.iter().zip(&self.p).zip(&f.capacitance) {
                 e.compression += 0.5 * (b + a) * c * (a - b);

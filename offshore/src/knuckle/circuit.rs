@@ -13,13 +13,21 @@
 //!   States p1 (port B to CBV1), p2 (piston chamber), p3 (rod chamber),
 //!   p4 (port A to CBV2), the numbering of paper IV Table 1 and eq. 30-33.
 //!
+//! Every actuator chamber (p2, p3) also carries a shock valve to the return
+//! line and an anti-cavitation make-up check from it
+//! (`engine::hydraulics::port_valves`; issue 32): the CBV relieves a
+//! chamber into its line (paper I §4.1: it "also serves as both shock- and
+//! relief valves"), which the DCV closes in neutral, so only the port's own
+//! shock valve bounds it then; and only the make-up valve refills a chamber
+//! the motion empties behind a closed CBV.
+//!
 //! Ports as in `engine::hydraulics::dcv`: positive spool feeds port B, i.e.
 //! the piston side: positive command extends the cylinder.
 
 use super::params::{InnerSubsystem, PcSubsystem};
 use engine::hydraulics::{
-    blackbox_cbv_flow, cbv_flow, dcv_flows, uncompensated_dcv_flows, BlackBoxCbv, CbvFlow,
-    ConstantPressureSupply, DcvFlows, DirectionalValve, Fluid,
+    blackbox_cbv_flow, cbv_flow, dcv_flows, port_flow, uncompensated_dcv_flows, BlackBoxCbv, CbvFlow,
+    ConstantPressureSupply, DcvFlows, DirectionalValve, Fluid, PortFlow, PortValves,
 };
 
 /// Index of the piston chamber pressure p2 in every sub-system's state.
@@ -40,17 +48,51 @@ pub struct Flows<const N: usize> {
     pub cbv: [CbvFlow; 2],
     /// Internal leakage piston -> rod [m^3/s].
     pub q_leak: f64,
+    /// Shock and make-up valves of the piston-side (p2) and the rod-side
+    /// (p3) chamber.
+    pub ports: [PortFlow; 2],
 }
 
 impl<const N: usize> Flows<N> {
-    /// Throttling loss of the DCV and the CBVs [W].
+    /// Throttling loss of the DCV, the CBVs and the make-up checks [W].
     pub fn valve_loss(&self) -> f64 {
         self.dcv.loss_compensator
             + self.dcv.loss_meter
             + self.dcv.loss_return
             + self.cbv[0].loss
             + self.cbv[1].loss
+            + self.ports[0].makeup_loss
+            + self.ports[1].makeup_loss
     }
+
+    /// Power dumped over the chambers' shock valves [W].
+    pub fn relief_loss(&self) -> f64 {
+        self.ports[0].relief_loss + self.ports[1].relief_loss
+    }
+
+    /// Make-up flow into the chambers from the return line [m^3/s].
+    pub fn makeup_flow(&self) -> f64 {
+        self.ports[0].q_makeup + self.ports[1].q_makeup
+    }
+
+    /// Net flow from the return line into the chambers (make-up less
+    /// relief) [m^3/s]: with the return line's pressure, the flow work the
+    /// return line adds to the ledger.
+    pub fn return_inflow(&self) -> f64 {
+        self.ports[0].net_inflow() + self.ports[1].net_inflow()
+    }
+
+    /// Whether a shock valve passes flow.
+    pub fn relieving(&self) -> bool {
+        self.ports[0].q_relief > 0.0 || self.ports[1].q_relief > 0.0
+    }
+}
+
+/// The port valves of the chambers at `p2`, `p3` [Pa] against the return
+/// line at `pt` [Pa].
+#[inline]
+fn chamber_ports(p2: f64, p3: f64, pt: f64, ports: &PortValves) -> [PortFlow; 2] {
+    [port_flow(p2, pt, ports), port_flow(p3, pt, ports)]
 }
 
 /// A hydraulic sub-system: its states and their rates.
@@ -95,11 +137,13 @@ impl Subsystem<3> for InnerCircuit<'_> {
         let line = s.mounting.line_volume;
         let c = [line / beta, v2 / beta, (v3 + line) / beta];
         let q_leak = cyl.leakage_flow(p[1], p[2]);
-        // Paper IV eq. 24-25 for the chambers, eq. 7-type line volume.
+        let ports = chamber_ports(p[1], p[2], pt, &s.ports);
+        // Paper IV eq. 24-25 for the chambers, eq. 7-type line volume; the
+        // port valves' flows into the chambers.
         let rates = [
             (dcv.q_b - cbv.q) / c[0],
-            (cbv.q - v * cyl.piston_area() - q_leak) / c[1],
-            (dcv.q_a + v * cyl.rod_side_area() + q_leak) / c[2],
+            (cbv.q - v * cyl.piston_area() - q_leak + ports[0].net_inflow()) / c[1],
+            (dcv.q_a + v * cyl.rod_side_area() + q_leak + ports[1].net_inflow()) / c[2],
         ];
         Flows {
             rates,
@@ -107,6 +151,7 @@ impl Subsystem<3> for InnerCircuit<'_> {
             dcv,
             cbv: [cbv, CbvFlow::default()],
             q_leak,
+            ports,
         }
     }
 }
@@ -139,6 +184,7 @@ impl Subsystem<4> for PcCircuit<'_> {
             PcValves {
                 dcv: &s.dcv,
                 cbv: &s.cbv,
+                ports: &s.ports,
                 supply: self.supply,
             },
             p,
@@ -157,6 +203,8 @@ pub struct PcValves<'a> {
     pub dcv: &'a DirectionalValve,
     /// The black-box CBVs of both lines.
     pub cbv: &'a BlackBoxCbv,
+    /// The shock and make-up valves of each chamber.
+    pub ports: &'a PortValves,
     /// The supply.
     pub supply: &'a ConstantPressureSupply,
 }
@@ -183,10 +231,11 @@ pub fn pc_flows(
     // rod side, piloted by the piston line p1 (paper IV eq. 30-33).
     let cbv1 = blackbox_cbv_flow(p[0], p[1], p[3], valves.cbv);
     let cbv2 = blackbox_cbv_flow(p[3], p[2], p[0], valves.cbv);
+    let ports = chamber_ports(p[1], p[2], pt, valves.ports);
     let rates = [
         (dcv.q_b - cbv1.q) / c[0],
-        (cbv1.q - displaced.0 - q_leak) / c[1],
-        (cbv2.q + displaced.1 + q_leak) / c[2],
+        (cbv1.q - displaced.0 - q_leak + ports[0].net_inflow()) / c[1],
+        (cbv2.q + displaced.1 + q_leak + ports[1].net_inflow()) / c[2],
         (dcv.q_a - cbv2.q) / c[3],
     ];
     Flows {
@@ -195,5 +244,6 @@ pub fn pc_flows(
         dcv,
         cbv: [cbv1, cbv2],
         q_leak,
+        ports,
     }
 }

@@ -144,6 +144,7 @@ pub fn ledger(s: &Samples, mech: &Mechanism, axes: &[AxisEnergy]) -> EnergyLedge
         dissipated: vec![
             ("valve_loss", sum(|e| e.valve_loss)),
             ("leakage_loss", sum(|e| e.leakage_loss)),
+            ("relief_loss", sum(|e| e.relief_loss)),
             ("friction_loss", s.friction),
             ("end_stop_loss", s.end_stop),
             ("structural_damping_loss", s.damping),
@@ -351,8 +352,8 @@ pub fn collect_metrics(
     let values = [
         led.supply,
         led.relative_residual(),
-        led.dissipated[0].1,
-        led.dissipated[2].1,
+        led.dissipated_term("valve_loss"),
+        led.dissipated_term("friction_loss"),
         // On a moving base gravity's work is part of base_work.
         if s.base_work.is_some() {
             f64::NAN
@@ -380,6 +381,10 @@ pub fn collect_metrics(
         heave_rms(&s.payload_heave),
         heave_peak(&s.payload_heave),
         s.base_work.unwrap_or(f64::NAN),
+        // Not NaN: zero is a result (no shock valve opened, nothing drawn).
+        sum_of(&energies, |e| e.relief_loss),
+        sum_of(&energies, |e| e.relief_time),
+        sum_of(&energies, |e| e.makeup_volume),
     ];
     // A metric that does not apply to the run is left out (the batch writes
     // null): tracking errors in open loop, a frequency without ringing.
@@ -389,6 +394,11 @@ pub fn collect_metrics(
         .filter(|(_, value)| !value.is_nan())
         .map(|(m, value)| Metric { value, ..m })
         .collect()
+}
+
+/// The sum over the axes of one ledger term.
+fn sum_of(axes: &[AxisEnergy], f: fn(&AxisEnergy) -> f64) -> f64 {
+    axes.iter().map(f).sum()
 }
 
 /// Mean of a record; NaN when empty.
@@ -440,6 +450,9 @@ pub fn declarations() -> Vec<Metric> {
         m("payload_heave_rms", "m", "rms about its mean of the yoke's vertical displacement due to the vessel's motion (moving base only)"),
         m("payload_heave_peak", "m", "largest deviation from its mean of that displacement (moving base only)"),
         m("base_work", "J", "work of the moving base's inertial loads and gravity on the crane, counted as supply in the ledger (moving base only)"),
+        m("relief_energy", "J", "energy dumped over the chambers' shock valves of all three jibs (a loss in the ledger)"),
+        m("relief_time", "s", "time any chamber's shock valve passed flow, summed over the three jibs"),
+        m("makeup_volume", "m^3", "oil the chambers' anti-cavitation make-up valves drew from the return line"),
         m("compensation_ratio", "-", "payload_heave_rms over that of the same sea with compensation off, the crane holding its pose both times (ahc.mode = 3 on a vessel only)"),
         m("payload_heave_off_rms", "m", "payload_heave_rms of the same sea with compensation off, the crane holding its pose (ahc.mode = 3 on a vessel only)"),
     ]

@@ -23,6 +23,7 @@ pub mod circuit;
 pub mod compensation;
 pub mod drive;
 pub mod geometry;
+pub mod guard;
 pub mod mechanism;
 pub mod metrics;
 pub mod outer_jib;

@@ -10,7 +10,7 @@
 
 use engine::hydraulics::{
     BlackBoxCbv, ConstantPressureSupply, CounterbalanceValve, Cylinder, CylinderFriction, DirectionalValve,
-    Fluid, SpoolDynamics,
+    Fluid, PortValves, SpoolDynamics,
 };
 use engine::parameters;
 
@@ -90,6 +90,8 @@ parameters! {
             dcv: DirectionalValve = servo_valve();
             /// Externally vented CBV with check valve (Table 5, inner jib; paper IV eq. 13)
             cbv: CounterbalanceValve = inner_cbv();
+            /// Shock and anti-cavitation make-up valves of each chamber (issue 32)
+            ports: PortValves = chamber_ports();
         }
     }
 }
@@ -107,6 +109,8 @@ parameters! {
             dcv: DirectionalValve;
             /// Black-box CBVs, the same law on both lines (Tables 5 and 8)
             cbv: BlackBoxCbv;
+            /// Shock and anti-cavitation make-up valves of each chamber (issue 32)
+            ports: PortValves = chamber_ports();
         }
     }
 }
@@ -182,6 +186,8 @@ parameters! {
         dt: "s" = 2.5e-3, [1.0e-5, 1.0e-2], "convergence test: halving to 1.25 ms changes oscillation_p3 by 1.3 %, the other headline metrics by < 0.2 %";
         /// Hydraulic substeps per mechanical step (linearly implicit Euler)
         substeps: "-" = 2.0, [1.0, 1000.0], "convergence test: 1.25 ms implicit substeps (the spools are integrated exactly); 4 instead of 2 changes the metrics < 0.1 %";
+        /// Physics guard: largest |energy-ledger residual| over the supplied energy before the cycle is recorded `invalid`
+        energy_tolerance: "-" = engine::sim::ENERGY_TOLERANCE, [1.0e-6, 10.0], "assumption: 1 %, a factor three above the largest residual of a sound default cycle (engine::sim::guard, issue 32)";
         /// Sanity bound on any pressure; beyond it the cycle is recorded as diverged
         max_pressure: "Pa" = 1.0e9, [1.0e6, 1.0e12], "assumption: 10x above any rating, only catches blow-ups";
         /// Sanity bound on any cylinder velocity
@@ -317,6 +323,18 @@ fn servo_valve() -> DirectionalValve {
     }
 }
 
+/// Setting [Pa] of the chambers' shock valves: 10 % above the circuit's
+/// highest working setting, the CBVs' 250 bar (Table 5).
+pub const SHOCK_SETTING: f64 = 275.0 * BAR;
+
+/// The chambers' shock and make-up valves: seed 001's relief data
+/// (`engine::hydraulics::ShockValve`) at [`SHOCK_SETTING`].
+fn chamber_ports() -> PortValves {
+    let mut ports = PortValves::default();
+    ports.shock.p_crack = SHOCK_SETTING;
+    ports
+}
+
 fn inner_cbv() -> CounterbalanceValve {
     let cv = 89.4 * LPM_PER_SQRT_BAR;
     CounterbalanceValve {
@@ -361,7 +379,13 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("outer.cylinder.stroke", "seed 000 paper IV Table 6 (1.33 m)"),
     ("outer.cylinder.friction.fs", "seed 000 paper IV Table 7 (outer jib, identified: 6.4 kN)"),
     ("outer.cylinder.friction.cp", "seed 000 paper IV Table 7 (outer jib, identified: 0.029)"),
+    ("inner.ports.shock.p_crack", SHOCK_SOURCE),
+    ("intermediate.ports.shock.p_crack", SHOCK_SOURCE),
+    ("outer.ports.shock.p_crack", SHOCK_SOURCE),
 ];
+
+/// Source of the chambers' shock setting [`SHOCK_SETTING`].
+const SHOCK_SOURCE: &str = "assumption: 275 bar, 10 % above the CBVs' 250 bar (seed 000 paper IV Table 5), the usual margin of a port relief over the working setting: the CBV stays the chamber's relief in normal work (paper I §4.1) and the shock valve bounds the chamber when the DCV has closed the line the CBV relieves into";
 
 /// Source of the cylinder end stops and dead volumes of all three cylinders.
 pub const END_STOP_SOURCE: &str = "assumption: 1e9 N/m (a few mm under the full 1 MN of cylinder 1), 1e7 N s/m; dead volumes 0.5 l (larger cylinders than paper III's)";

@@ -35,6 +35,7 @@ pub const END_MARGIN: f64 = 0.03;
 /// Checks combinations the per-parameter ranges cannot express.
 pub fn validate(prm: &KnuckleParams) -> Result<(), ModelError> {
     let bad = |m: String| Err(ModelError::Invalid(m));
+    super::guard::check_settings(prm).map_err(ModelError::Invalid)?;
     let c = &prm.cycle;
     for (name, cyl, x0) in [
         ("inner", &prm.inner.cylinder, c.inner_stroke),
@@ -80,7 +81,7 @@ pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, M
     let vessel = sea.as_ref().map(|(s, v)| (s, v));
     let base = vessel.map(|(_, v)| v as &dyn BaseMotion);
     if !compensation::enabled(&prm.ahc) {
-        return run(prm, Drive::Sequence, base, vessel, false, opts).map(|(out, _)| out);
+        return run(prm, Drive::Sequence, base, vessel, false, opts).map(|(out, _)| guarded(prm, out));
     }
     let (mut out, on) = run(prm, Drive::Hold, base, vessel, true, opts)?;
     let quiet = RunOptions {
@@ -89,7 +90,13 @@ pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, M
     };
     let (_, off) = run(prm, Drive::Hold, base, vessel, false, &quiet)?;
     out.metrics.extend(compensation_metrics(on, off));
-    Ok(out)
+    Ok(guarded(prm, out))
+}
+
+/// `out` with the bounds of [`super::guard::physics_guard`] it broke.
+fn guarded(prm: &KnuckleParams, mut out: CycleOutput) -> CycleOutput {
+    out.violations = super::guard::physics_guard(prm).check(&out.metrics);
+    out
 }
 
 /// `compensation_ratio` and `payload_heave_off_rms` from the yoke's heave
@@ -165,7 +172,7 @@ pub fn simulate_with(
     opts: &RunOptions,
 ) -> Result<CycleOutput, ModelError> {
     validate(prm)?;
-    run(prm, drive, base, None, false, opts).map(|(out, _)| out)
+    run(prm, drive, base, None, false, opts).map(|(out, _)| guarded(prm, out))
 }
 
 /// [`simulate_with`], recording the wave elevation and the vessel's heave
@@ -415,6 +422,7 @@ fn run(
         CycleOutput {
             metrics,
             recording: rec.finish(),
+            violations: Vec::new(),
         },
         heave_rms,
     ))

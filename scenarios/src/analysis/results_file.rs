@@ -44,7 +44,9 @@ pub struct ResultsFile {
     /// The parameters fixed by `[set]` or `--set` (`cranesim.fixed`):
     /// constant columns.
     pub fixed: Vec<NumericColumn>,
-    /// The metrics (`cranesim.metrics`), in column order.
+    /// The metrics (`cranesim.metrics`), in column order; NaN in every row
+    /// that is not `ok` (an `invalid` row's values stay in the file but
+    /// are not analysed).
     pub metrics: Vec<NumericColumn>,
 }
 
@@ -131,17 +133,29 @@ impl ResultsFile {
                 .to_vec(),
             None => (0..n as u64).collect(),
         };
+        let status: Vec<String> = status.into_iter().map(Option::unwrap_or_default).collect();
+        // An `invalid` row keeps its metrics in the file (issue 32: what
+        // broke the physics is there to look at), but no statistic of the
+        // analyses counts them: only ok rows' metrics are read.
+        let mut metrics = numeric(&metric_names)?;
+        for m in &mut metrics {
+            for (v, s) in m.values.iter_mut().zip(&status) {
+                if s != "ok" {
+                    *v = f64::NAN;
+                }
+            }
+        }
         Ok(ResultsFile {
             path: path.to_path_buf(),
             cycle,
             model: strings(&all, "model", path)?
                 .map(|v| v.into_iter().map(Option::unwrap_or_default).collect())
                 .unwrap_or_else(|| vec![String::new(); n]),
-            status: status.into_iter().map(Option::unwrap_or_default).collect(),
+            status,
             message: strings(&all, "message", path)?.unwrap_or_else(|| vec![None; n]),
             parameters: numeric(&param_names)?,
             fixed: numeric(&fixed_names)?,
-            metrics: numeric(&metric_names)?,
+            metrics,
             metadata,
         })
     }

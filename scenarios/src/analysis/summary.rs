@@ -7,7 +7,7 @@ use super::stats::Describe;
 use serde::Serialize;
 
 /// Statuses in the order they are listed (others follow in first-seen order).
-pub const STATUS_ORDER: [&str; 5] = ["ok", "diverged", "error", "timeout", "sampled"];
+pub const STATUS_ORDER: [&str; 6] = ["ok", "invalid", "diverged", "error", "timeout", "sampled"];
 
 /// One column described.
 #[derive(Clone, Debug, Serialize)]

@@ -1,0 +1,48 @@
+//! The heave-compensated crane's physics guard (`engine::sim::guard`): no
+//! winch chamber exceeds what the actuator ports' shock valves allow (set
+//! 330 bar, 10 % above the pump's 300 bar cut-off, seed 001 §3.5) fully
+//! open, plus the allowance for larger flows, and the DCVs together never
+//! draw more than the pump's 140 cm^3 x 1800 rpm (seed 001 §3.5). The model
+//! has no energy ledger yet, so that bound is not checked.
+
+use super::params::{AhcParams, PUMP_MAX_FLOW};
+use engine::sim::guard::shock_bound;
+use engine::sim::PhysicsGuard;
+
+/// The ports' shock valves by their parameter group.
+fn shocks(prm: &AhcParams) -> [(&'static str, &engine::hydraulics::ShockValve); 4] {
+    [
+        ("boom", &prm.boom.ports.shock),
+        ("jib", &prm.jib.ports.shock),
+        ("slew", &prm.slew.ports.shock),
+        ("winch", &prm.winch.ports.shock),
+    ]
+}
+
+/// The bounds of an AHC cycle with parameters `prm`.
+pub fn physics_guard(prm: &AhcParams) -> PhysicsGuard {
+    PhysicsGuard::default()
+        .pressure(
+            "winch_pressure_peak",
+            shock_bound(shocks(prm).map(|(_, s)| s)),
+            "the ports' shock valves (*.ports.shock) fully open, + 10 % for larger flows",
+        )
+        .pump(
+            "pump_flow_margin",
+            1.0,
+            format!("the pump's {PUMP_MAX_FLOW:.4e} m^3/s, 140 cm^3 x 1800 rpm, seed 001 §3.5"),
+        )
+}
+
+/// A one-line error when a shock valve is set at or below the supply
+/// pressure: it would dump the work flow of a port the DCV feeds.
+pub fn check_settings(prm: &AhcParams) -> Result<(), String> {
+    for (name, shock) in shocks(prm) {
+        shock.valve().check_above(
+            &format!("{name}.ports.shock"),
+            prm.supply.pressure,
+            "supply.pressure",
+        )?;
+    }
+    Ok(())
+}
