@@ -110,6 +110,44 @@ impl Cylinder {
         )
     }
 
+    /// Oil-column stiffness of both chambers at stroke `x` [N/m] with the
+    /// bulk modulus `beta` [Pa]: `beta (A_p^2 / V1 + (phi A_p)^2 / V2)`, the
+    /// linearisation of paper III eq. (10)-(11) (seed 000) with the CBVs
+    /// closed (the stiffest case).
+    #[inline]
+    pub fn column_stiffness(&self, x: f64, beta: f64) -> f64 {
+        let (v1, v2) = self.chamber_volumes(x);
+        beta * (self.piston_area().powi(2) / v1 + self.rod_side_area().powi(2) / v2)
+    }
+
+    /// The oil-column stiffness [N/m] beyond what it is at `margin` [m] from
+    /// the nearer end of the stroke: zero over the stroke but the last
+    /// `margin` at either end, where a chamber shrinks to its dead volume
+    /// and its column stiffens without bound.
+    #[inline]
+    pub fn column_stiffness_beyond(&self, x: f64, beta: f64, margin: f64) -> f64 {
+        let (v1, v2) = self.chamber_volumes(x);
+        let m = margin.min(0.5 * self.stroke);
+        let r1 = self.chamber_volumes(m).0;
+        let r2 = self.chamber_volumes(self.stroke - m).1;
+        let a1 = self.piston_area().powi(2) * (1.0 / v1 - 1.0 / r1).max(0.0);
+        let a2 = self.rod_side_area().powi(2) * (1.0 / v2 - 1.0 / r2).max(0.0);
+        beta * (a1 + a2)
+    }
+
+    /// The end stop the piston is in contact with at `x` [m]: `Some(end)`,
+    /// the stroke end it passed (0 or `stroke`), `None` inside the stroke.
+    #[inline]
+    pub fn end_stop_contact(&self, x: f64) -> Option<f64> {
+        if x < 0.0 {
+            Some(0.0)
+        } else if x > self.stroke {
+            Some(self.stroke)
+        } else {
+            None
+        }
+    }
+
     /// Internal leakage flow from the piston to the rod chamber, m^3/s
     /// (laminar, Q = k (p_piston - p_rod)).
     #[inline]

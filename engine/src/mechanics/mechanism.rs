@@ -598,6 +598,30 @@ impl Mechanism {
         mb.damping_mut()[dof] = damping;
     }
 
+    /// Adds to joint `j`'s own spring (its [`JointSpec::stiffness`] about
+    /// [`JointSpec::rest`]) an implicit spring of `stiffness` [N m/rad or
+    /// N/m] relaxed at `rest` [rad or m], until the next call: rapier
+    /// integrates it with the step, like the joint's own spring. The two
+    /// combine into one spring of the summed stiffness relaxed at their
+    /// stiffness-weighted rest.
+    pub fn set_extra_joint_spring(&mut self, j: JointId, stiffness: f64, rest: f64) {
+        let spec = &self.joints[j.0];
+        let total = spec.stiffness + stiffness;
+        let combined_rest = if total > 0.0 {
+            (spec.stiffness * spec.rest + stiffness * rest) / total
+        } else {
+            spec.rest
+        };
+        let axis = spec.dof_axis();
+        let (mb, link_id) = self
+            .world
+            .multibody_joints
+            .get_mut(self.joint_handles[j.0])
+            .expect("joint exists");
+        let link = mb.link_mut(link_id).expect("link exists");
+        link.joint.set_spring(axis, total, combined_rest);
+    }
+
     /// How fast the world point fixed at `local` on `body` moves per unit
     /// rate of joint `j` [m/rad or m/m] when `body` lies beyond the joint:
     /// a x (p - anchor) for a revolute joint, a for a prismatic one (a the

@@ -440,6 +440,7 @@ pub fn run(
                 axes[i].chambers(),
                 lengths[i] - l_min[i],
                 am.derrick_joints[i],
+                prm.fluid.bulk_modulus,
             );
         }
         let (p2s, p3s) = slew_axis.chambers();

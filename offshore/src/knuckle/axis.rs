@@ -143,20 +143,81 @@ impl<const N: usize> Axis<N> {
 pub struct CylinderLoad {
     /// Hydraulic force [N], positive pushing apart.
     pub hydraulic: f64,
-    /// End-stop force [N].
-    pub end_stop: f64,
     /// The friction's damping on the joint the cylinder drives [N m s/rad].
     pub joint_damping: f64,
+    /// The end stop and the end zones' column stiffening ([`EndZone`]) as
+    /// the implicit spring and damper they put on the joint.
+    pub end_zone: JointSpringDamper,
 }
 
-/// Applies a cylinder's hydraulic and end-stop forces at stroke `x` [m]
-/// with the chamber pressures `chambers` (piston, rod) [Pa] along the
-/// element `element` at its kinematics, and its friction as implicit
-/// damping of `joint`, the joint it drives: c = F_f(v)/|v| (F_f/v0 inside
-/// the linear region of paper III eq. 8), c (dl/dq)^2 on the joint.
-/// Explicit, its 2e6 N s/m linear region destabilises the light
-/// intermediate jib of the knuckle crane (a limit cycle at 4 steps'
-/// period); implicit it is unconditionally stable and reproduces the law.
+/// An implicit spring and damper on a joint, in joint coordinates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointSpringDamper {
+    /// Stiffness [N m/rad].
+    pub stiffness: f64,
+    /// Angle at which the spring is relaxed [rad].
+    pub rest: f64,
+    /// Damping [N m s/rad].
+    pub damping: f64,
+}
+
+impl JointSpringDamper {
+    /// Power [W] it absorbs at the joint angle `q` [rad] and rate `w`
+    /// [rad/s] of the step's end (backward Euler's force times the rate).
+    pub fn power(&self, q: f64, w: f64) -> f64 {
+        self.damping * w * w + self.stiffness * (q - self.rest) * w
+    }
+}
+
+/// What acts implicitly along a cylinder's stroke near its ends, as a
+/// spring and a damper on the joint it drives (rapier integrates both by
+/// backward Euler, `engine::mechanics::Mechanism::set_extra_joint_spring`):
+///
+/// - **the end stop**: in contact, the penalty spring `end_stop_stiffness`
+///   relaxed at the stroke end and the damper `end_stop_damping`
+///   (`engine::hydraulics::Cylinder`). Explicit, as it was, the 1e9 N/m,
+///   1e7 N s/m contact beside a light jib segment is beyond the step's
+///   stability (measured: a full-speed hit of the outer cylinder rang at
+///   +-2.4 m/s with 3000 bar, issue 32);
+/// - **the end zones' column stiffening**: within [`END_ZONE`] of an end a
+///   chamber shrinks towards its dead volume and its oil column stiffens
+///   without bound (`Cylinder::column_stiffness_beyond`), past what the
+///   staggered coupling resolves (the reason for `END_MARGIN`). That excess
+///   `k_ex` is added implicitly: its explicit part reaches the mechanics
+///   one step later through the pressures, so the implicit spring relaxed
+///   at the step's start adds only `k_ex dt v`, a damper that vanishes
+///   with the step (first order) and is zero away from the ends. Stable
+///   for any `k_ex` once the column at `END_ZONE` is (the characteristic
+///   polynomial `(a + k_ex) z^2 - (2a - k + k_ex) z + a`, `a = m/dt^2`, has
+///   its roots inside the unit circle for all `k >= k_ref` when
+///   `k_ref < 4a`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EndZone {
+    /// Spring along the stroke [N/m]: the end stop's in contact, else 0.
+    pub stiffness: f64,
+    /// Stroke at which it is relaxed [m].
+    pub rest: f64,
+    /// Damper along the stroke [N s/m]: the end stop's in contact plus
+    /// the column stiffening's `k_ex dt`.
+    pub damping: f64,
+}
+
+/// Distance from either end of the stroke [m] over which the oil column's
+/// stiffening is taken implicitly: the starting strokes' `END_MARGIN`
+/// (`super::simulate`), the nearest to an end at which the explicit
+/// coupling was measured stable at dt = 2.5 ms.
+pub const END_ZONE: f64 = 0.1;
+
+/// Applies a cylinder's hydraulic force at stroke `x` [m] with the chamber
+/// pressures `chambers` (piston, rod) [Pa] along the element `element` at
+/// its kinematics, its friction as implicit damping of `joint`, the joint
+/// it drives: c = F_f(v)/|v| (F_f/v0 inside the linear region of paper III
+/// eq. 8), c (dl/dq)^2 on the joint; and the [`EndZone`] (end stop and
+/// column stiffening with the bulk modulus `beta` [Pa]) implicitly on the
+/// same joint. Explicit, the friction's 2e6 N s/m linear region
+/// destabilises the light intermediate jib of the knuckle crane (a limit
+/// cycle at 4 steps' period); implicit it is unconditionally stable and
+/// reproduces the law.
 pub fn apply_cylinder(
     mech: &mut Mechanism,
     (element, kin): (&TwoPointElement, &TwoPointKinematics),
@@ -164,21 +225,47 @@ pub fn apply_cylinder(
     chambers: (f64, f64),
     x: f64,
     joint: JointId,
+    beta: f64,
 ) -> CylinderLoad {
     let v = kin.rate;
     let hydraulic = cyl.hydraulic_force(chambers.0, chambers.1);
-    let end_stop = cyl.end_stop_force(x, v);
-    element.apply(mech, kin, hydraulic + end_stop);
+    element.apply(mech, kin, hydraulic);
     let speed = v.abs().max(cyl.friction.v0);
     let c = cyl.friction_force(speed, hydraulic).abs() / speed;
     let lever = kin
         .direction
         .dot(mech.joint_lever(joint, element.body_b, element.local_b));
-    let joint_damping = c * lever * lever;
-    mech.set_joint_damping(joint, joint_damping);
+    let l2 = lever * lever;
+    let joint_damping = c * l2;
+    let stiffening = cyl.column_stiffness_beyond(x, beta, END_ZONE) * mech.dt();
+    let end_zone = match cyl.end_stop_contact(x) {
+        Some(end) => EndZone {
+            stiffness: cyl.end_stop_stiffness,
+            rest: end,
+            damping: cyl.end_stop_damping + stiffening,
+        },
+        None => EndZone {
+            stiffness: 0.0,
+            rest: x,
+            damping: stiffening,
+        },
+    };
+    // In joint coordinates (dx = lever dq): k l^2, c l^2, the rest shifted.
+    let q = mech.joint_angle(joint);
+    let on_joint = JointSpringDamper {
+        stiffness: end_zone.stiffness * l2,
+        rest: if lever.abs() > 1e-12 {
+            q + (end_zone.rest - x) / lever
+        } else {
+            q
+        },
+        damping: end_zone.damping * l2,
+    };
+    mech.set_joint_damping(joint, joint_damping + on_joint.damping);
+    mech.set_extra_joint_spring(joint, on_joint.stiffness, on_joint.rest);
     CylinderLoad {
         hydraulic,
-        end_stop,
         joint_damping,
+        end_zone: on_joint,
     }
 }

@@ -5,7 +5,7 @@
 //! Metric names match the boom's where they mean the same thing
 //! (`supply_energy`, `energy_balance_error`, `oscillation_p2`, ...).
 
-use super::axis::AxisEnergy;
+use super::axis::{AxisEnergy, JointSpringDamper};
 use super::drive::sequence_duration;
 use super::params::KnuckleParams;
 use engine::identify::spectrum::{detrend_linear, hann_amplitude_spectrum, parabolic_vertex};
@@ -133,6 +133,25 @@ impl Samples {
             .sum();
         self.friction += friction * dt;
         self.damping += (mech.damping_power() - friction) * dt;
+    }
+
+    /// Adds the work [J] the cylinders' implicit end zones
+    /// (`super::axis::EndZone`: end stop, column stiffening) absorbed over
+    /// one step, at the jib joints' `angles` [rad] and `rates` [rad/s] of
+    /// the step's end, to the end-stop loss; their damping, which
+    /// [`Self::add_mechanics`] counted in the joints' damping power, is
+    /// taken out of the structure's.
+    pub fn add_end_zones(
+        &mut self,
+        zones: &[JointSpringDamper; 3],
+        angles: [f64; 3],
+        rates: [f64; 3],
+        dt: f64,
+    ) {
+        for i in 0..3 {
+            self.end_stop += zones[i].power(angles[i], rates[i]) * dt;
+            self.damping -= zones[i].damping * rates[i] * rates[i] * dt;
+        }
     }
 }
 

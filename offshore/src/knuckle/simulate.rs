@@ -4,7 +4,7 @@
 //! hydraulics sub-stepped along the stroke the mechanics took), optionally
 //! on a moving base (`engine::mechanics::base_motion`).
 
-use super::axis::{apply_cylinder, Axis};
+use super::axis::{apply_cylinder, Axis, JointSpringDamper};
 use super::channels::{channel_infos, Ch};
 use super::circuit::{InnerCircuit, PcCircuit, Subsystem};
 use super::compensation::{self, YokeCompensator};
@@ -343,6 +343,7 @@ fn run(
         km.mech.clear_forces();
         let chambers = [inner.chambers(), inter.chambers(), outer.chambers()];
         let mut friction_damping = [0.0; 3];
+        let mut end_zones = [JointSpringDamper::default(); 3];
         for i in 0..3 {
             let load = apply_cylinder(
                 &mut km.mech,
@@ -351,9 +352,11 @@ fn run(
                 chambers[i],
                 lengths[i] - l0[i],
                 km.jib_joints[i],
+                prm.fluid.bulk_modulus,
             );
             friction_damping[i] = load.joint_damping;
-            samples.forces[i] = (load.hydraulic, 0.0, load.end_stop);
+            end_zones[i] = load.end_zone;
+            samples.forces[i] = (load.hydraulic, 0.0, 0.0);
         }
         let base_loads = base_now.map(|b| {
             let loads = apply_base_motion(&mut km.mech, &b, g_world);
@@ -379,7 +382,9 @@ fn run(
         }
         let dx = [0, 1, 2].map(|i| next[i].length - lengths[i]);
         let rates = km.jib_joints.map(|j| km.mech.joint_rate(j));
+        let angles = km.jib_joints.map(|j| km.mech.joint_angle(j));
         samples.add_mechanics(&km.mech, dx, dt, friction_damping, rates);
+        samples.add_end_zones(&end_zones, angles, rates, dt);
 
         // Hydraulics over [t, t + dt] along the strokes just taken.
         let x = [0, 1, 2].map(|i| lengths[i] - l0[i]);
