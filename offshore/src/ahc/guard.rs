@@ -1,8 +1,8 @@
 //! The heave-compensated crane's physics guard (`engine::sim::guard`): no
 //! winch chamber exceeds what the actuator ports' shock valves allow (set
 //! 330 bar, 10 % above the pump's 300 bar cut-off, seed 001 §3.5) fully
-//! open, plus the allowance for larger flows, and the DCVs together never
-//! draw more than the pump's 140 cm^3 x 1800 rpm (seed 001 §3.5). The model
+//! open, plus the allowance for larger flows, and no sub-system's DCV draws
+//! more than its own pump's 140 cm^3 x 1800 rpm (seed 001 §3.5-3.7). The model
 //! has no energy ledger yet, so that bound is not checked.
 
 use super::params::{AhcParams, PUMP_MAX_FLOW};
@@ -30,7 +30,9 @@ pub fn physics_guard(prm: &AhcParams) -> PhysicsGuard {
         .pump(
             "pump_flow_margin",
             1.0,
-            format!("the pump's {PUMP_MAX_FLOW:.4e} m^3/s, 140 cm^3 x 1800 rpm, seed 001 §3.5"),
+            format!(
+                "each sub-system's pump, {PUMP_MAX_FLOW:.4e} m^3/s = 140 cm^3 x 1800 rpm, seed 001 §3.5-3.7"
+            ),
         )
 }
 

@@ -2,7 +2,6 @@
 //! payload's heave in the world, the compensation's effect against the same
 //! sea with compensation off, and what the hydraulics had to deliver.
 
-use super::params::PUMP_MAX_FLOW;
 use engine::sim::Metric;
 
 /// What is sampled once per mechanical step.
@@ -22,6 +21,9 @@ pub struct Sample {
     pub winch_flow: f64,
     /// Supply flow of all DCVs [m^3/s].
     pub pump_flow: f64,
+    /// The most loaded pump's delivery over its capacity [-] (one pump
+    /// per sub-system, seed 001 §3.5-3.7).
+    pub pump_load: f64,
     /// Higher winch motor chamber pressure [Pa].
     pub winch_pressure: f64,
 }
@@ -46,6 +48,7 @@ pub struct Samples {
     slack_time: f64,
     winch_flow_peak: f64,
     pump_flow_peak: f64,
+    pump_load_peak: f64,
     winch_pressure_peak: f64,
 }
 
@@ -72,6 +75,8 @@ pub struct RunSummary {
     pub winch_flow_peak: f64,
     /// Peak supply flow of all DCVs [m^3/s].
     pub pump_flow_peak: f64,
+    /// Peak delivery of the most loaded pump over its capacity [-].
+    pub pump_flow_margin: f64,
     /// Peak winch motor pressure [Pa].
     pub winch_pressure_peak: f64,
     /// Energy dumped over the ports' shock valves [J] (whole run).
@@ -128,6 +133,7 @@ impl Samples {
             slack_time: 0.0,
             winch_flow_peak: 0.0,
             pump_flow_peak: 0.0,
+            pump_load_peak: 0.0,
             winch_pressure_peak: 0.0,
         }
     }
@@ -157,6 +163,7 @@ impl Samples {
         }
         self.winch_flow_peak = self.winch_flow_peak.max(s.winch_flow.abs());
         self.pump_flow_peak = self.pump_flow_peak.max(s.pump_flow);
+        self.pump_load_peak = self.pump_load_peak.max(s.pump_load);
         self.winch_pressure_peak = self.winch_pressure_peak.max(s.winch_pressure);
     }
 
@@ -178,6 +185,7 @@ impl Samples {
             slack_time: self.slack_time,
             winch_flow_peak: self.winch_flow_peak,
             pump_flow_peak: self.pump_flow_peak,
+            pump_flow_margin: self.pump_load_peak,
             winch_pressure_peak: self.winch_pressure_peak,
             relief_energy: 0.0,
             pump_energy,
@@ -208,8 +216,8 @@ pub fn declarations() -> Vec<Metric> {
         m("rope_slack_time", "s", "time the rope was slack"),
         m("winch_flow_peak", "m^3/s", "highest supply flow of the winch DCV"),
         m("winch_pressure_peak", "Pa", "highest pressure in the winch motor's chambers"),
-        m("pump_flow_peak", "m^3/s", "highest supply flow of all DCVs (the pump delivers 140 cm^3 x 1800 rpm = 4.2e-3 m^3/s, seed 001 §3.5)"),
-        m("pump_flow_margin", "-", "pump_flow_peak over the pump's 4.2e-3 m^3/s; above 1 the constant-pressure supply is an overestimate"),
+        m("pump_flow_peak", "m^3/s", "highest summed supply flow of all DCVs (boom, jib, slew, winch; each sub-system has its own pump of 140 cm^3 x 1800 rpm = 4.2e-3 m^3/s, seed 001 §3.5-3.7)"),
+        m("pump_flow_margin", "-", "highest delivery of any sub-system's pump over its 4.2e-3 m^3/s; above 1 its constant pressure would not hold (the cycle is then recorded invalid)"),
         m("pump_energy", "J", "energy delivered by the supply (p_s q_p - p_T q_T) to the boom, jib and winch circuits over the run"),
         m("winch_shaft_work", "J", "work of the oil on the winch motor's shaft over the run"),
         m("landing_velocity", "m/s", "with landing.depth > 0: the payload's approach speed to the surface at the first touch (left out if it never touched)"),
@@ -253,7 +261,7 @@ pub fn collect(s: &RunSummary, off: Option<&RunSummary>) -> Vec<Metric> {
         s.winch_flow_peak,
         s.winch_pressure_peak,
         s.pump_flow_peak,
-        s.pump_flow_peak / PUMP_MAX_FLOW,
+        s.pump_flow_margin,
         s.pump_energy,
         s.winch_shaft_work,
         s.landing.map_or(f64::NAN, |l| l.velocity),

@@ -364,9 +364,13 @@ fn operating_sea() -> Sea {
     }
 }
 
-/// Geometric flow of the pump at full displacement [m^3/s]: 140 cm^3 x
-/// 1800 rpm (seed 001 §3.5), 252 l/min; the constant-pressure supply holds
-/// only while the demand stays below it (metric `pump_flow_peak`).
+/// Geometric flow of each sub-system's pump at full displacement [m^3/s]:
+/// 140 cm^3 x 1800 rpm, 252 l/min (seed 001 §3.5-3.7 give the slew, the main
+/// and the elbow derrick a pressure-compensated pump each; the winch's,
+/// which §4.1 names without data, is taken alike). Every DCV is sized
+/// below it (120-200 l/min), so each constant-pressure supply holds; a
+/// change that makes one draw more is recorded invalid by the guard
+/// (metric `pump_flow_margin`), not delivered.
 pub const PUMP_MAX_FLOW: f64 = 140.0e-6 * 1800.0 / 60.0;
 
 /// Sources of the values that differ from the engine structs' own defaults

@@ -11,7 +11,7 @@ use super::kinematic::{TipController, TipState};
 use super::landing::LandingSite;
 use super::mechanism::{build, AhcMechanism, GRAVITY};
 use super::metrics::{collect, RunSummary, Samples};
-use super::params::AhcParams;
+use super::params::{AhcParams, PUMP_MAX_FLOW};
 use super::rope::{stiffness, tension};
 use super::secondary::SecondaryWinch;
 use super::slew::{self, SlewCircuit};
@@ -367,19 +367,21 @@ pub fn run(
         let winch_q = drive.supply_flow(&winch_c);
         let winch_p = drive.pressures(&prm.supply);
         let slew_rate = am.mech.joint_rate(am.slew_joint);
-        let derrick_q: f64 = (0..2)
-            .map(|i| {
-                let x = lengths[i] - l_min[i];
-                circuits[i]
-                    .flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
-                    .dcv
-                    .q_p
-            })
-            .sum::<f64>()
-            + slew_c
-                .flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
+        // Each sub-system's supply flow: its own pump's delivery (seed
+        // 001 §3.5-3.7 gives the slew, the main and the elbow derrick a
+        // pressure-compensated pump each).
+        let derrick_q: [f64; 2] = [0, 1].map(|i| {
+            let x = lengths[i] - l_min[i];
+            circuits[i]
+                .flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
                 .dcv
-                .q_p;
+                .q_p
+        });
+        let slew_q = slew_c
+            .flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
+            .dcv
+            .q_p;
+        let pump_q = [derrick_q[0], derrick_q[1], slew_q, winch_q];
         if rec.due(t) {
             let mut row = [0.0; Ch::Count as usize];
             if let Some((s, v)) = sea {
@@ -424,7 +426,8 @@ pub fn run(
                 sway_offset: offset,
                 tension: rope_t,
                 winch_flow: winch_q,
-                pump_flow: winch_q + derrick_q,
+                pump_flow: pump_q.iter().sum(),
+                pump_load: pump_q.iter().fold(0.0_f64, |a, q| a.max(q.abs())) / PUMP_MAX_FLOW,
                 winch_pressure: winch_p[1].max(winch_p[2]),
             },
             dt,
