@@ -10,7 +10,7 @@ place:
 
 results.parquet, one row per Monte-Carlo cycle:
     scenario (utf8), cycle (uint64), seed (uint64),
-    status (utf8: ok | diverged | error | timeout), message (utf8, null if ok),
+    status (utf8: ok | invalid | diverged | error | timeout), message (utf8, null if ok),
     one Float64 column per sampled parameter, named by dotted path,
     one nullable Float64 column per metric (null for failed cycles).
     Field metadata: ``unit`` and ``description`` on every field.
@@ -83,7 +83,7 @@ FIXED = {
     "scenario": (pa.utf8(), "-", "scenario name"),
     "cycle": (pa.uint64(), "-", "Monte-Carlo cycle index"),
     "seed": (pa.uint64(), "-", "RNG seed of this cycle (rerun with it to reproduce)"),
-    "status": (pa.utf8(), "-", "ok | diverged | error | timeout"),
+    "status": (pa.utf8(), "-", "ok | invalid | diverged | error | timeout"),
     "message": (pa.utf8(), "-", "failure message, null when ok"),
 }
 

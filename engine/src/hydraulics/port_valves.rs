@@ -53,7 +53,7 @@ crate::parameters! {
         k_spring: "Pa" = 1.897e5, [1.0e3, 1.0e7],
             "seed 001 Fig. 3.4.3: 0.01 bar/(l/min) static pressure behaviour, i.e. override gradient 1.667e-8 m^3/(s Pa) = cv sqrt(250 bar) / k_spring";
         /// Flow coefficient of the fully open valve.
-        cv: "m^3/(s*Pa^0.5)" = 2.0e-3 / 3162.277_660_168_379_5, [1.0e-8, 1.0e-4],
+        cv: "m^3/(s*Pa^0.5)" = 2.0e-3 / 3_162.277_660_168_379_5, [1.0e-8, 1.0e-4],
             "seed 001 Fig. 3.4.3: throttle range 120 l/min at 100 bar";
         /// Half width of the regularised orifice region.
         dp_laminar: "Pa" = 1.0e4, [1.0, 1.0e6], "assumption: as the DCV and CBV orifices";
@@ -61,6 +61,19 @@ crate::parameters! {
 }
 
 impl ShockValve {
+    /// A one-line error for the first of the `named` shock valves (their
+    /// parameter groups' dotted paths) set at or below the supply pressure
+    /// `p_supply` [Pa]: it would dump the work flow of a port the DCV feeds.
+    pub fn check_all_above_supply<'a>(
+        named: impl IntoIterator<Item = (&'a str, &'a ShockValve)>,
+        p_supply: f64,
+    ) -> Result<(), String> {
+        for (name, shock) in named {
+            shock.valve().check_above(name, p_supply, "supply.pressure")?;
+        }
+        Ok(())
+    }
+
     /// The engine's relief valve with these settings.
     pub fn valve(&self) -> ReliefValve {
         ReliefValve {
@@ -126,6 +139,18 @@ mod tests {
     use super::*;
     use crate::hydraulics::clamp_cavitation;
     use crate::sim::LinearlyImplicitEuler;
+
+    /// The shock valve's defaults are seed 001 Fig. 3.4.3: 120 l/min at
+    /// 100 bar fully open, 0.01 bar per l/min just above the 250 bar set
+    /// pressure.
+    #[test]
+    fn the_shock_valve_is_seed_001s_relief() {
+        let r = ShockValve::default().valve();
+        assert!((r.cv * 100.0e5f64.sqrt() - 2.0e-3).abs() < 1e-12);
+        let bar_per_lpm = 1.0 / (r.override_gradient() * 60.0e3 / 1.0e5);
+        assert!((bar_per_lpm - 0.01).abs() < 1e-5, "{bar_per_lpm}");
+        assert_eq!(r.p_crack, 250.0e5);
+    }
 
     #[test]
     fn shock_and_makeup_act_on_opposite_sides() {

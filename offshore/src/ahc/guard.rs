@@ -6,16 +6,17 @@
 //! has no energy ledger yet, so that bound is not checked.
 
 use super::params::{AhcParams, PUMP_MAX_FLOW};
+use engine::hydraulics::ShockValve;
 use engine::sim::guard::shock_bound;
 use engine::sim::PhysicsGuard;
 
-/// The ports' shock valves by their parameter group.
-fn shocks(prm: &AhcParams) -> [(&'static str, &engine::hydraulics::ShockValve); 4] {
+/// The ports' shock valves by their dotted paths.
+fn shocks(prm: &AhcParams) -> [(&'static str, &ShockValve); 4] {
     [
-        ("boom", &prm.boom.ports.shock),
-        ("jib", &prm.jib.ports.shock),
-        ("slew", &prm.slew.ports.shock),
-        ("winch", &prm.winch.ports.shock),
+        ("boom.ports.shock", &prm.boom.ports.shock),
+        ("jib.ports.shock", &prm.jib.ports.shock),
+        ("slew.ports.shock", &prm.slew.ports.shock),
+        ("winch.ports.shock", &prm.winch.ports.shock),
     ]
 }
 
@@ -39,12 +40,5 @@ pub fn physics_guard(prm: &AhcParams) -> PhysicsGuard {
 /// A one-line error when a shock valve is set at or below the supply
 /// pressure: it would dump the work flow of a port the DCV feeds.
 pub fn check_settings(prm: &AhcParams) -> Result<(), String> {
-    for (name, shock) in shocks(prm) {
-        shock.valve().check_above(
-            &format!("{name}.ports.shock"),
-            prm.supply.pressure,
-            "supply.pressure",
-        )?;
-    }
-    Ok(())
+    ShockValve::check_all_above_supply(shocks(prm), prm.supply.pressure)
 }

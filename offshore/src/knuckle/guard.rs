@@ -5,6 +5,7 @@
 //! paper I §4.1) fully open, plus the allowance for larger flows.
 
 use super::params::KnuckleParams;
+use engine::hydraulics::ShockValve;
 use engine::sim::guard::shock_bound;
 use engine::sim::PhysicsGuard;
 
@@ -28,16 +29,12 @@ pub fn physics_guard(prm: &KnuckleParams) -> PhysicsGuard {
 /// A one-line error when a shock valve is set at or below the supply
 /// pressure: it would dump the work flow of a chamber the DCV feeds.
 pub fn check_settings(prm: &KnuckleParams) -> Result<(), String> {
-    for (name, shock) in [
-        ("inner", &prm.inner.ports.shock),
-        ("intermediate", &prm.intermediate.ports.shock),
-        ("outer", &prm.outer.ports.shock),
-    ] {
-        shock.valve().check_above(
-            &format!("{name}.ports.shock"),
-            prm.supply.pressure,
-            "supply.pressure",
-        )?;
-    }
-    Ok(())
+    ShockValve::check_all_above_supply(
+        [
+            ("inner.ports.shock", &prm.inner.ports.shock),
+            ("intermediate.ports.shock", &prm.intermediate.ports.shock),
+            ("outer.ports.shock", &prm.outer.ports.shock),
+        ],
+        prm.supply.pressure,
+    )
 }
