@@ -147,7 +147,7 @@ mod tests {
     fn the_shock_valve_is_seed_001s_relief() {
         let r = ShockValve::default().valve();
         assert!((r.cv * 100.0e5f64.sqrt() - 2.0e-3).abs() < 1e-12);
-        let bar_per_lpm = 1.0 / (r.override_gradient() * 60.0e3 / 1.0e5);
+        let bar_per_lpm = 1.0 / (r.override_gradient() * 60.0e3 * 1.0e5);
         assert!((bar_per_lpm - 0.01).abs() < 1e-5, "{bar_per_lpm}");
         assert_eq!(r.p_crack, 250.0e5);
     }
