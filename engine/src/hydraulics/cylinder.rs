@@ -110,20 +110,13 @@ impl Cylinder {
         )
     }
 
-    /// Oil-column stiffness of both chambers at stroke `x` [N/m] with the
-    /// bulk modulus `beta` [Pa]: `beta (A_p^2 / V1 + (phi A_p)^2 / V2)`, the
-    /// linearisation of paper III eq. (10)-(11) (seed 000) with the CBVs
-    /// closed (the stiffest case).
-    #[inline]
-    pub fn column_stiffness(&self, x: f64, beta: f64) -> f64 {
-        let (v1, v2) = self.chamber_volumes(x);
-        beta * (self.piston_area().powi(2) / v1 + self.rod_side_area().powi(2) / v2)
-    }
-
     /// The oil-column stiffness [N/m] beyond what it is at `margin` [m] from
-    /// the nearer end of the stroke: zero over the stroke but the last
-    /// `margin` at either end, where a chamber shrinks to its dead volume
-    /// and its column stiffens without bound.
+    /// the nearer end of the stroke, with the bulk modulus `beta` [Pa]:
+    /// per chamber `beta A^2 (1/V - 1/V_margin)` where positive (the
+    /// linearisation of paper III eq. (10)-(11), seed 000, CBVs closed, the
+    /// stiffest case). Zero over the stroke but the last `margin` at either
+    /// end, where a chamber shrinks to its dead volume and its column
+    /// stiffens without bound.
     #[inline]
     pub fn column_stiffness_beyond(&self, x: f64, beta: f64, margin: f64) -> f64 {
         let (v1, v2) = self.chamber_volumes(x);

@@ -167,8 +167,9 @@ impl Samples {
         self.winch_pressure_peak = self.winch_pressure_peak.max(s.winch_pressure);
     }
 
-    /// The summary, with the run's supply energy and winch shaft work [J].
-    pub fn finish(self, pump_energy: f64, winch_shaft_work: f64) -> RunSummary {
+    /// The summary, with the run's supply energy, winch shaft work and
+    /// energy dumped over the ports' shock valves [J].
+    pub fn finish(self, pump_energy: f64, winch_shaft_work: f64, relief_energy: f64) -> RunSummary {
         let (payload_heave_rms, payload_heave_peak) = rms_and_peak(&self.payload);
         let (tip_heave_rms, _) = rms_and_peak(&self.tip);
         RunSummary {
@@ -187,7 +188,7 @@ impl Samples {
             pump_flow_peak: self.pump_flow_peak,
             pump_flow_margin: self.pump_load_peak,
             winch_pressure_peak: self.winch_pressure_peak,
-            relief_energy: 0.0,
+            relief_energy,
             pump_energy,
             winch_shaft_work,
             landing: None,

@@ -370,18 +370,18 @@ pub fn run(
         // Each sub-system's supply flow: its own pump's delivery (seed
         // 001 §3.5-3.7 gives the slew, the main and the elbow derrick a
         // pressure-compensated pump each).
-        let derrick_q: [f64; 2] = [0, 1].map(|i| {
+        let derrick_q = |i: usize| {
             let x = lengths[i] - l_min[i];
             circuits[i]
                 .flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
                 .dcv
                 .q_p
-        });
+        };
         let slew_q = slew_c
             .flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
             .dcv
             .q_p;
-        let pump_q = [derrick_q[0], derrick_q[1], slew_q, winch_q];
+        let pump_q = [derrick_q(0), derrick_q(1), slew_q, winch_q];
         if rec.due(t) {
             let mut row = [0.0; Ch::Count as usize];
             if let Some((s, v)) = sea {
@@ -533,11 +533,11 @@ pub fn run(
     let winch_energy = drive.energy();
     let energy =
         axes[0].energy.supply + axes[1].energy.supply + slew_axis.energy.supply + winch_energy.supply;
-    let mut summary = samples.finish(energy, winch_energy.shaft_work);
-    summary.relief_energy = axes[0].energy.relief_loss
+    let relief = axes[0].energy.relief_loss
         + axes[1].energy.relief_loss
         + slew_axis.energy.relief_loss
         + winch_energy.relief_loss;
+    let mut summary = samples.finish(energy, winch_energy.shaft_work, relief);
     summary.landing = site.map(|s| super::metrics::LandingSummary {
         velocity: s.landing_velocity,
         peak_force: s.peak_force,

@@ -145,33 +145,15 @@ pub struct CylinderLoad {
     pub hydraulic: f64,
     /// The friction's damping on the joint the cylinder drives [N m s/rad].
     pub joint_damping: f64,
-    /// The end stop and the end zones' column stiffening ([`EndZone`]) as
-    /// the implicit spring and damper they put on the joint.
+    /// The end zone's implicit spring and damper on that joint
+    /// ([`JointSpringDamper`]).
     pub end_zone: JointSpringDamper,
 }
 
-/// An implicit spring and damper on a joint, in joint coordinates.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct JointSpringDamper {
-    /// Stiffness [N m/rad].
-    pub stiffness: f64,
-    /// Angle at which the spring is relaxed [rad].
-    pub rest: f64,
-    /// Damping [N m s/rad].
-    pub damping: f64,
-}
-
-impl JointSpringDamper {
-    /// Power [W] it absorbs at the joint angle `q` [rad] and rate `w`
-    /// [rad/s] of the step's end (backward Euler's force times the rate).
-    pub fn power(&self, q: f64, w: f64) -> f64 {
-        self.damping * w * w + self.stiffness * (q - self.rest) * w
-    }
-}
-
 /// What acts implicitly along a cylinder's stroke near its ends, as a
-/// spring and a damper on the joint it drives (rapier integrates both by
-/// backward Euler, `engine::mechanics::Mechanism::set_extra_joint_spring`):
+/// spring and a damper on the joint it drives, in joint coordinates
+/// (rapier integrates both by backward Euler,
+/// `engine::mechanics::Mechanism::set_extra_joint_spring`):
 ///
 /// - **the end stop**: in contact, the penalty spring `end_stop_stiffness`
 ///   relaxed at the stroke end and the damper `end_stop_damping`
@@ -191,33 +173,44 @@ impl JointSpringDamper {
 ///   polynomial `(a + k_ex) z^2 - (2a - k + k_ex) z + a`, `a = m/dt^2`, has
 ///   its roots inside the unit circle for all `k >= k_ref` when
 ///   `k_ref < 4a`).
+///
+/// Along the stroke (dx = lever dq) a spring k and damper c are k l^2 and
+/// c l^2 on the joint.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct EndZone {
-    /// Spring along the stroke [N/m]: the end stop's in contact, else 0.
+pub struct JointSpringDamper {
+    /// Stiffness [N m/rad]: the end stop's in contact, else 0.
     pub stiffness: f64,
-    /// Stroke at which it is relaxed [m].
+    /// Angle at which the spring is relaxed [rad]: the stroke end's.
     pub rest: f64,
-    /// Damper along the stroke [N s/m]: the end stop's in contact plus
-    /// the column stiffening's `k_ex dt`.
+    /// Damping [N m s/rad]: the end stop's in contact plus the column
+    /// stiffening's `k_ex dt`.
     pub damping: f64,
 }
 
+impl JointSpringDamper {
+    /// Power [W] it absorbs at the joint angle `q` [rad] and rate `w`
+    /// [rad/s] of the step's end (backward Euler's force times the rate).
+    pub fn power(&self, q: f64, w: f64) -> f64 {
+        self.damping * w * w + self.stiffness * (q - self.rest) * w
+    }
+}
+
 /// Distance from either end of the stroke [m] over which the oil column's
-/// stiffening is taken implicitly: the starting strokes' `END_MARGIN`
-/// (`super::simulate`), the nearest to an end at which the explicit
-/// coupling was measured stable at dt = 2.5 ms.
+/// stiffening is taken implicitly. Measured (knuckle outer cylinder driven
+/// into its retracted end at full valve flow): 3 cm, the starting strokes'
+/// `END_MARGIN`, still rang (613 bar), 5 cm held; twice that is taken.
 pub const END_ZONE: f64 = 0.1;
 
 /// Applies a cylinder's hydraulic force at stroke `x` [m] with the chamber
 /// pressures `chambers` (piston, rod) [Pa] along the element `element` at
 /// its kinematics, its friction as implicit damping of `joint`, the joint
 /// it drives: c = F_f(v)/|v| (F_f/v0 inside the linear region of paper III
-/// eq. 8), c (dl/dq)^2 on the joint; and the [`EndZone`] (end stop and
-/// column stiffening with the bulk modulus `beta` [Pa]) implicitly on the
-/// same joint. Explicit, the friction's 2e6 N s/m linear region
-/// destabilises the light intermediate jib of the knuckle crane (a limit
-/// cycle at 4 steps' period); implicit it is unconditionally stable and
-/// reproduces the law.
+/// eq. 8), c (dl/dq)^2 on the joint; and the end zone
+/// ([`JointSpringDamper`]: end stop and column stiffening with the bulk
+/// modulus `beta` [Pa]) implicitly on the same joint. Explicit, the
+/// friction's 2e6 N s/m linear region destabilises the light intermediate
+/// jib of the knuckle crane (a limit cycle at 4 steps' period); implicit it
+/// is unconditionally stable and reproduces the law.
 pub fn apply_cylinder(
     mech: &mut Mechanism,
     (element, kin): (&TwoPointElement, &TwoPointKinematics),
@@ -239,33 +232,28 @@ pub fn apply_cylinder(
     let joint_damping = c * l2;
     let stiffening = cyl.column_stiffness_beyond(x, beta, END_ZONE) * mech.dt();
     let end_zone = match cyl.end_stop_contact(x) {
-        Some(end) => EndZone {
-            stiffness: cyl.end_stop_stiffness,
-            rest: end,
-            damping: cyl.end_stop_damping + stiffening,
+        Some(end) => JointSpringDamper {
+            stiffness: cyl.end_stop_stiffness * l2,
+            rest: mech.joint_angle(joint)
+                + if lever.abs() > 1e-12 {
+                    (end - x) / lever
+                } else {
+                    0.0
+                },
+            damping: (cyl.end_stop_damping + stiffening) * l2,
         },
-        None => EndZone {
+        // No spring: its rest does not matter (`set_extra_joint_spring`).
+        None => JointSpringDamper {
             stiffness: 0.0,
-            rest: x,
-            damping: stiffening,
+            rest: 0.0,
+            damping: stiffening * l2,
         },
     };
-    // In joint coordinates (dx = lever dq): k l^2, c l^2, the rest shifted.
-    let q = mech.joint_angle(joint);
-    let on_joint = JointSpringDamper {
-        stiffness: end_zone.stiffness * l2,
-        rest: if lever.abs() > 1e-12 {
-            q + (end_zone.rest - x) / lever
-        } else {
-            q
-        },
-        damping: end_zone.damping * l2,
-    };
-    mech.set_joint_damping(joint, joint_damping + on_joint.damping);
-    mech.set_extra_joint_spring(joint, on_joint.stiffness, on_joint.rest);
+    mech.set_joint_damping(joint, joint_damping + end_zone.damping);
+    mech.set_extra_joint_spring(joint, end_zone.stiffness, end_zone.rest);
     CylinderLoad {
         hydraulic,
         joint_damping,
-        end_zone: on_joint,
+        end_zone,
     }
 }

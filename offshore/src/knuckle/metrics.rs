@@ -19,8 +19,10 @@ pub struct Samples {
     p2: Vec<f64>,
     p3: Vec<f64>,
     dt: f64,
-    /// Cylinder forces of the current step: hydraulic, friction, end stop [N].
-    pub forces: [(f64, f64, f64); 3],
+    /// Hydraulic forces of the cylinders in the current step [N] (friction
+    /// and end stops act implicitly on the joints: their losses come from
+    /// the joints' dampers and springs).
+    pub forces: [f64; 3],
     friction: f64,
     end_stop: f64,
     mechanical_work: f64,
@@ -51,7 +53,7 @@ impl Samples {
             p2: Vec::with_capacity(steps),
             p3: Vec::with_capacity(steps),
             dt: mech.dt(),
-            forces: [(0.0, 0.0, 0.0); 3],
+            forces: [0.0; 3],
             friction: 0.0,
             end_stop: 0.0,
             mechanical_work: 0.0,
@@ -106,7 +108,7 @@ impl Samples {
         *self.base_work.get_or_insert(0.0) += w;
     }
 
-    /// Adds one mechanical step: the cylinder forces of [`Self::forces`]
+    /// Adds one mechanical step: the hydraulic forces of [`Self::forces`]
     /// over the length changes `dx` [m], and the joint dampers'
     /// dissipation, split into the cylinders' friction (damping
     /// `friction_damping` [N m s/rad] on the jib joints at `jib_rates`
@@ -121,11 +123,9 @@ impl Samples {
     ) {
         // A kick's work over the centred displacement (x_{n+1} - x_{n-1})/2,
         // the scheme's staggering (see the boom's Accumulators::add_mechanics).
-        for (i, &(fh, ff, fe)) in self.forces.iter().enumerate() {
+        for (i, &fh) in self.forces.iter().enumerate() {
             let centred = 0.5 * (dx[i] + self.last_dx[i]);
             self.mechanical_work += fh * centred;
-            self.friction -= ff * centred;
-            self.end_stop -= fe * centred;
         }
         self.last_dx = dx;
         let friction: f64 = (0..3)
@@ -136,7 +136,7 @@ impl Samples {
     }
 
     /// Adds the work [J] the cylinders' implicit end zones
-    /// (`super::axis::EndZone`: end stop, column stiffening) absorbed over
+    /// (`super::axis::JointSpringDamper`: end stop, column stiffening) absorbed over
     /// one step, at the jib joints' `angles` [rad] and `rates` [rad/s] of
     /// the step's end, to the end-stop loss; their damping, which
     /// [`Self::add_mechanics`] counted in the joints' damping power, is

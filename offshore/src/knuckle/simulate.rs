@@ -356,7 +356,7 @@ fn run(
             );
             friction_damping[i] = load.joint_damping;
             end_zones[i] = load.end_zone;
-            samples.forces[i] = (load.hydraulic, 0.0, 0.0);
+            samples.forces[i] = load.hydraulic;
         }
         let base_loads = base_now.map(|b| {
             let loads = apply_base_motion(&mut km.mech, &b, g_world);
