@@ -1,6 +1,8 @@
 //! The hydraulic circuit of both harvester cranes (seed 002 §3.1, Appendix
 //! A-B): variable pump -> pump line (node 0, with the relief valve) -> one
-//! 4/3 DCV per function -> cylinder chambers. The C22's pump cylinder has
+//! 4/3 DCV per function -> cylinder chambers, each port line with a shock
+//! valve to tank and an anti-cavitation make-up check from tank
+//! (`engine::hydraulics::port_valves`; tank at 0 Pa gauge). The C22's pump cylinder has
 //! its rod side on the lift cylinder's cap node (the parallel function,
 //! §2.2.2, assumption A6) and its cap side on a breather line to tank.
 //!
@@ -11,7 +13,8 @@
 use crate::rig::{Port, Rig};
 use crate::setup::CommonParams;
 use engine::hydraulics::{
-    dcv_flows, relief_flow, uncompensated_dcv_flows, DcvFlows, DirectionalValve, PumpState, ReliefValve,
+    dcv_flows, port_flow, relief_flow, uncompensated_dcv_flows, DcvFlows, DirectionalValve, PortFlow,
+    PortValves, PumpState, ReliefValve,
 };
 
 /// Hydraulic nodes of each crane: the pump line and two chambers per valve.
@@ -30,6 +33,8 @@ pub struct Flows {
     pub pump: PumpState,
     /// Relief flow to tank [m^3/s].
     pub relief: f64,
+    /// Port valves' flows per node (zero on the pump line) [m^3/s].
+    pub ports: [PortFlow; NODES],
     /// Node capacitances [m^3/Pa].
     pub capacitance: [f64; NODES],
     /// Node pressure rates [Pa/s].
@@ -49,6 +54,8 @@ pub struct CircuitSetup {
     pub valve: DirectionalValve,
     /// The pump-line relief valve.
     pub relief: ReliefValve,
+    /// The shock and make-up valves of every chamber node.
+    pub ports: PortValves,
 }
 
 impl CircuitSetup {
@@ -63,6 +70,7 @@ impl CircuitSetup {
             compensated: prm.circuit.compensated >= 0.5,
             valve,
             relief: prm.relief.valve(),
+            ports: prm.ports.clone(),
         }
     }
 }
@@ -99,6 +107,11 @@ pub fn flows(
             load = load.max(f.p_ls);
         }
         out.valves[k] = f;
+        for n in [valve.cap_node, valve.rod_node] {
+            let port = port_flow(p[n], 0.0, &setup.ports);
+            inflow[n] += port.net_inflow();
+            out.ports[n] = port;
+        }
     }
     for (i, c) in rig.cylinders.iter().enumerate() {
         let (vc, vr) = c.volumes(x[i]);

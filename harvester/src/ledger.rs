@@ -17,6 +17,22 @@ pub struct Ledger {
     pub shaft: f64,
     /// Relief-valve loss.
     pub relief: f64,
+    /// Loss over the port shock valves, integral of (p_port - p_tank) q.
+    pub shock: f64,
+    /// Throttling loss of the make-up checks, integral of (p_tank - p_port) q.
+    pub makeup_loss: f64,
+    /// Energy the end stops (rapier's joint limits, inelastic) took from
+    /// the bodies [J], >= 0.
+    pub end_stop_loss: f64,
+    /// Time any port shock valve passed flow [s].
+    pub relief_time: f64,
+    /// Time the pump ran at full displacement [s]: the demand reached its
+    /// capacity and the pump line's pressure fell below the regulator's band.
+    pub pump_saturation_time: f64,
+    /// Flow work of the volume the cavitation floor added at the vapour
+    /// pressure, integral of p_vap dV [J] (<= 0: the chamber grows at a
+    /// pressure below the tank's; seed 000 paper III eq. 7 with p = p_vap).
+    pub vapour_fill: f64,
     /// Throttling loss per valve (compensator + metering + return edges).
     pub throttling: [f64; MAX_VALVES],
     /// Compression work stored in the oil, integral of p C dp.
@@ -31,8 +47,7 @@ pub struct Ledger {
     pub chain_damping: f64,
     /// Largest |chain tension| [N].
     pub chain_tension_max: f64,
-    /// Oil drawn from tank where chambers were held at the vapour pressure
-    /// (anti-cavitation check valves) [m^3]: not delivered by the pump.
+    /// Oil the make-up checks drew from tank [m^3]: not delivered by the pump.
     pub makeup_volume: f64,
     /// Largest node pressure [Pa].
     pub p_max: f64,
@@ -60,6 +75,19 @@ impl Ledger {
         self.pump += ps * f.pump.flow * h;
         self.shaft += f.pump.shaft_power * h;
         self.relief += ps * f.relief * h;
+        let mut relieving = false;
+        for port in &f.ports {
+            self.shock += port.relief_loss * h;
+            self.makeup_loss += port.makeup_loss * h;
+            self.makeup_volume += port.q_makeup * h;
+            relieving |= port.q_relief > 0.0;
+        }
+        if relieving {
+            self.relief_time += h;
+        }
+        if f.pump.fraction >= 1.0 {
+            self.pump_saturation_time += h;
+        }
         for (k, v) in f.valves.iter().enumerate().take(valves) {
             self.throttling[k] += (v.loss_compensator + v.loss_meter + v.loss_return) * h;
         }

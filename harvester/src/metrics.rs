@@ -1,8 +1,10 @@
 //! Metrics of a harvester cycle (issue 8 item 8), SI units, and the energy
-//! ledger that closes them: supply (pump + the work an outside agent does
-//! through the C2's chain in the thesis's simplification) = dissipation
-//! (valves, relief, friction, chain damper) + change of stored energy
-//! (potential, kinetic, oil compression, chain) + residual.
+//! ledger that closes them: supply (pump, plus the work an outside agent
+//! does through the C2's chain in the thesis's simplification, plus the
+//! flow work `p_vap dV` (<= 0) of the volume the cavitation floor adds)
+//! equals dissipation (valves, relief and shock valves, make-up checks,
+//! end stops, friction, chain damper), plus the change of stored energy
+//! (potential, kinetic, oil compression, chain), plus the residual.
 
 use crate::rig::ValveNames;
 use crate::simulate::RawCycle;
@@ -73,7 +75,12 @@ pub fn declarations(names: &MetricNames) -> Vec<Metric> {
         metric("tip_error_max", "m", "largest distance of the tip from its reference"),
         metric("max_pressure", "Pa", "highest node pressure"),
         metric("pump_peak_flow", "m^3/s", "highest pump delivery"),
-        metric("makeup_volume", "m^3", "oil drawn from tank into chambers held at the vapour pressure (anti-cavitation check valves of the valve sections; overrunning loads): oil the pump did not deliver"),
+        metric("makeup_volume", "m^3", "oil the port lines' anti-cavitation make-up checks drew from tank (overrunning loads): oil the pump did not deliver"),
+        metric("relief_energy", "J", "energy dumped over the pump-line relief and the port shock valves (a loss in the ledger)"),
+        metric("relief_time", "s", "time any port shock valve passed flow"),
+        metric("cavitation_time", "s", "time the chambers sat at the vapour pressure (the make-up checks could not keep up), summed over chambers"),
+        metric("end_stop_loss", "J", "kinetic energy the end stops (rapier's inelastic joint limits) took in hits, f dt (v_before + v_after) / 2 summed over contact steps"),
+        metric("pump_saturation_time", "s", "time the pump ran at full displacement, its demand at its capacity (the pump line's pressure then falls below the regulator's band)"),
         metric("slew_inertia", "kg*m^2", "moment of inertia about the slew axis at the final pose (crane, head and payload)"),
         metric("slewing_energy", "J", "J w^2 / 2 at cycle.slew_speed and the final pose (seed 002 §2.5)"),
     ]);
@@ -98,12 +105,15 @@ pub fn ledger(raw: &RawCycle) -> EnergyLedger {
     let chain_external = l.chain_on_bodies + raw.chain_elastic_change + l.chain_damping;
     let mut dissipated: Vec<(&'static str, f64)> = vec![
         ("relief", l.relief),
+        ("shock_valves", l.shock),
+        ("makeup_valves", l.makeup_loss),
+        ("end_stops", l.end_stop_loss),
         ("friction", l.friction),
         ("chain_damping", l.chain_damping),
     ];
     dissipated.push(("valves", l.throttling.iter().sum()));
     EnergyLedger {
-        supply: l.pump + chain_external,
+        supply: l.pump + chain_external + l.vapour_fill,
         dissipated,
         stored: vec![
             ("potential", raw.potential_change),
@@ -118,7 +128,7 @@ pub fn ledger(raw: &RawCycle) -> EnergyLedger {
 pub fn collect(raw: &RawCycle, names: &MetricNames, ctx: &CycleContext) -> Vec<Metric> {
     let l = &raw.ledger;
     let book = ledger(raw);
-    let chain_external = book.supply - l.pump;
+    let chain_external = book.supply - l.pump - l.vapour_fill;
     let mut values = vec![l.pump, l.pump / raw.duration, l.shaft];
     values.extend(l.work.iter().take(names.work.len()));
     values.extend(l.throttling.iter().take(names.valves.len()));
@@ -137,6 +147,11 @@ pub fn collect(raw: &RawCycle, names: &MetricNames, ctx: &CycleContext) -> Vec<M
         l.p_max,
         l.q_max,
         l.makeup_volume,
+        l.relief + l.shock,
+        l.relief_time,
+        raw.cavitation_time,
+        l.end_stop_loss,
+        l.pump_saturation_time,
         ctx.slew_inertia,
         0.5 * ctx.slew_inertia * ctx.slew_speed * ctx.slew_speed,
     ]);

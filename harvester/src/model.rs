@@ -56,6 +56,7 @@ pub fn metrics<C: Crane>(prm: &C) -> Vec<Metric> {
 pub fn simulate<C: Crane>(prm: &C, opts: &RunOptions) -> Result<CycleOutput, ModelError> {
     prm.validate()?;
     let common = prm.common();
+    crate::guard::check_settings(common).map_err(ModelError::Invalid)?;
     let samples = common.control.path_samples.round() as usize;
     let reference = TipReference::new(prm.kinematics(), &common.cycle, samples)?;
     let rig = prm.build(reference.initial_joints);
@@ -115,7 +116,15 @@ impl<C: Crane + 'static> engine::sim::Model for HarvesterModel<C> {
     }
 
     fn parameters(&self) -> Vec<engine::params::ParamEntry> {
-        C::default().entries()
+        let mut entries = C::default().entries();
+        for e in &mut entries {
+            match e.path.as_str() {
+                "ports.shock.p_crack" => e.info.source = crate::setup::SHOCK_SOURCE,
+                "ports.makeup.cv" => e.info.source = crate::setup::MAKEUP_SOURCE,
+                _ => {}
+            }
+        }
+        entries
     }
 
     fn channels(&self) -> Vec<ChannelInfo> {

@@ -4,7 +4,7 @@
 //! Defaults are the *defensible* configuration; the thesis's Appendix B
 //! values are the preset `thesis` (see [`crate::presets`]).
 
-use engine::hydraulics::{CylinderFriction, DirectionalValve, Fluid, ReliefValve, VariablePump};
+use engine::hydraulics::{CylinderFriction, DirectionalValve, Fluid, PortValves, ReliefValve, VariablePump};
 use engine::parameters;
 
 parameters! {
@@ -164,6 +164,8 @@ parameters! {
             pump: VariablePump;
             /// Pump-line relief valve
             relief: PumpRelief;
+            /// Shock and anti-cavitation make-up valves on every cylinder port line
+            ports: PortValves = port_valves();
             /// Directional control valves (one per function, all alike)
             valve: HarvesterValve;
             /// Circuit layout
@@ -178,6 +180,31 @@ parameters! {
             numerics: Numerics;
         }
     }
+}
+
+/// Setting [Pa] of the port shock valves: 10 % above the pump-line
+/// relief's 23.5 MPa (seed 002 Appendix B), rounded to 26 MPa, its pressure
+/// fully open (23.5 + 2.5 MPa regulation range).
+pub const SHOCK_SETTING: f64 = 26.0e6;
+
+/// Flow coefficient [m^3/(s Pa^0.5)] of the make-up checks: 150 l/min (the
+/// sections' rated flow, [`HarvesterValve`]) at 0.5 bar fully open.
+pub const MAKEUP_CV: f64 = 150.0e-3 / 60.0 / 223.606_797_749_979;
+
+/// Source of [`MAKEUP_CV`].
+pub const MAKEUP_SOURCE: &str = "assumption: sized for the section's rated 150 l/min (valve.cv) at 0.5 bar, so a section's full flow refills an overrunning chamber within the ~1 bar the tank line has over the vapour pressure; the engine default (63 l/min at 1 bar) left the C2 extension's cap side at the floor for 57 % of a 600 kg Table 9 cycle (measured)";
+
+/// Source of [`SHOCK_SETTING`] (`cranesim params c2` shows it).
+pub const SHOCK_SOURCE: &str = "assumption: seed 002 gives no port reliefs; 26 MPa, 10 % above the pump-line relief's 23.5 MPa (Appendix B) and equal to its fully open pressure, the margin of the knuckle (275 over 250 bar) and AHC (330 over 300 bar) circuits: the port relief bounds a chamber the closed valve traps under an overrunning load, and never dumps pump flow";
+
+/// The port valves of every cylinder line: seed 001's relief data
+/// (`engine::hydraulics::ShockValve`) at [`SHOCK_SETTING`], make-up checks
+/// from the tank line (0 Pa gauge, seed 002 Appendix B's tank).
+fn port_valves() -> PortValves {
+    let mut ports = PortValves::default();
+    ports.shock.p_crack = SHOCK_SETTING;
+    ports.makeup.cv = MAKEUP_CV;
+    ports
 }
 
 impl PumpRelief {

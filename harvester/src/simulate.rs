@@ -40,6 +40,8 @@ pub struct RawCycle {
     pub final_joints: [f64; 3],
     /// Mass of the moving bodies, payload included [kg].
     pub moving_mass: f64,
+    /// Time the nodes sat at the vapour pressure, summed over nodes [s].
+    pub cavitation_time: f64,
     /// The recording.
     pub recording: Recording,
 }
@@ -233,6 +235,12 @@ pub fn channel_infos(
     ch
 }
 
+/// Distance [m or rad] from a joint limit within which rapier's limit
+/// counts as in contact for the end stops' loss (`Mechanism::limit_work`):
+/// assumption, 1 mm / 1 mrad, beyond the solver's penetration and far
+/// below any stroke.
+const LIMIT_CONTACT: f64 = 1.0e-3;
+
 /// Runs one cycle of `rig` following `reference`.
 pub fn run_cycle(
     mut rig: Rig,
@@ -353,7 +361,8 @@ pub fn run_cycle(
         if viscous {
             rig.update_viscous_damping();
         }
-        rig.mech.step();
+        rig.mech.step_measured();
+        ledger.end_stop_loss -= rig.mech.limit_work(LIMIT_CONTACT);
         if viscous {
             // Implicit joint damping (the cylinders' viscous friction)
             // dissipates c q_dot^2 at the end-of-step rates (implicit Euler).
@@ -412,11 +421,12 @@ pub fn run_cycle(
                 p[i] = cv.clamp(p[i], prm.fluid.vapour_pressure, h);
             }
             let f = flows(&rig, prm, &setup, &p, &u, &xs[..nc], &v_half[..nc]);
-            // The clamp at the vapour pressure stands for the anti-cavitation
-            // (makeup) check valves of mobile valve sections: the volume it
-            // adds is oil drawn from tank, not delivered by the pump.
+            // Where the make-up check cannot keep up, the floor holds the
+            // chamber at the vapour pressure while it grows: flow work
+            // p_vap dV, with dV the volume the clamp added.
+            let pv = prm.fluid.vapour_pressure;
             for (c, r) in f.capacitance.iter().zip(&raw) {
-                ledger.makeup_volume += c * (prm.fluid.vapour_pressure - r).max(0.0);
+                ledger.vapour_fill += pv * c * (pv - r).max(0.0);
             }
             ledger.add_hydraulics(&f, &before, &p, h, nv);
         }
@@ -446,6 +456,7 @@ pub fn run_cycle(
         moving_mass: (1..rig.mech.num_bodies())
             .map(|i| rig.mech.body_spec(engine::mechanics::BodyId(i)).mass)
             .sum(),
+        cavitation_time: cav.iter().map(|c| c.time).sum(),
         ledger,
         recording: rec.finish(),
     })

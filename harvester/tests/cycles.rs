@@ -52,8 +52,14 @@ fn table9_runs_close_their_energy_balance_and_track_the_tip() {
                 model.name(),
                 m(&out, "pump_energy")
             );
-            // Issue 8: below 1 % on every Table 9 run.
-            assert!(bal < 0.01, "{} {set:?}: energy balance error {bal}", model.name());
+            // Issue 8 asked for 1 %; with the make-up checks and the vapour
+            // fill's p dV (issue 32) the largest is 0.12 % (measured, C22
+            // unloaded 6 m): 0.2 %. The clamp-only circuit's 0.45 % fails.
+            assert!(
+                bal < 0.002,
+                "{} {set:?}: energy balance error {bal}",
+                model.name()
+            );
             // The tip follows its path within a few centimetres: the stroke
             // feedback has a 3 1/s bandwidth, and the C22's loaded 8.5 m
             // runs, whose pump flow peaks at 90 % of the pump's largest

@@ -62,14 +62,16 @@ crate::parameters! {
 
 impl ShockValve {
     /// A one-line error for the first of the `named` shock valves (their
-    /// parameter groups' dotted paths) set at or below the supply pressure
-    /// `p_supply` [Pa]: it would dump the work flow of a port the DCV feeds.
-    pub fn check_all_above_supply<'a>(
+    /// parameter groups' dotted paths) set at or below the working pressure
+    /// `p_working` [Pa], which `what` names (e.g. `supply.pressure`): it
+    /// would dump the work flow of a port the DCV feeds.
+    pub fn check_all_above<'a>(
         named: impl IntoIterator<Item = (&'a str, &'a ShockValve)>,
-        p_supply: f64,
+        p_working: f64,
+        what: &str,
     ) -> Result<(), String> {
         for (name, shock) in named {
-            shock.valve().check_above(name, p_supply, "supply.pressure")?;
+            shock.valve().check_above(name, p_working, what)?;
         }
         Ok(())
     }
@@ -122,6 +124,11 @@ impl PortFlow {
 /// line at `p_return` (gauge, Pa).
 #[inline]
 pub fn port_flow(p_port: f64, p_return: f64, v: &PortValves) -> PortFlow {
+    // Between the make-up's and the shock valve's cracking points (most of
+    // any cycle) both are shut: skip their characteristics.
+    if p_port > p_return - v.makeup.p_crack && p_port < p_return + v.shock.p_crack {
+        return PortFlow::default();
+    }
     let q_relief = relief_flow(p_port, p_return, &v.shock.valve());
     let m = &v.makeup;
     let x = check_valve_opening(p_return, p_port, m.p_crack, m.k_spring);

@@ -387,13 +387,19 @@ impl Mechanism {
 
     /// Rate of joint `j` [rad/s or m/s].
     pub fn joint_rate(&self, j: JointId) -> f64 {
+        let (mb, dof) = self.joint_dof(j.0);
+        mb.generalized_velocity()[dof]
+    }
+
+    /// The multibody joint `k` (joint order) belongs to and the index of its
+    /// coordinate among the multibody's generalized coordinates.
+    fn joint_dof(&self, k: usize) -> (&Multibody, usize) {
         let (mb, link_id) = self
             .world
             .multibody_joints
-            .get(self.joint_handles[j.0])
+            .get(self.joint_handles[k])
             .expect("joint exists");
-        let dof = mb.link(link_id).expect("link exists").assembly_id();
-        mb.generalized_velocity()[dof]
+        (mb, mb.link(link_id).expect("link exists").assembly_id())
     }
 
     /// World position of a point given in the frame of `body` [m].
@@ -538,12 +544,7 @@ impl Mechanism {
         }
         let dt = self.dt();
         for (k, spec) in self.joints.iter().enumerate() {
-            let (_, link_id) = self
-                .world
-                .multibody_joints
-                .get(self.joint_handles[k])
-                .expect("joint exists");
-            let dof = mb.link(link_id).expect("link exists").assembly_id();
+            let dof = self.joint_dof(k).1;
             m[(dof, dof)] += dt * spec.damping + dt * dt * spec.stiffness;
         }
         Some(m)
@@ -573,16 +574,46 @@ impl Mechanism {
         }
         let dv = na::DVector::from_fn(v.len(), |k, _| (v[k] - before[k] - a[k] * dt) / dt);
         let f = m * dv;
-        (0..self.joints.len())
-            .map(|k| {
-                let (_, link_id) = self
-                    .world
-                    .multibody_joints
-                    .get(self.joint_handles[k])
-                    .expect("joint exists");
-                f[mb.link(link_id).expect("link exists").assembly_id()]
+        (0..self.joints.len()).map(|k| f[self.joint_dof(k).1]).collect()
+    }
+
+    /// Work [J] the joint limits (end-stop contacts) did on the tree during
+    /// the last [`Self::step_measured`], <= 0 for rapier's inelastic
+    /// limits: over a step the kinetic energy changes by
+    /// `(v_a + v_b)^T M (v_a - v_b) / 2` (M symmetric), and `M (v_a - v_b)`
+    /// is the step's impulse, the applied forces' `F dt` plus the limits'
+    /// `f dt` ([`Self::constraint_forces`]); the limits' share is
+    /// `f dt (v_b + v_a) / 2`, v_b and v_a the joint's rate before and after
+    /// the step. It is `-m v^2 / 2` for a hit at rate v and zero while a
+    /// joint rests on its stop (v_b = v_a = 0), where the applied forces do
+    /// no work either (the ledgers count `F dx`, dx = v_a dt). Only joints
+    /// at a limit (within `tolerance` [rad or m] of it or beyond) count:
+    /// elsewhere `constraint_forces` holds only the omitted gyroscopic
+    /// terms, not a contact. Zero before the first measured step.
+    pub fn limit_work(&self, tolerance: f64) -> f64 {
+        let (Some(before), Some(mb)) = (&self.last_step, self.multibody()) else {
+            return 0.0;
+        };
+        let at_limit: Vec<usize> = (0..self.joints.len())
+            .filter(|&k| {
+                self.joints[k].limits.is_some_and(|[lo, hi]| {
+                    let q = self.joint_position(JointId(k));
+                    q <= lo + tolerance || q >= hi - tolerance
+                })
             })
-            .collect()
+            .collect();
+        if at_limit.is_empty() {
+            return 0.0;
+        }
+        let f = self.constraint_forces();
+        let (dt, v) = (self.dt(), mb.generalized_velocity());
+        at_limit
+            .into_iter()
+            .map(|k| {
+                let dof = self.joint_dof(k).1;
+                f[k] * dt * 0.5 * (before[dof] + v[dof])
+            })
+            .sum()
     }
 
     /// Sets the viscous damping of joint `j` [N m s/rad or N s/m], which

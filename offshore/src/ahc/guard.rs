@@ -40,5 +40,5 @@ pub fn physics_guard(prm: &AhcParams) -> PhysicsGuard {
 /// A one-line error when a shock valve is set at or below the supply
 /// pressure: it would dump the work flow of a port the DCV feeds.
 pub fn check_settings(prm: &AhcParams) -> Result<(), String> {
-    ShockValve::check_all_above_supply(shocks(prm), prm.supply.pressure)
+    ShockValve::check_all_above(shocks(prm), prm.supply.pressure, "supply.pressure")
 }

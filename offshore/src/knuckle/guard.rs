@@ -29,12 +29,13 @@ pub fn physics_guard(prm: &KnuckleParams) -> PhysicsGuard {
 /// A one-line error when a shock valve is set at or below the supply
 /// pressure: it would dump the work flow of a chamber the DCV feeds.
 pub fn check_settings(prm: &KnuckleParams) -> Result<(), String> {
-    ShockValve::check_all_above_supply(
+    ShockValve::check_all_above(
         [
             ("inner.ports.shock", &prm.inner.ports.shock),
             ("intermediate.ports.shock", &prm.intermediate.ports.shock),
             ("outer.ports.shock", &prm.outer.ports.shock),
         ],
         prm.supply.pressure,
+        "supply.pressure",
     )
 }
