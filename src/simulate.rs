@@ -64,6 +64,14 @@ pub fn metric_values(
     out
 }
 
+/// Why metric `name` of `result` has no value: the model's reason, else a
+/// generic one.
+fn undefined_reason<'a>(result: &'a CycleOutput, name: &str) -> &'a str {
+    result
+        .undefined_reason(name)
+        .unwrap_or("the model gives no value for this cycle (not applicable)")
+}
+
 /// The options of one simulated cycle: recording at `record_interval`
 /// (`None`: not at all), on the vessel RAOs of the table `rao_table` if
 /// given (refused for a model without a vessel).
@@ -153,18 +161,34 @@ pub fn run(
         // `units`: each metric's unit (SI, `-` dimensionless).
         // Every declared metric is a key; one the run left out as not
         // applicable (e.g. a tracking error in open loop) is null.
+        // `undefined_metrics`: why each null metric has no value.
         let mut obj = serde_json::Map::new();
         let mut units = serde_json::Map::new();
+        let mut undefined = serde_json::Map::new();
         for (name, unit, value) in metric_values(model, &result) {
+            let value = value.filter(|v| v.is_finite());
+            if value.is_none() {
+                undefined.insert(
+                    name.to_string(),
+                    serde_json::json!(undefined_reason(&result, name)),
+                );
+            }
             obj.insert(name.to_string(), serde_json::json!(value));
             units.insert(name.to_string(), serde_json::json!(unit));
         }
         obj.insert("units".to_string(), serde_json::Value::Object(units));
+        obj.insert(
+            "undefined_metrics".to_string(),
+            serde_json::Value::Object(undefined),
+        );
         println!("{}", serde_json::Value::Object(obj));
     } else {
         println!("model {} — {:.2} s wall", model.name(), wall);
-        for m in &result.metrics {
-            println!("  {:<28} {:>14.6e} {}", m.name, m.value, m.unit);
+        for (name, unit, value) in metric_values(model, &result) {
+            match value.filter(|v| v.is_finite()) {
+                Some(v) => println!("  {name:<28} {v:>14.6e} {unit}"),
+                None => println!("  {name:<28} {:>14} ({})", "-", undefined_reason(&result, name)),
+            }
         }
         if let Some(path) = out {
             println!("channels written to {}", path.display());

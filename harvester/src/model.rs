@@ -71,6 +71,7 @@ pub fn simulate<C: Crane>(prm: &C, opts: &RunOptions) -> Result<CycleOutput, Mod
     let metrics = collect(&raw, &prm.metric_names(), &ctx);
     Ok(CycleOutput {
         violations: crate::guard::physics_guard(common).check(&metrics),
+        undefined: Vec::new(),
         metrics,
         recording: raw.recording,
     })

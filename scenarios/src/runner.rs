@@ -78,6 +78,9 @@ pub struct CycleRecord {
     /// metric the model lacks or the run left out as not applicable,
     /// written as null).
     pub metrics: Vec<f64>,
+    /// The kept metrics the model has but the run gave no value, with why:
+    /// `name: reason; name: reason` (None when every one has a value).
+    pub undefined: Option<String>,
     /// Recorded channels, if this cycle's time series is kept.
     pub series: Option<Recording>,
 }
@@ -153,6 +156,7 @@ pub fn run_cycle(
                 message: None,
                 params: params.clone(),
                 metrics: Vec::new(),
+                undefined: None,
                 series: None,
             };
             if sample_only {
@@ -192,11 +196,16 @@ fn simulate_into(
     match catch_unwind(AssertUnwindSafe(|| model.simulate(&overrides, &opts))) {
         Ok(Ok(out)) => {
             let mut values = Vec::with_capacity(plan.metrics.len());
+            let mut undefined = Vec::new();
             for ((name, _, _), &has) in plan.metrics.iter().zip(&pm.has_metric) {
-                // A declared metric the run leaves out does not apply to it
-                // (e.g. tracking errors in open loop): null. One that is
-                // reported but not finite means the run went wrong.
+                // A declared metric the run leaves out, or gives NaN with a
+                // reason, does not apply to it (e.g. tracking errors in open
+                // loop): null, and the reason in `undefined_metrics`. One
+                // that is reported but not finite without a reason means
+                // the run went wrong.
+                let reason = out.undefined_reason(name);
                 let v = match out.metric(name) {
+                    Some(v) if has && v.is_nan() && reason.is_some() => f64::NAN,
                     Some(v) if has && !v.is_finite() => {
                         rec.status = Status::Diverged;
                         rec.message = Some(format!("metric `{name}` is {v}"));
@@ -205,9 +214,16 @@ fn simulate_into(
                     Some(v) if has => v,
                     _ => f64::NAN,
                 };
+                if has && v.is_nan() {
+                    undefined.push(format!(
+                        "{name}: {}",
+                        reason.unwrap_or("the model gives no value for this cycle (not applicable)")
+                    ));
+                }
                 values.push(v);
             }
             rec.metrics = values;
+            rec.undefined = (!undefined.is_empty()).then(|| undefined.join("; "));
             if rec.status == Status::Ok && !out.violations.is_empty() {
                 rec.status = Status::Invalid;
                 rec.message = Some(engine::sim::guard::describe(&out.violations));

@@ -2,7 +2,8 @@
 //!
 //! Results: one row per cycle and model — `scenario`, `cycle`, `model`
 //! (Utf8, the model's name; always present, so single- and multi-model
-//! files concatenate), `seed`, `status`, `message`, one Float64 column per
+//! files concatenate), `seed`, `status`, `message`, `undefined_metrics`
+//! (the metrics a finished row has no value for, and why), one Float64 column per
 //! parameter, varied or fixed (`[set]`, `--set`: a constant column, so runs
 //! that fix a parameter concatenate with runs that vary it), named by its
 //! dotted path and in path order, one nullable Float64 column per metric
@@ -56,6 +57,11 @@ pub fn results_schema(plan: &Plan) -> SchemaRef {
             false,
         ),
         text_field("message", "why the cycle did not finish (null when ok)", true),
+        text_field(
+            "undefined_metrics",
+            "the metrics an ok or invalid row has no value for, and why: `name: reason; ...` (null when all have one)",
+            true,
+        ),
     ];
     // Varied and fixed columns carry the same field metadata, so the schemas
     // of runs that fix a parameter and runs that vary it are equal (pyarrow's
@@ -109,6 +115,16 @@ pub fn results_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -
         Arc::new(StringArray::from(
             records.iter().map(|r| r.message.as_deref()).collect::<Vec<_>>(),
         )),
+        Arc::new(StringArray::from(
+            records
+                .iter()
+                .map(|r| {
+                    r.undefined
+                        .as_deref()
+                        .filter(|_| matches!(r.status, Status::Ok | Status::Invalid))
+                })
+                .collect::<Vec<_>>(),
+        )),
     ];
     for c in plan.parameter_columns() {
         cols.push(Arc::new(Float64Array::from(match c.value {
@@ -121,7 +137,8 @@ pub fn results_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -
             .iter()
             .map(|r| {
                 if matches!(r.status, Status::Ok | Status::Invalid) && plan.models[r.model].has_metric[i] {
-                    r.metrics.get(i).copied()
+                    // No value (NaN) is null, never a NaN under `ok`.
+                    r.metrics.get(i).copied().filter(|v| v.is_finite())
                 } else {
                     None
                 }

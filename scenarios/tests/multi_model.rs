@@ -185,6 +185,7 @@ impl Model for Mock {
             metrics,
             recording,
             violations: Vec::new(),
+            undefined: Vec::new(),
         })
     }
 }

@@ -28,12 +28,25 @@ pub struct CycleOutput {
     /// The physical bounds the cycle broke ([`super::guard`]); a cycle
     /// with any is recorded `invalid`, its metrics kept.
     pub violations: Vec<super::guard::Violation>,
+    /// Declared metrics the cycle gives no value (left out of `metrics` or
+    /// NaN there) and why, e.g. (`tracking_error_rms`, "open loop ...").
+    /// The batch writes them null with the reason in `undefined_metrics`;
+    /// one left out without a reason here gets a generic one.
+    pub undefined: Vec<(&'static str, String)>,
 }
 
 impl CycleOutput {
     /// The value of metric `name`.
     pub fn metric(&self, name: &str) -> Option<f64> {
         self.metrics.iter().find(|m| m.name == name).map(|m| m.value)
+    }
+
+    /// Why metric `name` has no value, if the model said.
+    pub fn undefined_reason(&self, name: &str) -> Option<&str> {
+        self.undefined
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, r)| r.as_str())
     }
 }
 

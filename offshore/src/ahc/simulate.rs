@@ -51,6 +51,7 @@ pub fn simulate(prm: &AhcParams, opts: &RunOptions) -> Result<CycleOutput, Model
         violations: super::guard::physics_guard(prm).check(&metrics),
         metrics,
         recording,
+        undefined: Vec::new(),
     })
 }
 

@@ -299,5 +299,6 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
         violations: super::guard::physics_guard(prm).check(&metrics),
         metrics,
         recording: rec.finish(),
+        undefined: Vec::new(),
     })
 }

@@ -437,6 +437,26 @@ fn heave_peak(z: &[f64]) -> f64 {
     z.iter().fold(f64::NAN, |p, v| p.max((v - m).abs()))
 }
 
+/// Why a run leaves out metric `name` (the cases [`collect_metrics`] and
+/// the compensated run leave out).
+pub fn why_undefined(name: &str) -> &'static str {
+    match name {
+        "potential_energy_change" => "moving base: gravity's work is part of base_work",
+        "dominant_frequency_p2" | "dominant_frequency_p3" => {
+            "no ringing: no spectral peak between 0.5 and 20 Hz above RINGING_FLOOR (1e4 Pa rms) after the motion changes"
+        }
+        "settling_time" => "defined for the built-in sequence only (not when replaying a command or holding)",
+        "tracking_error_rms" | "ramp_error_relative" | "max_tracking_error" => {
+            "open loop (control.mode = 0): no position reference to track"
+        }
+        "payload_heave_rms" | "payload_heave_peak" | "base_work" => "fixed base: no vessel motion",
+        "compensation_ratio" | "payload_heave_off_rms" => {
+            "defined for ahc.mode = 3 on a moving vessel only (the uncompensated reference run does not move the payload)"
+        }
+        _ => "not computable for this run",
+    }
+}
+
 /// The metrics a run reports (values NaN).
 pub fn declarations() -> Vec<Metric> {
     let m = |name, unit, doc| Metric {

@@ -93,9 +93,16 @@ pub fn simulate(prm: &KnuckleParams, opts: &RunOptions) -> Result<CycleOutput, M
     Ok(guarded(prm, out))
 }
 
-/// `out` with the bounds of [`super::guard::physics_guard`] it broke.
+/// `out` with the bounds of [`super::guard::physics_guard`] it broke and
+/// the reasons for the declared metrics it gives no value
+/// ([`super::metrics::why_undefined`]).
 fn guarded(prm: &KnuckleParams, mut out: CycleOutput) -> CycleOutput {
     out.violations = super::guard::physics_guard(prm).check(&out.metrics);
+    out.undefined = super::metrics::declarations()
+        .into_iter()
+        .filter(|d| out.metric(d.name).is_none_or(f64::is_nan))
+        .map(|d| (d.name, super::metrics::why_undefined(d.name).to_string()))
+        .collect();
     out
 }
 
@@ -428,6 +435,7 @@ fn run(
             metrics,
             recording: rec.finish(),
             violations: Vec::new(),
+            undefined: Vec::new(),
         },
         heave_rms,
     ))

@@ -51,7 +51,15 @@ pub struct ResultsFile {
 }
 
 /// The columns every results file has; never metrics.
-const ROW_COLUMNS: [&str; 6] = ["scenario", "cycle", "model", "seed", "status", "message"];
+const ROW_COLUMNS: [&str; 7] = [
+    "scenario",
+    "cycle",
+    "model",
+    "seed",
+    "status",
+    "message",
+    "undefined_metrics",
+];
 
 impl ResultsFile {
     /// Reads `path`; errors (missing file, not Parquet, no `status`
