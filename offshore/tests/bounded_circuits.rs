@@ -99,3 +99,46 @@ fn a_shock_valve_below_the_supply_is_refused() {
         "{e}"
     );
 }
+
+/// The AHC crane's derrick valves enlarged to 4 x their 140 l/min
+/// (cv 5.4e-6) in crane-kinematic compensation on a 3 m sea: together they
+/// would draw 7.6 % more than a 252 l/min pump gives (`pump_flow_margin`
+/// 1.076 with the constant-pressure line, measured before the flow limit).
+/// With it the pump's line falls where the demand exceeds the capacity
+/// (`engine::hydraulics::saturation`): the delivery stays at the capacity,
+/// the pump saturates for a measurable time, and the cycle is valid; the
+/// default valves never saturate.
+#[test]
+fn a_valve_beyond_its_pump_saturates_it_and_the_cycle_stays_valid() {
+    let ahc = offshore::ahc::AhcModel;
+    let sea = [("ahc.mode", 3.0), ("sea.hs", 3.0), ("cycle.duration", 40.0)];
+    let ov = |extra: &[(&str, f64)]| -> Vec<(String, f64)> {
+        sea.iter()
+            .chain(extra)
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect()
+    };
+    let cv = 5.4e-6;
+    let big: Vec<(&str, f64)> = [
+        "jib.dcv.cv_pa",
+        "jib.dcv.cv_pb",
+        "boom.dcv.cv_pa",
+        "boom.dcv.cv_pb",
+    ]
+    .into_iter()
+    .map(|k| (k, cv))
+    .collect();
+    let opts = RunOptions::recording(None);
+    let out = ahc.simulate(&ov(&big), &opts).expect("runs");
+    let (margin, saturated) = (
+        metric(&out, "pump_flow_margin"),
+        metric(&out, "pump_saturation_time"),
+    );
+    eprintln!("enlarged valves: margin {margin:.9}, saturated {saturated:.3} s");
+    assert!(margin <= 1.0 && margin > 0.999, "{margin}");
+    assert!(saturated > 0.1, "{saturated}");
+    assert!(out.violations.is_empty(), "{:?}", out.violations);
+    let default = ahc.simulate(&ov(&[]), &opts).expect("runs");
+    assert_eq!(metric(&default, "pump_saturation_time"), 0.0);
+    assert!(metric(&default, "pump_flow_margin") < 0.9);
+}

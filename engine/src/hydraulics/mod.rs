@@ -2,8 +2,9 @@
 //! the fluid, orifices, volumes, the cylinder, the main spool dynamics, the
 //! pressure compensated directional control valve (DCV), the counterbalance
 //! valve (CBV), the supply, a relief valve and a variable-displacement pump
-//! (pressure compensated or load sensing, seed 002) with its flow limit, and
-//! the shock and anti-cavitation make-up valves of an actuator port
+//! (pressure compensated or load sensing, seed 002) with its flow limit, a
+//! constant-pressure line's fall when its pump saturates ([`saturation`]),
+//! and the shock and anti-cavitation make-up valves of an actuator port
 //! ([`port_valves`]).
 //!
 //! Two CBV models return the same [`CbvFlow`]: the semi-physical pressure
@@ -44,6 +45,7 @@ pub mod orifice;
 pub mod port_valves;
 pub mod pump;
 pub mod relief;
+pub mod saturation;
 pub mod spool;
 pub mod supply;
 pub mod volume;
@@ -66,6 +68,7 @@ pub use orifice::{flow_coefficient_from_nominal, orifice_flow, orifice_flow_deri
 pub use port_valves::{port_flow, MakeupValve, PortFlow, PortValves, ShockValve};
 pub use pump::{PumpState, VariablePump};
 pub use relief::{relief_flow, relief_opening, ReliefValve};
+pub use saturation::flow_limited_pressure;
 pub use spool::{SpoolDynamics, SpoolState, SpoolStepCoefficients};
 pub use supply::ConstantPressureSupply;
 pub use volume::{clamp_cavitation, compression_energy, pressure_rate, Cavitation};

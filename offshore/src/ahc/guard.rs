@@ -2,8 +2,10 @@
 //! winch chamber exceeds what the actuator ports' shock valves allow (set
 //! 330 bar, 10 % above the pump's 300 bar cut-off, seed 001 §3.5) fully
 //! open, plus the allowance for larger flows, and no sub-system's DCV draws
-//! more than its own pump's 140 cm^3 x 1800 rpm (seed 001 §3.5-3.7). The model
-//! has no energy ledger yet, so that bound is not checked.
+//! more than its own pump's 140 cm^3 x 1800 rpm (seed 001 §3.5-3.7): the
+//! circuits limit it (`engine::hydraulics::saturation`), the check stays as
+//! the guard of that limit. The model has no energy ledger yet, so that
+//! bound is not checked.
 
 use super::params::{AhcParams, PUMP_MAX_FLOW};
 use engine::hydraulics::ShockValve;

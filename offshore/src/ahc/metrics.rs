@@ -22,10 +22,14 @@ pub struct Sample {
     /// Supply flow of all DCVs [m^3/s].
     pub pump_flow: f64,
     /// The most loaded pump's delivery over its capacity [-] (one pump
-    /// per sub-system, seed 001 §3.5-3.7).
+    /// per sub-system, seed 001 §3.5-3.7); flow pumped back into a line is
+    /// no delivery.
     pub pump_load: f64,
     /// Higher winch motor chamber pressure [Pa].
     pub winch_pressure: f64,
+    /// Whether any sub-system's pump ran at its capacity, its line below
+    /// the setting ([`engine::hydraulics::saturation`]).
+    pub pump_saturated: bool,
 }
 
 /// Collects the samples after the settling time.
@@ -50,6 +54,7 @@ pub struct Samples {
     pump_flow_peak: f64,
     pump_load_peak: f64,
     winch_pressure_peak: f64,
+    pump_saturation_time: f64,
 }
 
 /// A run's summary.
@@ -79,6 +84,8 @@ pub struct RunSummary {
     pub pump_flow_margin: f64,
     /// Peak winch motor pressure [Pa].
     pub winch_pressure_peak: f64,
+    /// Time any sub-system's pump ran at its capacity [s].
+    pub pump_saturation_time: f64,
     /// Energy dumped over the ports' shock valves [J] (whole run).
     pub relief_energy: f64,
     /// Energy delivered by the supply [J] (whole run).
@@ -135,6 +142,7 @@ impl Samples {
             pump_flow_peak: 0.0,
             pump_load_peak: 0.0,
             winch_pressure_peak: 0.0,
+            pump_saturation_time: 0.0,
         }
     }
 
@@ -165,6 +173,9 @@ impl Samples {
         self.pump_flow_peak = self.pump_flow_peak.max(s.pump_flow);
         self.pump_load_peak = self.pump_load_peak.max(s.pump_load);
         self.winch_pressure_peak = self.winch_pressure_peak.max(s.winch_pressure);
+        if s.pump_saturated {
+            self.pump_saturation_time += dt;
+        }
     }
 
     /// The summary, with the run's supply energy, winch shaft work and
@@ -188,6 +199,7 @@ impl Samples {
             pump_flow_peak: self.pump_flow_peak,
             pump_flow_margin: self.pump_load_peak,
             winch_pressure_peak: self.winch_pressure_peak,
+            pump_saturation_time: self.pump_saturation_time,
             relief_energy,
             pump_energy,
             winch_shaft_work,
@@ -218,7 +230,8 @@ pub fn declarations() -> Vec<Metric> {
         m("winch_flow_peak", "m^3/s", "highest supply flow of the winch DCV"),
         m("winch_pressure_peak", "Pa", "highest pressure in the winch motor's chambers"),
         m("pump_flow_peak", "m^3/s", "highest summed supply flow of all DCVs (boom, jib, slew, winch; each sub-system has its own pump of 140 cm^3 x 1800 rpm = 4.2e-3 m^3/s, seed 001 §3.5-3.7)"),
-        m("pump_flow_margin", "-", "highest delivery of any sub-system's pump over its 4.2e-3 m^3/s; above 1 its constant pressure would not hold (the cycle is then recorded invalid)"),
+        m("pump_flow_margin", "-", "highest delivery of any sub-system's pump over its 4.2e-3 m^3/s (at most 1: beyond it the pump's line pressure falls, pump_saturation_time)"),
+        m("pump_saturation_time", "s", "time any sub-system's pump ran at its capacity, its line pressure below the 300 bar setting (the valve's demand beyond the pump; the secondary winch's displacement cut to the pump's flow), after cycle.settle_time"),
         m("pump_energy", "J", "energy delivered by the supply (p_s q_p - p_T q_T) to the boom, jib and winch circuits over the run"),
         m("winch_shaft_work", "J", "work of the oil on the winch motor's shaft over the run"),
         m("landing_velocity", "m/s", "with landing.depth > 0: the payload's approach speed to the surface at the first touch (left out if it never touched)"),
@@ -263,6 +276,7 @@ pub fn collect(s: &RunSummary, off: Option<&RunSummary>) -> Vec<Metric> {
         s.winch_pressure_peak,
         s.pump_flow_peak,
         s.pump_flow_margin,
+        s.pump_saturation_time,
         s.pump_energy,
         s.winch_shaft_work,
         s.landing.map_or(f64::NAN, |l| l.velocity),

@@ -368,9 +368,11 @@ fn operating_sea() -> Sea {
 /// 140 cm^3 x 1800 rpm, 252 l/min (seed 001 §3.5-3.7 give the slew, the main
 /// and the elbow derrick a pressure-compensated pump each; the winch's,
 /// which §4.1 names without data, is taken alike). Every DCV is sized
-/// below it (120-200 l/min), so each constant-pressure supply holds; a
-/// change that makes one draw more is recorded invalid by the guard
-/// (metric `pump_flow_margin`), not delivered.
+/// below it (120-200 l/min); a valve that would draw more lowers its
+/// pump's line pressure until it draws the capacity
+/// (`engine::hydraulics::saturation`), and the secondary winch's
+/// displacement is cut to it (`super::secondary`): metric
+/// `pump_saturation_time`. The guard still checks `pump_flow_margin`.
 pub const PUMP_MAX_FLOW: f64 = 140.0e-6 * 1800.0 / 60.0;
 
 /// Sources of the values that differ from the engine structs' own defaults

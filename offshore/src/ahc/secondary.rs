@@ -36,6 +36,8 @@ pub struct SecondaryWinch {
     pub energy: WinchEnergy,
     /// Flow drawn from the constant-pressure line [m^3/s], last substep.
     pub flow: f64,
+    /// Whether the last step cut the displacement to the pump's capacity.
+    pub saturated: bool,
     h: f64,
     substeps: usize,
 }
@@ -58,6 +60,7 @@ impl SecondaryWinch {
             swash: holding_swash(s, supply, w, tension),
             energy: WinchEnergy::default(),
             flow: 0.0,
+            saturated: false,
             h,
             substeps,
         }
@@ -99,6 +102,16 @@ impl SecondaryWinch {
     /// ideal constant-pressure line the unit adds no oil spring, and the
     /// drum on the rope (EA / 32 m reduced by (r/i)^2: ~540 N m/rad on
     /// 0.65 kg m^2) rings at ~29 rad/s, h w = 0.04.
+    ///
+    /// The line's pump delivers at most `max_flow` [m^3/s]: where the unit
+    /// motoring would draw more, its displacement is cut to what the pump
+    /// delivers at the substep's mean speed (the pressure cut-off a
+    /// secondary unit on a line without an accumulator needs, else the
+    /// line collapses; an assumption, seed 001 §4.2 gives the unit no
+    /// controls beyond the speed loop). The cut is applied by redoing the
+    /// substep with the reduced displacement, whose smaller torque only
+    /// slows the drum, so the flow stays within `max_flow`. Pumping back
+    /// (lowering) is not limited: the line takes it, as the ideal line did.
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
@@ -109,10 +122,12 @@ impl SecondaryWinch {
         (distance, distance_rate): (f64, f64),
         rope: &Rope,
         mass: f64,
+        max_flow: f64,
     ) {
         let h = self.h;
         let per_rad = s.max_displacement / (2.0 * PI);
         let dp = line_drop(supply);
+        self.saturated = false;
         for _ in 0..self.substeps {
             self.swash += h / (s.swash_time_constant + h) * (alpha - self.swash);
             let t = tension(
@@ -123,10 +138,19 @@ impl SecondaryWinch {
                 self.drum.payout,
                 self.drum.payout_rate(w),
             );
-            let motor = self.swash * per_rad * dp;
             let load = t * Drum::rope_per_radian(w);
-            let acc = (motor - load - w.viscous_friction * self.drum.speed) / w.inertia;
             let before = self.drum.speed;
+            let mean_speed = |swash: f64| {
+                let acc = (swash * per_rad * dp - load - w.viscous_friction * before) / w.inertia;
+                before + 0.5 * h * acc
+            };
+            let speed = mean_speed(self.swash);
+            if self.swash * per_rad * speed > max_flow {
+                self.swash = max_flow / (per_rad * speed);
+                self.saturated = true;
+            }
+            let motor = self.swash * per_rad * dp;
+            let acc = (motor - load - w.viscous_friction * before) / w.inertia;
             self.drum.speed += h * acc;
             self.drum.payout -= self.drum.speed * Drum::rope_per_radian(w) * h;
             let speed = 0.5 * (before + self.drum.speed);
@@ -181,7 +205,7 @@ mod tests {
             // The load cell's tension, as the model measures it.
             let measured = tension(&rope, mass, d, v, sw.drum.payout, sw.drum.payout_rate(&w));
             let u = sw.command(&w, &s, &supply, v, measured);
-            sw.step(&w, &s, &supply, u, (d, v), &rope, mass);
+            sw.step(&w, &s, &supply, u, (d, v), &rope, mass, f64::INFINITY);
             if n == steps / 2 {
                 energy_at_steady = Some(sw.energy.supply);
             }
@@ -197,5 +221,58 @@ mod tests {
         assert!((rate / v - 1.0).abs() < 0.05, "paying out at {rate} m/s for {v}");
         assert!((gained / expect - 1.0).abs() < 0.01, "{gained} against {expect}");
         assert!(gained < 0.0);
+    }
+
+    /// Hoisting a 3000 kg load at 0.5 m/s draws T v / (p_s eta) ~ 0.5 l/s
+    /// from the line. With a pump of a fifth of that the unit's
+    /// displacement is cut, every substep's flow stays within the pump's,
+    /// the hoist slows to what that flow can lift (p_s q / T, less the
+    /// friction) and the cut is reported; the unlimited pump hoists at the
+    /// set speed and never cuts.
+    #[test]
+    fn hoisting_beyond_the_pump_cuts_the_displacement_to_its_flow() {
+        let w = Winch::default();
+        let s = SecondaryControl::default();
+        let supply = ConstantPressureSupply {
+            pressure: 3.0e7,
+            tank_pressure: 0.0,
+        };
+        let rope = Rope::default();
+        let mass = 3000.0;
+        let t0 = mass * 9.80665;
+        let k = |payout| super::super::rope::stiffness(&rope, payout);
+        let h = 1.25e-3;
+        let hoist = |max_flow: f64| {
+            let mut sw = SecondaryWinch::new(&w, &s, &supply, 15.0, t0, h, 2);
+            let (v, mut worst, mut cut) = (-0.5, 0.0_f64, false);
+            let mut mid = 0.0;
+            for n in 0..4000 {
+                if n == 2000 {
+                    mid = sw.drum.payout;
+                }
+                // The payload follows the payout at the static stretch.
+                let (d, rate) = (sw.drum.payout + t0 / k(sw.drum.payout), sw.drum.payout_rate(&w));
+                let measured = tension(&rope, mass, d, rate, sw.drum.payout, rate);
+                let u = sw.command(&w, &s, &supply, v, measured);
+                sw.step(&w, &s, &supply, u, (d, rate), &rope, mass, max_flow);
+                worst = worst.max(sw.flow);
+                cut |= sw.saturated;
+            }
+            // The mean payout rate over the second half (the drum rings on
+            // the rope about it).
+            ((sw.drum.payout - mid) / (2000.0 * 2.0 * h), worst, cut)
+        };
+        let (free_rate, free_flow, free_cut) = hoist(f64::INFINITY);
+        // The proportional speed loop leaves an error (measured 5.3 %).
+        assert!((free_rate / -0.5 - 1.0).abs() < 0.1 && !free_cut, "{free_rate}");
+        let q_max = 0.2 * free_flow;
+        let (rate, flow, cut) = hoist(q_max);
+        assert!(cut && flow <= q_max * (1.0 + 1e-12), "{flow} vs {q_max}");
+        let lift = -supply.pressure * q_max / t0;
+        assert!(
+            rate < 0.0 && rate > lift,
+            "hoisting at {rate} m/s, the pump lifts at most {lift}"
+        );
+        assert!(rate < 0.8 * lift, "{rate} vs {lift}");
     }
 }

@@ -22,6 +22,7 @@ use crate::knuckle::circuit::{PcCircuit, Subsystem};
 use crate::knuckle::simulate::holding_pressures;
 use crate::sea::sea_and_vessel;
 use crate::tip_compensation::{sensor_stream, world_vertical_velocity};
+use engine::hydraulics::{flow_limited_pressure, ConstantPressureSupply};
 use engine::mechanics::{apply_base_motion, statics, BaseState, Vec3};
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
@@ -100,6 +101,24 @@ impl WinchDrive {
             WinchDrive::Secondary(s) => s.flow,
         }
     }
+}
+
+/// The supply line a sub-system's pump holds under its valve's
+/// `demand(supply)` [m^3/s]: the setting while the demand stays within the
+/// pump's [`PUMP_MAX_FLOW`], else the lower pressure where it equals it
+/// (`engine::hydraulics::saturation`); and whether it saturated.
+fn held_supply(
+    supply: &ConstantPressureSupply,
+    demand: impl Fn(&ConstantPressureSupply) -> f64,
+) -> (ConstantPressureSupply, bool) {
+    let at = |p: f64| ConstantPressureSupply {
+        pressure: p,
+        tank_pressure: supply.tank_pressure,
+    };
+    let (p, saturated) = flow_limited_pressure(supply.pressure, supply.tank_pressure, PUMP_MAX_FLOW, |p| {
+        demand(&at(p))
+    });
+    (at(p), saturated)
 }
 
 /// The crane at rest (`at_rest`).
@@ -236,11 +255,7 @@ pub fn run(
     };
     let mut sensor = MotionSensor::new(prm.ahc.sensor_noise, prm.ahc.sensor_lag, sensor_stream(opts));
     let mut controller = WinchController::default();
-    let (ps, pt, pv) = (
-        prm.supply.pressure,
-        prm.supply.tank_pressure,
-        prm.fluid.vapour_pressure,
-    );
+    let (pt, pv) = (prm.supply.tank_pressure, prm.fluid.vapour_pressure);
 
     let steps = (prm.cycle.duration / dt).round() as usize;
     let mut rec = Recorder::new(
@@ -365,24 +380,45 @@ pub fn run(
             [d.x, d.z]
         };
         let sway = offset[0].hypot(offset[1]);
-        let winch_q = drive.supply_flow(&winch_c);
         let winch_p = drive.pressures(&prm.supply);
         let slew_rate = am.mech.joint_rate(am.slew_joint);
         // Each sub-system's supply flow: its own pump's delivery (seed
         // 001 §3.5-3.7 gives the slew, the main and the elbow derrick a
-        // pressure-compensated pump each).
-        let derrick_q = |i: usize| {
+        // pressure-compensated pump each), the line's pressure where the
+        // pump holds it: the setting, or lower where the valve would draw
+        // more than the pump gives (`held_supply`), at this step's start.
+        let derrick_q = |i: usize, s: &ConstantPressureSupply| {
             let x = lengths[i] - l_min[i];
-            circuits[i]
-                .flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
+            let c = PcCircuit {
+                supply: s,
+                ..circuits[i]
+            };
+            c.flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
                 .dcv
                 .q_p
         };
-        let slew_q = slew_c
-            .flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
-            .dcv
-            .q_p;
-        let pump_q = [derrick_q(0), derrick_q(1), slew_q, winch_q];
+        let slew_q = |s: &ConstantPressureSupply| {
+            let c = SlewCircuit { supply: s, ..slew_c };
+            c.flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
+                .dcv
+                .q_p
+        };
+        let winch_q = |s: &ConstantPressureSupply| drive.supply_flow(&WinchCircuit { supply: s, ..winch_c });
+        let held = [
+            held_supply(&prm.supply, |s| derrick_q(0, s)),
+            held_supply(&prm.supply, |s| derrick_q(1, s)),
+            held_supply(&prm.supply, slew_q),
+            held_supply(&prm.supply, winch_q),
+        ];
+        let pump_q = [
+            derrick_q(0, &held[0].0),
+            derrick_q(1, &held[1].0),
+            slew_q(&held[2].0),
+            winch_q(&held[3].0),
+        ];
+        let winch_q = pump_q[3];
+        let secondary_cut = matches!(&drive, WinchDrive::Secondary(sw) if sw.saturated);
+        let pump_saturated = held.iter().any(|h| h.1) || secondary_cut;
         if rec.due(t) {
             let mut row = [0.0; Ch::Count as usize];
             if let Some((s, v)) = sea {
@@ -428,8 +464,12 @@ pub fn run(
                 tension: rope_t,
                 winch_flow: winch_q,
                 pump_flow: pump_q.iter().sum(),
-                pump_load: pump_q.iter().fold(0.0_f64, |a, q| a.max(q.abs())) / PUMP_MAX_FLOW,
+                // A pump delivers; flow the secondary unit pumps back (q < 0)
+                // the line takes, as the thesis's constant-pressure source
+                // does (an accumulator the seed does not give).
+                pump_load: pump_q.iter().fold(0.0_f64, |a, &q| a.max(q)) / PUMP_MAX_FLOW,
                 winch_pressure: winch_p[1].max(winch_p[2]),
+                pump_saturated,
             },
             dt,
         );
@@ -475,26 +515,37 @@ pub fn run(
         let mut ok = true;
         for i in 0..2 {
             let dx = next[i].length - lengths[i];
+            let c = PcCircuit {
+                supply: &held[i].0,
+                ..circuits[i]
+            };
             ok &= axes[i].step(
-                &circuits[i],
+                &c,
                 u_derrick[i],
                 lengths[i] - l_min[i],
                 dx / dt,
                 pv,
-                ps,
+                held[i].0.pressure,
                 pt,
             );
         }
         let slew_next = am.mech.joint_angle(am.slew_joint);
         let turned = (slew_next - slew_angle + PI).rem_euclid(2.0 * PI) - PI;
-        ok &= slew_axis.step(&slew_c, u_slew, slew_angle, turned / dt, pv, ps, pt);
+        let c = SlewCircuit {
+            supply: &held[2].0,
+            ..slew_c
+        };
+        ok &= slew_axis.step(&c, u_slew, slew_angle, turned / dt, pv, held[2].0.pressure, pt);
         slew_angle = slew_next;
         let rope_next = am.rope.kinematics(&am.mech);
         let rope_next = (rope_next.length, rope_next.rate);
         match &mut drive {
             WinchDrive::Valve(a) => {
                 ok &= a.step(
-                    &winch_c,
+                    &WinchCircuit {
+                        supply: &held[3].0,
+                        ..winch_c
+                    },
                     u_winch,
                     rope_next,
                     &prm.rope,
@@ -511,6 +562,7 @@ pub fn run(
                 rope_next,
                 &prm.rope,
                 prm.payload.mass,
+                PUMP_MAX_FLOW,
             ),
         }
         if !ok {
