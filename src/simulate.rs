@@ -54,22 +54,14 @@ pub fn metric_values(
     let mut out: Vec<(&'static str, &'static str, Option<f64>)> = model
         .metrics()
         .iter()
-        .map(|d| (d.name, d.unit, result.metric(d.name)))
+        .map(|d| (d.name, d.unit, result.metric(d.name).filter(|v| v.is_finite())))
         .collect();
     for m in &result.metrics {
         if !out.iter().any(|(n, _, _)| *n == m.name) {
-            out.push((m.name, m.unit, Some(m.value)));
+            out.push((m.name, m.unit, Some(m.value).filter(|v| v.is_finite())));
         }
     }
     out
-}
-
-/// Why metric `name` of `result` has no value: the model's reason, else a
-/// generic one.
-fn undefined_reason<'a>(result: &'a CycleOutput, name: &str) -> &'a str {
-    result
-        .undefined_reason(name)
-        .unwrap_or("the model gives no value for this cycle (not applicable)")
 }
 
 /// The options of one simulated cycle: recording at `record_interval`
@@ -168,10 +160,7 @@ pub fn run(
         for (name, unit, value) in metric_values(model, &result) {
             let value = value.filter(|v| v.is_finite());
             if value.is_none() {
-                undefined.insert(
-                    name.to_string(),
-                    serde_json::json!(undefined_reason(&result, name)),
-                );
+                undefined.insert(name.to_string(), serde_json::json!(result.why_no_value(name)));
             }
             obj.insert(name.to_string(), serde_json::json!(value));
             units.insert(name.to_string(), serde_json::json!(unit));
@@ -187,7 +176,7 @@ pub fn run(
         for (name, unit, value) in metric_values(model, &result) {
             match value.filter(|v| v.is_finite()) {
                 Some(v) => println!("  {name:<28} {v:>14.6e} {unit}"),
-                None => println!("  {name:<28} {:>14} ({})", "-", undefined_reason(&result, name)),
+                None => println!("  {name:<28} {:>14} ({})", "-", result.why_no_value(name)),
             }
         }
         if let Some(path) = out {

@@ -48,7 +48,8 @@ class Simulation(NamedTuple):
     """One simulated cycle."""
 
     metrics: pa.Table
-    """One row, a float64 column per metric (null where it does not apply)."""
+    """One row, a float64 column per metric (null where it does not apply)
+    and ``undefined_metrics``, why those are null (``name: reason; ...``)."""
     timeseries: pa.Table
     """``t`` [s] and a float64 column per recorded channel."""
 

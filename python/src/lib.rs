@@ -100,8 +100,9 @@ fn metrics_json(model: &str) -> PyResult<String> {
 /// One cycle of `model` (defaults, then `preset`, then `set_file`'s
 /// `[set]`, then `set`), recorded every `record_interval` seconds; returns
 /// (metrics, time series) as Arrow streams: one row with a Float64 column
-/// per metric (null where it does not apply), and `t` [s] with a column per
-/// channel. Units are in each field's metadata (`unit`).
+/// per metric (null where it does not apply) and `undefined_metrics` (why,
+/// `name: reason; ...`, null when every metric has a value), and `t` [s]
+/// with a column per channel. Units are in each field's metadata (`unit`).
 #[pyfunction]
 #[pyo3(signature = (model, set, preset=None, set_file=None, record_interval=0.01, rao_table=None))]
 fn simulate(
@@ -127,14 +128,33 @@ fn simulate(
         .detach(|| model.simulate(&overrides, &opts))
         .map_err(|e| err(e.to_string()))?;
     let metrics = cranesim::simulate::metric_values(model, &result);
-    let fields: Vec<_> = metrics
+    let mut fields: Vec<_> = metrics
         .iter()
         .map(|(name, unit, _)| engine::output::field_with_unit(name, unit, "", true))
         .collect();
-    let columns: Vec<Arc<dyn arrow_array::Array>> = metrics
+    let mut columns: Vec<Arc<dyn arrow_array::Array>> = metrics
         .iter()
         .map(|(_, _, v)| Arc::new(Float64Array::from(vec![*v])) as _)
         .collect();
+    // Why the null metrics have no value, as the results file's column.
+    let undefined = engine::sim::describe_undefined(
+        metrics
+            .iter()
+            .filter(|(_, _, v)| v.is_none())
+            .map(|(name, _, _)| (*name, result.why_no_value(name))),
+    );
+    fields.push(
+        arrow_schema::Field::new("undefined_metrics", arrow_schema::DataType::Utf8, true).with_metadata(
+            HashMap::from([
+                ("unit".to_string(), "-".to_string()),
+                (
+                    "description".to_string(),
+                    "the metrics without a value, and why: `name: reason; ...`".to_string(),
+                ),
+            ]),
+        ),
+    );
+    columns.push(Arc::new(arrow_array::StringArray::from(vec![undefined])) as _);
     let schema = Arc::new(arrow_schema::Schema::new(fields));
     let metrics = RecordBatch::try_new(schema, columns).map_err(|e| err(e.to_string()))?;
     let series = engine::output::recording_batch(&result.recording).map_err(err)?;

@@ -46,6 +46,7 @@ def test_simulate_gives_the_cli_numbers(tmp_path):
     sim = cranesim.simulate("boom", set=set_)
     row = sim.metrics.to_pylist()[0]
     units = want.pop("units")
+    assert _reasons(row.pop("undefined_metrics")) == want.pop("undefined_metrics")
     assert row == want  # floats equal bit for bit (JSON round-trips f64)
     for name, unit in units.items():
         assert sim.metrics.schema.field(name).metadata[b"unit"] == unit.encode()
@@ -60,8 +61,15 @@ def test_simulate_with_a_preset_and_an_absent_metric():
     )
     want.pop("units")
     got = cranesim.simulate("ahc", preset="uncompensated", set={"cycle.duration": 15}).metrics.to_pylist()[0]
+    reasons = _reasons(got.pop("undefined_metrics"))
+    assert reasons == want.pop("undefined_metrics")
     assert got == want
-    assert got["sway_decay_time"] is None
+    assert got["sway_decay_time"] is None and "sway_decay_time" in reasons
+
+
+def _reasons(text):
+    """The `undefined_metrics` text `name: reason; ...` as a dict."""
+    return dict(item.split(": ", 1) for item in text.split("; ")) if text else {}
 
 
 def _data(table):

@@ -215,15 +215,12 @@ fn simulate_into(
                     _ => f64::NAN,
                 };
                 if has && v.is_nan() {
-                    undefined.push(format!(
-                        "{name}: {}",
-                        reason.unwrap_or("the model gives no value for this cycle (not applicable)")
-                    ));
+                    undefined.push((name.as_str(), out.why_no_value(name)));
                 }
                 values.push(v);
             }
             rec.metrics = values;
-            rec.undefined = (!undefined.is_empty()).then(|| undefined.join("; "));
+            rec.undefined = engine::sim::describe_undefined(undefined);
             if rec.status == Status::Ok && !out.violations.is_empty() {
                 rec.status = Status::Invalid;
                 rec.message = Some(engine::sim::guard::describe(&out.violations));

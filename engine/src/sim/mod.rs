@@ -28,8 +28,8 @@ pub mod stream;
 pub use guard::{PhysicsGuard, Violation, ENERGY_TOLERANCE, OVERRIDE_ALLOWANCE};
 pub use implicit::{LinearlyImplicitEuler, Rosenbrock2, StiffScheme};
 pub use model::{
-    preset_overrides, CycleOutput, Metric, Model, ModelError, PlausibleRange, Preset, ReplayChannels,
-    ReplayInput, RunOptions, DEFAULT_MAX_RECORDED_VALUES,
+    describe_undefined, preset_overrides, CycleOutput, Metric, Model, ModelError, PlausibleRange, Preset,
+    ReplayChannels, ReplayInput, RunOptions, DEFAULT_MAX_RECORDED_VALUES, NO_VALUE_REASON,
 };
 pub use recorder::{ChannelInfo, Recorder, Recording};
 pub use stream::ModelStream;

@@ -48,6 +48,23 @@ impl CycleOutput {
             .find(|(n, _)| *n == name)
             .map(|(_, r)| r.as_str())
     }
+
+    /// Why metric `name` has no value: the model's reason, else
+    /// [`NO_VALUE_REASON`].
+    pub fn why_no_value(&self, name: &str) -> &str {
+        self.undefined_reason(name).unwrap_or(NO_VALUE_REASON)
+    }
+}
+
+/// The reason given for a metric without a value the model gave no reason
+/// for.
+pub const NO_VALUE_REASON: &str = "the model gives no value for this cycle (not applicable)";
+
+/// The `undefined_metrics` text of a row: `name: reason; name: reason`
+/// (None when empty).
+pub fn describe_undefined<'a>(items: impl IntoIterator<Item = (&'a str, &'a str)>) -> Option<String> {
+    let parts: Vec<String> = items.into_iter().map(|(n, r)| format!("{n}: {r}")).collect();
+    (!parts.is_empty()).then(|| parts.join("; "))
 }
 
 /// How to run a cycle.

@@ -176,24 +176,59 @@ fn holding_swash(s: &SecondaryControl, supply: &ConstantPressureSupply, w: &Winc
 mod tests {
     use super::*;
 
+    /// The winch, unit, 300 bar line and rope of both tests, a 3000 kg
+    /// load and its static tension [N].
+    struct Bench {
+        w: Winch,
+        s: SecondaryControl,
+        supply: ConstantPressureSupply,
+        rope: Rope,
+        mass: f64,
+        t0: f64,
+    }
+
+    /// Substep [s].
+    const H: f64 = 1.25e-3;
+
+    impl Bench {
+        /// The unit at rest holding the load on 15 m of rope, 2 substeps of [`H`].
+        fn start(&self) -> SecondaryWinch {
+            SecondaryWinch::new(&self.w, &self.s, &self.supply, 15.0, self.t0, H, 2)
+        }
+
+        /// The payload's distance from the sheave at `payout` [m] with the
+        /// rope at its static stretch.
+        fn distance(&self, payout: f64) -> f64 {
+            payout + self.t0 / super::super::rope::stiffness(&self.rope, payout)
+        }
+    }
+
+    impl Default for Bench {
+        fn default() -> Self {
+            let mass = 3000.0;
+            Self {
+                w: Winch::default(),
+                s: SecondaryControl::default(),
+                supply: ConstantPressureSupply {
+                    pressure: 3.0e7,
+                    tank_pressure: 0.0,
+                },
+                rope: Rope::default(),
+                mass,
+                t0: mass * 9.80665,
+            }
+        }
+    }
+
     /// Lowering a held load at constant speed the unit pumps back into the
     /// line exactly the load's work less the friction: supply energy =
     /// -(T v - c w^2) t over the steady second half (within 1 %: the
     /// tension's small dip within each step as the payout moves on).
     #[test]
     fn lowering_returns_the_loads_energy_to_the_line() {
-        let w = Winch::default();
-        let s = SecondaryControl::default();
-        let supply = ConstantPressureSupply {
-            pressure: 3.0e7,
-            tank_pressure: 0.0,
-        };
-        let rope = Rope::default();
-        let mass = 3000.0;
-        let t0 = mass * 9.80665;
-        let k = |payout| super::super::rope::stiffness(&rope, payout);
-        let h = 1.25e-3;
-        let mut sw = SecondaryWinch::new(&w, &s, &supply, 15.0, t0, h, 2);
+        let b = Bench::default();
+        let (w, s, supply, rope, mass, t0, h) = (&b.w, &b.s, &b.supply, &b.rope, b.mass, b.t0, H);
+        let mut sw = b.start();
         // The payload is held at the static stretch; paying out at 0.5 m/s
         // slackens it, so the distance follows the payout (a payload that
         // keeps the rope's static stretch: lowered at constant speed).
@@ -201,11 +236,11 @@ mod tests {
         let mut energy_at_steady = None;
         let steps = 4000;
         for n in 0..steps {
-            let d = sw.drum.payout + t0 / k(sw.drum.payout);
+            let d = b.distance(sw.drum.payout);
             // The load cell's tension, as the model measures it.
-            let measured = tension(&rope, mass, d, v, sw.drum.payout, sw.drum.payout_rate(&w));
-            let u = sw.command(&w, &s, &supply, v, measured);
-            sw.step(&w, &s, &supply, u, (d, v), &rope, mass, f64::INFINITY);
+            let measured = tension(rope, mass, d, v, sw.drum.payout, sw.drum.payout_rate(w));
+            let u = sw.command(w, s, supply, v, measured);
+            sw.step(w, s, supply, u, (d, v), rope, mass, f64::INFINITY);
             if n == steps / 2 {
                 energy_at_steady = Some(sw.energy.supply);
             }
@@ -215,8 +250,8 @@ mod tests {
         // At the speed reached (the proportional speed loop leaves an
         // error: within 5 %), the tension t0 (stretch t0 / k, the payload
         // following the payout) returns t0 v less the friction c w^2.
-        let rate = sw.drum.payout_rate(&w);
-        let speed = rate / Drum::rope_per_radian(&w);
+        let rate = sw.drum.payout_rate(w);
+        let speed = rate / Drum::rope_per_radian(w);
         let expect = -(t0 * rate - w.viscous_friction * speed * speed) * dt;
         assert!((rate / v - 1.0).abs() < 0.05, "paying out at {rate} m/s for {v}");
         assert!((gained / expect - 1.0).abs() < 0.01, "{gained} against {expect}");
@@ -231,19 +266,10 @@ mod tests {
     /// set speed and never cuts.
     #[test]
     fn hoisting_beyond_the_pump_cuts_the_displacement_to_its_flow() {
-        let w = Winch::default();
-        let s = SecondaryControl::default();
-        let supply = ConstantPressureSupply {
-            pressure: 3.0e7,
-            tank_pressure: 0.0,
-        };
-        let rope = Rope::default();
-        let mass = 3000.0;
-        let t0 = mass * 9.80665;
-        let k = |payout| super::super::rope::stiffness(&rope, payout);
-        let h = 1.25e-3;
+        let b = Bench::default();
+        let (w, s, supply, rope, mass, t0, h) = (&b.w, &b.s, &b.supply, &b.rope, b.mass, b.t0, H);
         let hoist = |max_flow: f64| {
-            let mut sw = SecondaryWinch::new(&w, &s, &supply, 15.0, t0, h, 2);
+            let mut sw = b.start();
             let (v, mut worst, mut cut) = (-0.5, 0.0_f64, false);
             let mut mid = 0.0;
             for n in 0..4000 {
@@ -251,10 +277,10 @@ mod tests {
                     mid = sw.drum.payout;
                 }
                 // The payload follows the payout at the static stretch.
-                let (d, rate) = (sw.drum.payout + t0 / k(sw.drum.payout), sw.drum.payout_rate(&w));
-                let measured = tension(&rope, mass, d, rate, sw.drum.payout, rate);
-                let u = sw.command(&w, &s, &supply, v, measured);
-                sw.step(&w, &s, &supply, u, (d, rate), &rope, mass, max_flow);
+                let (d, rate) = (b.distance(sw.drum.payout), sw.drum.payout_rate(w));
+                let measured = tension(rope, mass, d, rate, sw.drum.payout, rate);
+                let u = sw.command(w, s, supply, v, measured);
+                sw.step(w, s, supply, u, (d, rate), rope, mass, max_flow);
                 worst = worst.max(sw.flow);
                 cut |= sw.saturated;
             }
