@@ -51,7 +51,9 @@ fn fixed_parameters_stay_columns_and_sample_only_keeps_the_metrics() {
     assert_eq!(tv.schema(), tf.schema(), "fixing cbv.psi keeps its column");
     assert_eq!(tv.schema(), ts.schema(), "--sample-only keeps the metric columns");
     let n = names(&tv);
-    let first_params: Vec<&str> = n[6..9].iter().map(String::as_str).collect();
+    // The seven row columns: scenario, cycle, model, seed, status, message,
+    // undefined_metrics.
+    let first_params: Vec<&str> = n[7..10].iter().map(String::as_str).collect();
     assert_eq!(
         first_params,
         ["cbv.psi", "cycle.hold_time", "cycle.move_time"],

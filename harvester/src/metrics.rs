@@ -67,8 +67,8 @@ pub fn declarations(names: &MetricNames) -> Vec<Metric> {
         metric("potential_energy_change", "J", "change of gravitational potential energy (crane + payload)"),
         metric("kinetic_energy_change", "J", "change of kinetic energy"),
         metric("compression_energy", "J", "energy stored in the oil's compression over the cycle"),
-        metric("chain_external_work", "J", "C2: work supplied from outside through the chain (thesis simplification; ~0 on the physical path)"),
-        metric("chain_tension_max", "N", "C2: largest chain tension (0 for the C22)"),
+        metric("chain_external_work", "J", "C2: work supplied from outside through the chain (thesis simplification; ~0 on the physical path; null for the C22, which has no chain)"),
+        metric("chain_tension_max", "N", "C2: largest chain tension (null for the C22, which has no chain)"),
         metric("energy_per_tonne_metre", "J/(t*m)", "pump_energy per tonne of moved mass (crane's moving bodies + payload) and metre of tip path"),
         metric("energy_balance_error", "-", "|supply - losses - stored| / supply"),
         metric("tip_error_rms", "m", "rms distance of the tip from its reference over the cycle"),
@@ -138,8 +138,13 @@ pub fn collect(raw: &RawCycle, names: &MetricNames, ctx: &CycleContext) -> Vec<M
         raw.potential_change,
         raw.kinetic_change,
         l.compression,
-        chain_external,
-        l.chain_tension_max,
+        // A crane without a chain has no chain metrics (null, `why_undefined`).
+        if raw.has_chain { chain_external } else { f64::NAN },
+        if raw.has_chain {
+            l.chain_tension_max
+        } else {
+            f64::NAN
+        },
         l.pump / (ctx.moving_mass / 1000.0 * ctx.path_length.max(1e-9)),
         book.relative_residual(),
         (l.tip_error_sq / raw.duration).sqrt(),
@@ -160,4 +165,14 @@ pub fn collect(raw: &RawCycle, names: &MetricNames, ctx: &CycleContext) -> Vec<M
         .zip(values)
         .map(|(m, value)| Metric { value, ..m })
         .collect()
+}
+
+/// Why a cycle's metric `name` has no value.
+pub fn why_undefined(name: &str) -> &'static str {
+    match name {
+        "chain_external_work" | "chain_tension_max" => {
+            "no chain: the C22's extension cylinder drives its boom directly (seed 002 Table 5)"
+        }
+        _ => "not computable for this cycle",
+    }
 }

@@ -69,9 +69,14 @@ pub fn simulate<C: Crane>(prm: &C, opts: &RunOptions) -> Result<CycleOutput, Mod
         slew_speed: c.slew_speed,
     };
     let metrics = collect(&raw, &prm.metric_names(), &ctx);
+    let undefined = metrics
+        .iter()
+        .filter(|m| m.value.is_nan())
+        .map(|m| (m.name, crate::metrics::why_undefined(m.name).to_string()))
+        .collect();
     Ok(CycleOutput {
         violations: crate::guard::physics_guard(common).check(&metrics),
-        undefined: Vec::new(),
+        undefined,
         metrics,
         recording: raw.recording,
     })

@@ -42,6 +42,8 @@ pub struct RawCycle {
     pub moving_mass: f64,
     /// Time the nodes sat at the vapour pressure, summed over nodes [s].
     pub cavitation_time: f64,
+    /// Whether the crane has a chain (the C2's extension 2).
+    pub has_chain: bool,
     /// The recording.
     pub recording: Recording,
 }
@@ -457,6 +459,7 @@ pub fn run_cycle(
             .map(|i| rig.mech.body_spec(engine::mechanics::BodyId(i)).mass)
             .sum(),
         cavitation_time: cav.iter().map(|c| c.time).sum(),
+        has_chain: rig.chain.is_some(),
         ledger,
         recording: rec.finish(),
     })

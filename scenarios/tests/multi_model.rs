@@ -292,7 +292,16 @@ fn paired_models_share_the_draws_one_row_each_metrics_united_with_nulls() {
     assert_eq!(
         names,
         [
-            "scenario", "cycle", "model", "seed", "status", "message", "shared", "common", "a_metric",
+            "scenario",
+            "cycle",
+            "model",
+            "seed",
+            "status",
+            "message",
+            "undefined_metrics",
+            "shared",
+            "common",
+            "a_metric",
             "b_metric"
         ],
         "`model` right after `cycle`; metrics are the union in first-seen order"
