@@ -158,7 +158,6 @@ pub fn run(
         let mut units = serde_json::Map::new();
         let mut undefined = serde_json::Map::new();
         for (name, unit, value) in metric_values(model, &result) {
-            let value = value.filter(|v| v.is_finite());
             if value.is_none() {
                 undefined.insert(name.to_string(), serde_json::json!(result.why_no_value(name)));
             }
@@ -174,7 +173,7 @@ pub fn run(
     } else {
         println!("model {} — {:.2} s wall", model.name(), wall);
         for (name, unit, value) in metric_values(model, &result) {
-            match value.filter(|v| v.is_finite()) {
+            match value {
                 Some(v) => println!("  {name:<28} {v:>14.6e} {unit}"),
                 None => println!("  {name:<28} {:>14} ({})", "-", result.why_no_value(name)),
             }

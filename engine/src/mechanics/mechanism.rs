@@ -594,21 +594,21 @@ impl Mechanism {
         let (Some(before), Some(mb)) = (&self.last_step, self.multibody()) else {
             return 0.0;
         };
-        let at_limit: Vec<usize> = (0..self.joints.len())
-            .filter(|&k| {
-                self.joints[k].limits.is_some_and(|[lo, hi]| {
-                    let q = self.joint_position(JointId(k));
-                    q <= lo + tolerance || q >= hi - tolerance
-                })
+        let at_limit = |k: &usize| {
+            self.joints[*k].limits.is_some_and(|[lo, hi]| {
+                let q = self.joint_position(JointId(*k));
+                q <= lo + tolerance || q >= hi - tolerance
             })
-            .collect();
-        if at_limit.is_empty() {
+        };
+        // The step loop's common case, no joint on a limit: no allocation,
+        // no mass matrix.
+        if !(0..self.joints.len()).any(|k| at_limit(&k)) {
             return 0.0;
         }
         let f = self.constraint_forces();
         let (dt, v) = (self.dt(), mb.generalized_velocity());
-        at_limit
-            .into_iter()
+        (0..self.joints.len())
+            .filter(at_limit)
             .map(|k| {
                 let dof = self.joint_dof(k).1;
                 f[k] * dt * 0.5 * (before[dof] + v[dof])

@@ -106,11 +106,17 @@ impl WinchDrive {
 /// The supply line a sub-system's pump holds under its valve's
 /// `demand(supply)` [m^3/s]: the setting while the demand stays within the
 /// pump's [`PUMP_MAX_FLOW`], else the lower pressure where it equals it
-/// (`engine::hydraulics::saturation`); and whether it saturated.
+/// (`engine::hydraulics::saturation`); whether it saturated; and the
+/// flow the valve then draws [m^3/s]. The demand at the setting, the
+/// common case, is evaluated once.
 fn held_supply(
     supply: &ConstantPressureSupply,
     demand: impl Fn(&ConstantPressureSupply) -> f64,
-) -> (ConstantPressureSupply, bool) {
+) -> (ConstantPressureSupply, bool, f64) {
+    let q = demand(supply);
+    if q <= PUMP_MAX_FLOW {
+        return (supply.clone(), false, q);
+    }
     let at = |p: f64| ConstantPressureSupply {
         pressure: p,
         tank_pressure: supply.tank_pressure,
@@ -118,7 +124,9 @@ fn held_supply(
     let (p, saturated) = flow_limited_pressure(supply.pressure, supply.tank_pressure, PUMP_MAX_FLOW, |p| {
         demand(&at(p))
     });
-    (at(p), saturated)
+    let held = at(p);
+    let q = demand(&held);
+    (held, saturated, q)
 }
 
 /// The crane at rest (`at_rest`).
@@ -410,12 +418,7 @@ pub fn run(
             held_supply(&prm.supply, slew_q),
             held_supply(&prm.supply, winch_q),
         ];
-        let pump_q = [
-            derrick_q(0, &held[0].0),
-            derrick_q(1, &held[1].0),
-            slew_q(&held[2].0),
-            winch_q(&held[3].0),
-        ];
+        let pump_q = held.each_ref().map(|h| h.2);
         let winch_q = pump_q[3];
         let secondary_cut = matches!(&drive, WinchDrive::Secondary(sw) if sw.saturated);
         let pump_saturated = held.iter().any(|h| h.1) || secondary_cut;
