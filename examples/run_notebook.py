@@ -7,8 +7,12 @@
 The paths reach the notebook through the environment variables
 CRANESIM_RESULTS, CRANESIM_TIMESERIES and CRANESIM_OUTDIR. Exits 0 when every
 cell ran, 1 on a cell error (the failing cell and traceback are printed) or a
-missing input file, 2 on bad usage. The notebook file itself is not modified;
-pass --executed to keep a copy with outputs for inspection.
+missing input file, 2 on bad usage. Whatever a cell wrote to stderr (a
+Python warning, say) is repeated on this script's stderr, named by the
+cell's id, so a warning cannot hide in the executed notebook. The kernel
+talks to this process over local IPC sockets (TCP on Windows). The notebook
+file itself is not modified; pass --executed to keep a copy with outputs for
+inspection.
 """
 
 from __future__ import annotations
@@ -17,12 +21,14 @@ import argparse
 import os
 import re
 import sys
+import tempfile
 import time
 from pathlib import Path
 
 import nbformat
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+from traitlets.config import Config
 
 HERE = Path(__file__).resolve().parent
 NOTEBOOK = HERE / "analysis.ipynb"
@@ -32,10 +38,28 @@ def execute(notebook: Path, env: dict[str, str], timeout: int) -> nbformat.Noteb
     """Run every cell of ``notebook`` in a fresh python3 kernel; raise on error."""
     nb = nbformat.read(notebook, as_version=4)
     os.environ.update(env)  # the kernel inherits this process's environment
-    client = NotebookClient(nb, timeout=timeout, kernel_name="python3",
-                            resources={"metadata": {"path": str(notebook.parent)}})
-    client.execute()
+    config = Config()
+    with tempfile.TemporaryDirectory(prefix="cranesim-kernel-") as sockets:
+        if os.name != "nt":
+            # Local IPC sockets rather than TCP on localhost: no port is opened,
+            # and ipykernel does not warn about unencrypted TCP. The socket
+            # path is absolute: the kernel runs in the notebook's folder.
+            config.KernelManager.transport = "ipc"
+            config.KernelManager.ip = str(Path(sockets) / "kernel")
+        client = NotebookClient(nb, timeout=timeout, kernel_name="python3", config=config,
+                                resources={"metadata": {"path": str(notebook.parent)}})
+        client.execute()
     return nb
+
+
+def cell_stderr(nb: nbformat.NotebookNode) -> list[tuple[str, str]]:
+    """(cell id, text) of everything the executed cells wrote to stderr."""
+    out = []
+    for i, cell in enumerate(nb.cells):
+        for o in cell.get("outputs", []):
+            if o.get("output_type") == "stream" and o.get("name") == "stderr":
+                out.append((cell.get("id", f"#{i}"), o.get("text", "")))
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -76,6 +100,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {args.notebook}: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
     elapsed = time.monotonic() - start
+    for cell_id, text in cell_stderr(nb):
+        print(f"cell {cell_id} wrote to stderr:\n{text.rstrip()}", file=sys.stderr)
     if args.executed:
         nbformat.write(nb, args.executed)
         print(f"executed notebook written to {args.executed}")

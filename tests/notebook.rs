@@ -1,7 +1,9 @@
 //! The notebook side (issue 3): a fresh small batch opens in the tools
 //! analysts use. Runs `examples/analysis.py` (polars, pyarrow, DuckDB,
-//! matplotlib) and executes `examples/analysis.ipynb` headless against it.
-//! Needs `pip install -r examples/requirements.txt` (`.ci/run` does it).
+//! matplotlib) and executes `examples/analysis.ipynb` headless against it,
+//! on a boom file and on a paired file (issue 36 item 7: `harvester-compare`,
+//! c2 and c22, split by model). Needs `pip install -r
+//! examples/requirements.txt` (`.ci/run` does it).
 
 mod common;
 
@@ -56,6 +58,7 @@ fn analysis_script_and_notebook_run_on_a_fresh_batch() {
     for png in [
         "oscillation_p2_vs_parameters.png",
         "supply_energy_histogram.png",
+        "spearman.png",
         "pressures_vs_time.png",
     ] {
         assert!(
@@ -63,6 +66,10 @@ fn analysis_script_and_notebook_run_on_a_fresh_batch() {
             "{png} drawn"
         );
     }
+    assert!(
+        out.contains("32 cycles, model boom") && !out.contains("not written"),
+        "one model, every plot written: {out}"
+    );
     let o = Command::new(python())
         .arg(format!("{root}/examples/run_notebook.py"))
         .arg(&res)
@@ -71,12 +78,211 @@ fn analysis_script_and_notebook_run_on_a_fresh_batch() {
         .arg(d.join("nb"))
         .output()
         .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         o.status.success(),
-        "notebook: {}\n{}",
+        "notebook: {}\n{err}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert_no_warning("the notebook on the boom file", &err);
+    assert!(d.join("nb/spearman.png").is_file(), "the notebook's plots");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Fails if `stderr` mentions a warning (nbformat's MissingIDFieldWarning
+/// for cells without an `id`, a Python warning a cell raised, which
+/// `run_notebook.py` repeats on its stderr, or the kernel's own).
+fn assert_no_warning(what: &str, stderr: &str) {
+    assert!(
+        !stderr.to_lowercase().contains("warning"),
+        "{what} wrote a warning:\n{stderr}"
+    );
+}
+
+/// The PNG files under `dir` (one level), by name.
+fn pngs(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    names.sort();
+    names
+}
+
+/// Asserts that `dir` holds one figure set: the metric against the
+/// parameters, its histogram, the Spearman map and the pressures against
+/// time, each non-empty.
+fn assert_figure_set(dir: &std::path::Path) {
+    let names = pngs(dir);
+    for suffix in [
+        "_vs_parameters.png",
+        "_histogram.png",
+        "spearman.png",
+        "pressures_vs_time.png",
+    ] {
+        let n = names.iter().filter(|n| n.ends_with(suffix)).count();
+        assert_eq!(n, 1, "one *{suffix} in {}: {names:?}", dir.display());
+    }
+    for n in &names {
+        let len = dir.join(n).metadata().unwrap().len();
+        assert!(len > 10_000, "{}/{n} is drawn ({len} bytes)", dir.display());
+    }
+}
+
+/// A paired file (`harvester-compare`: every cycle runs c2 and c22 on the
+/// same draws, one row per cycle and model) is analysed per model by
+/// `analysis.py` and the notebook: cycles counted per model, not rows; a
+/// Spearman table per model over that model's rows (checked against
+/// scipy's on the rows of one model; the unsplit table is refused); a
+/// figure set per model, with metrics chosen from the file's units; a plot
+/// that cannot be drawn for a model said so; bad files refused in one line.
+#[test]
+fn analysis_script_and_notebook_split_a_paired_file() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let d = std::env::temp_dir().join(format!("cranesim-notebook-paired-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let (res, ts) = (d.join("h.parquet"), d.join("hts.parquet"));
+    let o = Command::new(env!("CARGO_BIN_EXE_cranesim"))
+        .args(["run", "harvester-compare", "--cycles", "4", "--quiet", "--out"])
+        .arg(&res)
+        .arg("--timeseries")
+        .arg(&ts)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let plots = d.join("plots");
+    let o = Command::new(python())
+        .arg(format!("{root}/examples/analysis.py"))
+        .arg(&res)
+        .arg("--timeseries")
+        .arg(&ts)
+        .arg("--outdir")
+        .arg(&plots)
+        .arg("--details")
+        .output()
+        .unwrap();
+    let (out, err) = (
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr),
+    );
+    assert!(o.status.success(), "analysis.py: {out}\n{err}");
+    assert!(
+        out.contains("8 rows: 4 cycles per model, 2 models: c2, c22"),
+        "cycles per model: {out}"
+    );
+    for m in ["c2", "c22"] {
+        assert!(
+            out.contains(&format!("######## model {m}: 4 cycles"))
+                && out.contains(&format!("sensitivity of {m}: Spearman"))
+                && out.contains(&format!(
+                    "strongest sensitivities of {m} (Spearman rank correlation, 4 ok cycles)"
+                )),
+            "a section and a Spearman table per model ({m}): {out}"
+        );
+        assert_figure_set(&plots.join(m));
+    }
+    assert!(!out.contains("not written"), "{out}");
+    assert!(
+        pngs(&plots).is_empty(),
+        "no pooled figures next to the models' folders"
+    );
+
+    // The tables per model, by the functions analysis.py uses; then, in the
+    // same interpreter (they are its command line, `A.main`): a metric one
+    // model lacks is drawn for the other and said why not for it; a file
+    // that is not a results file (the time series) and a missing one are
+    // refused with one line on stderr, exit status 1.
+    let check = format!(
+        r#"
+import contextlib, io, sys; sys.path.insert(0, "{root}/examples")
+import polars as pl, scipy.stats
+import analysis as A
+results, timeseries, only = sys.argv[1:4]
+res = A.load_results(results)
+try:
+    A.spearman_table(res)
+    raise SystemExit("a Spearman table over both models' rows was not refused")
+except ValueError as e:
+    assert "split_by_model" in str(e), e
+parts = A.split_by_model(res)
+assert [p.model for p in parts] == ["c2", "c22"], [p.model for p in parts]
+for part in parts:
+    rows = res.df.filter((pl.col("model") == part.model) & (pl.col("status") == "ok"))
+    table = A.spearman_table(part)
+    assert table["n"].max() == rows.height == 4, (part.model, table["n"].max(), rows.height)
+    scatter, hist = A.default_plot_metrics(part)
+    assert part.units[hist] == "J" and A.varying(part, hist), (part.model, hist)
+    assert scatter in part.metrics and A.varying(part, scatter), (part.model, scatter)
+    for metric in (scatter, hist):
+        for p in part.parameters:
+            want = scipy.stats.spearmanr(rows[p].to_numpy(), rows[metric].to_numpy()).statistic
+            got = table.filter(pl.col("metric") == A.label(metric, part.units))[p][0]
+            assert abs(got - round(want, 3)) < 1e-9, (part.model, metric, p, got, want)
+lacking = {{p.model: set(res.metrics) - set(p.metrics) for p in parts}}
+assert "work_luff" in lacking["c2"] and "chain_tension_max" in lacking["c22"], lacking
+
+def main(*args):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = A.main(list(args))
+    return code, out.getvalue(), err.getvalue()
+
+code, out, err = main(results, "--metric", "work_luff", "--outdir", only)
+assert code == 0, (out, err)
+assert "c2/work_luff_vs_parameters.png: c2: no value of work_luff" in out, out
+assert "c2/work_luff_histogram.png: c2: no value of work_luff" in out, out
+names = sorted(str(p.relative_to(only)) for p in A.Path(only).rglob("*.png"))
+assert names == ["c2/spearman.png", "c22/spearman.png", "c22/work_luff_histogram.png",
+                 "c22/work_luff_vs_parameters.png"], names
+for args, want in (([timeseries], "is not a cranesim results file"),
+                   (["/nonexistent/r.parquet"], "file not found: /nonexistent/r.parquet")):
+    code, out, err = main(*args)
+    assert code == 1 and want in err and len(err.strip().splitlines()) == 1, (args, code, err)
+print("per model ok")
+"#
+    );
+    let o = Command::new(python())
+        .args(["-c", &check])
+        .arg(&res)
+        .arg(&ts)
+        .arg(d.join("only"))
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{}{}",
         String::from_utf8_lossy(&o.stdout),
         String::from_utf8_lossy(&o.stderr)
     );
+
+    let executed = d.join("executed.ipynb");
+    let o = Command::new(python())
+        .arg(format!("{root}/examples/run_notebook.py"))
+        .arg(&res)
+        .arg(&ts)
+        .arg("--outdir")
+        .arg(d.join("nb"))
+        .arg("--executed")
+        .arg(&executed)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.success(),
+        "notebook: {}\n{err}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert_no_warning("the notebook on the paired file", &err);
+    let text = std::fs::read_to_string(&executed).unwrap();
+    assert!(
+        text.contains("4 cycles per model, 2 models: c2, c22"),
+        "the notebook counts cycles per model"
+    );
+    for m in ["c2", "c22"] {
+        assert_figure_set(&d.join("nb").join(m));
+    }
     std::fs::remove_dir_all(&d).ok();
 }
 

@@ -3,16 +3,32 @@ merging, run in this process by the same code as the ``cranesim`` command
 line (so the same numbers and the same one-line error messages).
 
     >>> import cranesim
-    >>> [name for name, _ in cranesim.models()][:2]
+    >>> [name for name, _ in cranesim.models()]
+    ['boom', 'knuckle', 'ahc', 'c2', 'c22']
     >>> sim = cranesim.simulate("boom", set={"geometry.mass": 3000})
-    >>> sim.metrics.to_pylist()[0]["supply_energy"]        # J
-    >>> sim.timeseries.column("p_a")                         # Pa, one sample per 0.01 s
+    >>> sim.metrics.num_rows, "supply_energy" in sim.metrics.column_names
+    (1, True)
+    >>> sim.metrics.to_pylist()[0]["supply_energy"] > 0     # J, from the supply
+    True
+    >>> p2 = sim.timeseries.column("p2")                     # piston chamber pressure
+    >>> sim.timeseries.schema.field("p2").metadata[b"unit"]
+    b'Pa'
+    >>> sim.timeseries.column("t").to_pylist()[:3]           # one sample per 0.01 s
+    [0.0, 0.01, 0.02]
     >>> table = cranesim.run("boom-robustness", cycles=8, jobs=2)
+    >>> table.num_rows, table.column("model").unique().to_pylist()
+    (8, ['boom'])
 
-Tables are ``pyarrow.Table``; ``polars.from_arrow(table)`` takes them
-without a copy. Each field's unit is in its metadata (``b"unit"``). Errors
-are :class:`CranesimError` (a ``ValueError``) with the CLI's message. The
-GIL is released while a cycle or a batch runs.
+The channels and metrics differ by model: ``sim.timeseries.column_names``
+and :func:`metrics` list them (``cranesim simulate MODEL --json`` and
+``cranesim metrics MODEL`` on the command line). Tables are
+``pyarrow.Table``; ``polars.from_arrow(table)`` takes them without a copy.
+Each field's unit is in its metadata (``b"unit"``). Errors are
+:class:`CranesimError` (a ``ValueError``) with the CLI's message. The GIL
+is released while a cycle or a batch runs.
+
+The examples in this module's docstrings are doctests
+(``python/tests/test_cranesim.py`` runs them).
 """
 
 from __future__ import annotations
@@ -62,17 +78,38 @@ def models() -> list[tuple[str, str]]:
 def params(model: str) -> list[dict]:
     """The parameters of ``model``: one dict per dotted path with ``path``,
     ``unit``, ``default``, ``min``, ``max``, ``source``, ``description``
-    (``cranesim params MODEL --json``'s ``parameters``)."""
+    (``cranesim params MODEL --json``'s ``parameters``).
+
+    >>> import cranesim
+    >>> psi = {p["path"]: p for p in cranesim.params("boom")}["cbv.psi"]
+    >>> sorted(psi)
+    ['default', 'description', 'max', 'min', 'path', 'source', 'unit']
+    >>> psi["min"] <= psi["default"] <= psi["max"]
+    True
+    """
     return json.loads(_cranesim.params_json(model))["parameters"]
 
 
 def presets(model: str) -> list[dict]:
-    """The presets of ``model`` (``name``, ``description``, ``values``)."""
+    """The presets of ``model`` (``name``, ``description``, ``values``).
+
+    >>> import cranesim
+    >>> [p["name"] for p in cranesim.presets("ahc")]
+    ['nominal', 'uncompensated', 'calm']
+    >>> cranesim.presets("boom")          # a model without presets
+    []
+    """
     return json.loads(_cranesim.params_json(model))["presets"]
 
 
 def metrics(model: str) -> list[dict]:
-    """The metrics of ``model`` (``name``, ``unit``, ``description``)."""
+    """The metrics of ``model`` (``name``, ``unit``, ``description``).
+
+    >>> import cranesim
+    >>> units = {m["name"]: m["unit"] for m in cranesim.metrics("c2")}
+    >>> units["pump_energy"], units["max_pressure"]
+    ('J', 'Pa')
+    """
     return json.loads(_cranesim.metrics_json(model))["metrics"]
 
 
@@ -88,7 +125,18 @@ def simulate(
     [--set-file F] [--set path=value]... [--rao-table T] --out ts.parquet``:
     the defaults, then the preset, then the file's ``[set]``, then ``set``.
     Channels are recorded every ``record_interval`` seconds. ``rao_table``: a
-    CSV of the vessel's RAOs replacing the parametric ones (knuckle, ahc)."""
+    CSV of the vessel's RAOs replacing the parametric ones (knuckle, ahc).
+
+    >>> import cranesim
+    >>> sim = cranesim.simulate("c2", set={"payload.mass": 500}, record_interval=0.05)
+    >>> sim.timeseries.column("t").to_pylist()[:2]
+    [0.0, 0.05]
+    >>> try:
+    ...     cranesim.simulate("crane9")
+    ... except cranesim.CranesimError as e:
+    ...     print(e)
+    unknown model `crane9`; known models: boom, knuckle, ahc, c2, c22
+    """
     m, ts = _cranesim.simulate(
         model,
         {str(k): float(v) for k, v in (set or {}).items()},
@@ -131,7 +179,15 @@ def run(
     at least this often (``--checkpoint-interval``). ``progress`` draws the progress bar on stderr. More
     failed rows than ``max_failed`` (a fraction) give a ``RuntimeWarning``;
     the table is returned all the same. ``rao_table``: a CSV of the vessel's
-    RAOs (``--rao-table``), replacing the scenario's ``rao_table``."""
+    RAOs (``--rao-table``), replacing the scenario's ``rao_table``.
+
+    A paired scenario (``models = [...]``) gives one row per cycle and model:
+
+    >>> import cranesim
+    >>> table = cranesim.run("harvester-compare", cycles=2)
+    >>> table.num_rows, table.column("model").to_pylist()
+    (4, ['c2', 'c22', 'c2', 'c22'])
+    """
     if shard is not None:
         k, n = shard
         shard = (int(k), int(n))
@@ -175,5 +231,15 @@ def _run_into(scenario: str, out: str, args: dict) -> pa.Table:
 def merge(out: PathLike, shards: Iterable[PathLike], force: bool = False) -> int:
     """``cranesim merge OUT SHARD...``: checks that the shard files are the
     complete, disjoint slices of one run and writes the table the unsharded
-    run writes; returns the number of rows."""
+    run writes; returns the number of rows.
+
+    >>> import cranesim, os, shutil, tempfile
+    >>> d = tempfile.mkdtemp()
+    >>> shards = [os.path.join(d, f"shard{k}.parquet") for k in (1, 2)]
+    >>> for k, path in enumerate(shards, start=1):
+    ...     _ = cranesim.run("boom-robustness", cycles=4, shard=(k, 2), out=path)
+    >>> cranesim.merge(os.path.join(d, "all.parquet"), shards)
+    4
+    >>> shutil.rmtree(d)
+    """
     return _cranesim.merge(os.fspath(out), [os.fspath(s) for s in shards], force)

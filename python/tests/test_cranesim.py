@@ -5,11 +5,15 @@ Run by tests/python_package.rs with CRANESIM_BIN set to the binary cargo
 built; needs `pip install ./python` (scripts/test does it).
 """
 
+import ast
+import doctest
+import io
 import json
 import os
 import subprocess
 import threading
 import time
+from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -18,6 +22,8 @@ import pytest
 import cranesim
 
 BIN = os.environ.get("CRANESIM_BIN", "cranesim")
+SOURCE = Path(__file__).resolve().parents[1] / "cranesim" / "__init__.py"
+DOCTEST_FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 
 
 def cli(*args, ok=True):
@@ -173,3 +179,41 @@ def test_an_rao_table_gives_the_cli_numbers(tmp_path):
     assert row["payload_heave_rms"] == want["payload_heave_rms"] > 0
     with pytest.raises(cranesim.CranesimError, match="no vessel"):
         cranesim.simulate("boom", {}, rao_table=table)
+
+
+def _doctest_source(path, globs):
+    """Run the doctests of every docstring in the file ``path`` (module,
+    functions, classes) with the globals ``globs``; (failed, attempted, report)."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    nodes = [tree] + [n for n in ast.walk(tree)
+                      if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))]
+    parser = doctest.DocTestParser()
+    runner = doctest.DocTestRunner(optionflags=DOCTEST_FLAGS)
+    report = io.StringIO()
+    for node in nodes:
+        text = ast.get_docstring(node, clean=False)
+        if not text or ">>>" not in text:
+            continue
+        name = "cranesim" + ("" if node is tree else f".{node.name}")
+        lineno = 0 if node is tree else node.body[0].lineno - 1
+        runner.run(parser.get_doctest(text, dict(globs), name, str(path), lineno), out=report.write)
+    failed, attempted = runner.summarize(verbose=False)
+    return failed, attempted, report.getvalue()
+
+
+def test_the_docstring_examples_run(capsys):
+    """The examples in the package's docstrings are doctests and pass
+    (ELLIPSIS and NORMALIZE_WHITESPACE on). ``doctest.testmod`` on the
+    installed package when it is this checkout's python/cranesim (``pip
+    install ./python`` copies it); otherwise this checkout's docstrings run
+    against the installed engine, so an edited example is checked before the
+    package is reinstalled."""
+    installed = Path(cranesim.__file__)
+    if installed.read_text() == SOURCE.read_text():
+        failed, attempted = doctest.testmod(cranesim, optionflags=DOCTEST_FLAGS)
+        report = capsys.readouterr().out
+    else:
+        failed, attempted, report = _doctest_source(SOURCE, vars(cranesim))
+    # The module, params, presets, metrics, simulate, run and merge have examples.
+    assert attempted >= 25, f"only {attempted} doctest examples found in {SOURCE}"
+    assert failed == 0, report
