@@ -1,12 +1,18 @@
 //! Each metric's distribution over the ok cycles: a histogram (groups
 //! overlaid on shared bins, as fractions of each group's values so groups
 //! of different sizes compare) and a table of count, mean, sd and the
-//! 5/50/95 % quantiles, in display units.
+//! 5/50/95 % quantiles, in display units. Engineering metrics here,
+//! solver diagnostics in [`super::diagnostics`] (both through [`body`]);
+//! metrics constant over the ok cycles or without values are named in one
+//! line, not plotted.
 
+use super::classify::is_engineering;
 use super::html::{figure, fmt, table, Cell, Page};
-use super::scale::{max_abs, Scale};
+use super::scale::Scale;
+use super::spread::{of_metric, Spread};
 use super::svg::{group_colour, range_of, Chart};
 use super::Context;
+use scenarios::analysis::results_file::NumericColumn;
 use scenarios::analysis::stats::Describe;
 
 /// Bins of a histogram of n values: √n, between 6 and 40.
@@ -46,27 +52,51 @@ pub fn legend(cx: &Context) -> String {
     format!("<p>{}</p>\n", items.join(" &nbsp; "))
 }
 
-/// Appends the section.
+/// Appends the section of the engineering metrics.
 pub fn section(page: &mut Page, cx: &Context) {
     page.section("metrics", "Metric distributions");
+    let metrics: Vec<&NumericColumn> = cx
+        .metrics
+        .iter()
+        .copied()
+        .filter(|m| is_engineering(&m.name))
+        .collect();
+    body(page, cx, &metrics, "metric-figs");
+}
+
+/// Histograms (in a `<div id="{id}">`) and the statistics table of
+/// `metrics` over the ok cycles; constant and empty ones named in a line.
+pub fn body(page: &mut Page, cx: &Context, metrics: &[&NumericColumn], id: &str) {
+    if !cx.file.status.iter().any(|s| s == "ok") {
+        page.note("No cycle finished ok: nothing to plot.");
+        return;
+    }
     page.note("Over the cycles with status ok; values in display units (the file holds SI).");
     page.push(&legend(cx));
-    let mut figs = String::from("<div class=\"figs\">");
+    let mut figs = format!("<div class=\"figs\" id=\"{id}\">");
     let mut rows = Vec::new();
     let mut empty = Vec::new();
-    for m in &cx.metrics {
+    let mut constant = Vec::new();
+    for m in metrics {
+        let s = Scale::of(m);
+        match of_metric(cx, m) {
+            Spread::Empty => {
+                empty.push(m.name.as_str());
+                continue;
+            }
+            Spread::Constant(v) => {
+                constant.push(format!("{} = {}", m.name, s.text(v)));
+                continue;
+            }
+            Spread::Varies => {}
+        }
         let groups: Vec<Vec<f64>> = (0..cx.split.groups.len())
             .map(|g| cx.ok_rows(g, &m.values).iter().map(|&i| m.values[i]).collect())
             .collect();
         let total: usize = groups.iter().map(Vec::len).sum();
-        if total == 0 {
-            empty.push(m.name.as_str());
-            continue;
-        }
-        let s = Scale::for_values(&m.unit, max_abs(&m.values));
         let shown: Vec<Vec<f64>> = groups
             .iter()
-            .map(|v| v.iter().map(|x| x * s.factor).collect())
+            .map(|v| v.iter().map(|x| s.show(*x)).collect())
             .collect();
         let (lo, hi) = range_of(shown.iter().map(Vec::as_slice));
         let bins = bin_count(total / groups.len());
@@ -112,19 +142,31 @@ pub fn section(page: &mut Page, cx: &Context) {
         }
     }
     figs.push_str("</div>\n");
-    page.push(&figs);
-    if !empty.is_empty() {
-        page.note(&format!(
-            "No ok values (not applicable to the model, or every cycle failed): {}.",
-            empty.join(", ")
+    if rows.is_empty() {
+        page.note("No metric here varies over the ok cycles: nothing to plot.");
+    } else {
+        page.push(&figs);
+    }
+    if !constant.is_empty() {
+        page.push(&format!(
+            "<p class=\"note\" id=\"{id}-constant\">Constant over the ok cycles (not plotted): {}.</p>\n",
+            super::svg::escape(&constant.join(", "))
         ));
     }
-    page.push(&table(
-        &[
-            "metric", "unit", "group", "count", "mean", "sd", "q05", "q50", "q95",
-        ],
-        rows,
-    ));
+    if !empty.is_empty() {
+        page.push(&format!(
+            "<p class=\"note\" id=\"{id}-empty\">No ok values (not applicable to the model, or no cycle finished ok): {}.</p>\n",
+            super::svg::escape(&empty.join(", "))
+        ));
+    }
+    if !rows.is_empty() {
+        page.push(&table(
+            &[
+                "metric", "unit", "group", "count", "mean", "sd", "q05", "q50", "q95",
+            ],
+            rows,
+        ));
+    }
 }
 
 #[cfg(test)]

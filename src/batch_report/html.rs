@@ -1,6 +1,7 @@
 //! The report page: one self-contained HTML file (inline CSS and SVG, no
-//! script, no external resource), sections with a table of contents, and
-//! tables.
+//! script, no external resource): a headline first (`<header
+//! id="headline">`, the title and the findings), sections with a table of
+//! contents, and tables.
 
 use super::svg::escape;
 use std::fmt::Write;
@@ -12,11 +13,17 @@ table{border-collapse:collapse;margin:6px 0 12px;font-size:13px}th,td{border:1px
 th{background:#f4f4f4}td.l,th.l{text-align:left}.figs{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0 0 8px;display:table}\
 figcaption{display:table-caption;caption-side:bottom;font-size:12px;color:#555}pre{background:#f7f7f7;padding:8px;overflow-x:auto;font-size:12px}\
 .note{color:#555;font-size:13px}.swatch{display:inline-block;width:12px;height:12px;margin-right:5px;vertical-align:middle}\
-nav a{margin-right:12px}";
+nav a{margin-right:12px}\
+header#headline{background:#f6f8fa;border:1px solid #d0d7de;border-radius:6px;padding:4px 16px 10px;margin:10px 0 12px}\
+header#headline h1{margin:8px 0}.counts{display:flex;flex-wrap:wrap;gap:8px;align-items:center;font-size:15px}\
+.badge{padding:4px 10px;border-radius:4px;color:#fff;background:#616161}.badge.ok{background:#2e7d32}.badge.failed{background:#c62828}\
+.badge.invalid{background:#b26a00}.of{color:#555}.cols{display:flex;flex-wrap:wrap;column-gap:28px;row-gap:0}.cols h3{margin-top:10px}\
+ol.influences{margin:4px 0;padding-left:22px;font-size:14px}.warn{color:#c62828;font-weight:bold}";
 
 /// A page being assembled.
 pub struct Page {
     title: String,
+    headline: String,
     toc: Vec<(String, String)>,
     body: String,
 }
@@ -26,6 +33,7 @@ impl Page {
     pub fn new(title: &str) -> Page {
         Page {
             title: title.to_string(),
+            headline: String::new(),
             toc: Vec::new(),
             body: String::new(),
         }
@@ -35,6 +43,12 @@ impl Page {
     pub fn section(&mut self, id: &str, heading: &str) {
         self.toc.push((id.to_string(), heading.to_string()));
         let _ = writeln!(self.body, "<h2 id=\"{id}\">{}</h2>", escape(heading));
+    }
+
+    /// Sets the headline's HTML (already escaped), shown under the title
+    /// before the contents and every section.
+    pub fn headline(&mut self, html: &str) {
+        self.headline = html.to_string();
     }
 
     /// Appends raw HTML (already escaped).
@@ -54,9 +68,10 @@ impl Page {
             let _ = write!(nav, "<a href=\"#{id}\">{}</a>", escape(h));
         }
         format!(
-            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head>\n<body><h1>{}</h1><nav>{nav}</nav>\n{}</body></html>\n",
+            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head>\n<body><header id=\"headline\"><h1>{}</h1>\n{}</header><nav>{nav}</nav>\n{}</body></html>\n",
             escape(&self.title),
             escape(&self.title),
+            self.headline,
             self.body
         )
     }

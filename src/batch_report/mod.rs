@@ -2,27 +2,38 @@
 //! [--timeseries TS.parquet] [--metric NAME]... [--cycles LIST]`: one
 //! self-contained HTML file of a results file (issue 12 item 1).
 //!
-//! Sections, one file each: [`provenance`] (what was run: scenario, seed,
-//! version, command, parameters and their distributions), [`outcomes`]
-//! (status counts and the failures' reasons), [`distributions`] (each
+//! Sections, one file each: [`headline`] (first: ok / failed / invalid
+//! counts, the model's key metrics ([`key_metrics`]), the strongest
+//! influences), [`provenance`] (what was run: scenario, seed, version,
+//! command, parameters and their distributions), [`outcomes`] (status
+//! counts and the failures' reasons), [`distributions`] (each engineering
 //! metric's histogram and statistics), [`influence`] (Spearman ranking and
-//! metric against each sampled parameter), [`sobol`] (the indices of
+//! scatter plots of the strongest pairs), [`sobol`] (the indices of
 //! `cranesim sensitivity`, with `--sobol`), [`differences`] (each group
-//! against the first, paired by cycle where the design pairs them) and
-//! [`series`] (selected cycles of a `--timeseries` file). With `--by` every
-//! figure and table is split by that column's values. Figures are inline
-//! SVG ([`svg`]), axes in display units ([`scale`]); the page has no script
-//! and loads nothing ([`html`]).
+//! against the first, paired by cycle where the design pairs them),
+//! [`diagnostics`] (the solver's checks, apart from the results) and
+//! [`series`] (selected cycles of a `--timeseries` file). Which metric is
+//! a diagnostic is decided in [`classify`]; constant and empty metrics are
+//! named, not plotted ([`spread`]). With `--by` every figure and table is
+//! split by that column's values. Figures are inline SVG ([`svg`]), axes
+//! and tables in one set of display units ([`scale`]); the page has no
+//! script and loads nothing ([`html`]). A file with no ok cycle, or a time
+//! series without samples, gives a report that says so.
 
+mod classify;
+mod diagnostics;
 mod differences;
 mod distributions;
+mod headline;
 mod html;
 mod influence;
+mod key_metrics;
 mod outcomes;
 mod provenance;
 mod scale;
 mod series;
 mod sobol;
+mod spread;
 pub(crate) mod svg;
 
 use scenarios::analysis::groups::Split;
@@ -217,10 +228,17 @@ pub fn run(args: ReportArgs) -> Result<(), String> {
         scenario.as_ref().map_or(file.model_label(), |s| s.name.clone())
     );
     let mut page = html::Page::new(&title);
+    let pairs = influence::strongest(&cx);
+    headline::section(
+        &mut page,
+        &cx,
+        &pairs,
+        sobol.as_ref().map(|(rows, _)| rows.as_slice()),
+    );
     provenance::section(&mut page, &cx, scenario.as_ref());
     outcomes::section(&mut page, &cx);
     distributions::section(&mut page, &cx);
-    influence::section(&mut page, &cx);
+    influence::section(&mut page, &cx, &pairs);
     if let (Some((rows, same)), Some(p)) = (&sobol, &args.sobol) {
         sobol::section(&mut page, &cx, rows, &p.display().to_string());
         if !same {
@@ -236,6 +254,7 @@ pub fn run(args: ReportArgs) -> Result<(), String> {
     if let Some(ts) = &ts {
         series::section(&mut page, &cx, ts);
     }
+    diagnostics::section(&mut page, &cx);
     let text = page.finish();
     let tmp = out.with_extension("html.partial");
     std::fs::write(&tmp, &text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;

@@ -1,15 +1,20 @@
 //! What was run: file, scenario, models, seed, cycles, version, command;
 //! the sampled parameters with their distributions and the range drawn;
-//! the fixed ones; the scenario text.
+//! the fixed ones; the scenario text. Parameter values in the display
+//! units of the rest of the report ([`Scale::of`]: bar, MPa, kJ, ...),
+//! the distributions' numbers converted alike.
 
 use super::html::{fmt, table, Cell, Page};
+use super::scale::Scale;
 use super::svg::escape;
 use super::Context;
 use scenarios::distribution::Distribution;
 use scenarios::scenario::Scenario;
 
-/// `d` in words, e.g. `uniform on [1500, 5000]`.
-fn describe(d: &Distribution) -> String {
+/// `d` in words, its values shown in scale `s`, e.g. `uniform on [1500,
+/// 5000]` (the log-sd of a lognormal stays as is: it has no unit).
+fn describe(d: &Distribution, s: &Scale) -> String {
+    let fmt = |v: f64| fmt(s.show(v));
     let bounds = |min: &Option<f64>, max: &Option<f64>| match (min, max) {
         (None, None) => String::new(),
         (lo, hi) => format!(
@@ -19,6 +24,12 @@ fn describe(d: &Distribution) -> String {
         ),
     };
     let list = |v: &[f64]| v.iter().map(|x| fmt(*x)).collect::<Vec<_>>().join(", ");
+    let plain = |v: &[f64]| {
+        v.iter()
+            .map(|x| super::html::fmt(*x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     match d {
         Distribution::Fixed { value } => format!("fixed {}", fmt(*value)),
         Distribution::Uniform { min, max } => format!("uniform on [{}, {}]", fmt(*min), fmt(*max)),
@@ -33,7 +44,7 @@ fn describe(d: &Distribution) -> String {
         } => format!(
             "lognormal, median {}, log-sd {}{}",
             fmt(*median),
-            fmt(*sigma),
+            super::html::fmt(*sigma),
             bounds(min, max)
         ),
         Distribution::Triangular { min, mode, max } => {
@@ -45,7 +56,7 @@ fn describe(d: &Distribution) -> String {
             )
         }
         Distribution::Choice { values, weights } => match weights {
-            Some(w) => format!("choice of {{{}}}, weights {{{}}}", list(values), list(w)),
+            Some(w) => format!("choice of {{{}}}, weights {{{}}}", list(values), plain(w)),
             None => format!("choice of {{{}}}, equally likely", list(values)),
         },
         Distribution::Grid {
@@ -108,17 +119,20 @@ pub fn section(page: &mut Page, cx: &Context, scenario: Option<&Scenario>) {
             .parameters
             .iter()
             .map(|p| {
+                let scale = Scale::of(p);
                 let d = scenario
                     .and_then(|s| s.vary.get(&p.name))
-                    .map_or("- (the file's scenario text is unreadable)".into(), describe);
+                    .map_or("- (the file's scenario text is unreadable)".into(), |d| {
+                        describe(d, &scale)
+                    });
                 let drawn = scenarios::analysis::stats::sorted_finite(&p.values);
                 let range = match (drawn.first(), drawn.last()) {
-                    (Some(a), Some(b)) => format!("[{}, {}]", fmt(*a), fmt(*b)),
+                    (Some(a), Some(b)) => format!("[{}, {}]", fmt(scale.show(*a)), fmt(scale.show(*b))),
                     _ => "-".into(),
                 };
                 vec![
                     Cell::text(&p.name),
-                    Cell::text(&p.unit),
+                    Cell::text(&scale.unit),
                     Cell::text(&d),
                     Cell::num(range),
                 ]
@@ -136,7 +150,12 @@ pub fn section(page: &mut Page, cx: &Context, scenario: Option<&Scenario>) {
             .iter()
             .map(|p| {
                 let v = p.values.first().copied().unwrap_or(f64::NAN);
-                vec![Cell::text(&p.name), Cell::text(&p.unit), Cell::num(fmt(v))]
+                let scale = Scale::of(p);
+                vec![
+                    Cell::text(&p.name),
+                    Cell::text(&scale.unit),
+                    Cell::num(fmt(scale.show(v))),
+                ]
             })
             .collect();
         page.push(&table(&["parameter", "unit", "value"], rows));

@@ -5,6 +5,8 @@
 //! power of ten, so the axis numbers are readable and the label is right
 //! (an SI prefix before a compound unit would scale only its first factor).
 
+use scenarios::analysis::results_file::NumericColumn;
+
 /// How a column is shown: shown value = SI value × `factor`, in `unit`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scale {
@@ -40,8 +42,9 @@ impl Scale {
                 return Scale::named(10f64.powi(-p), &format!("{name}{unit}"));
             }
         }
-        // Readable as is between 0.01 and 10^4; else a power of ten.
-        if (1e-2..1e4).contains(&m) {
+        // Readable as is between 0.01 and 10^5 (a payload of 13 500 kg, a
+        // slew inertia of 42 000 kg·m²); else a power of ten.
+        if (1e-2..1e5).contains(&m) {
             return Scale::named(1.0, unit);
         }
         let p = m.log10().floor() as i32;
@@ -53,6 +56,19 @@ impl Scale {
         Scale::named(10f64.powi(-p), &shown)
     }
 
+    /// The scale of a column of the results file: the one every table,
+    /// axis and headline of the report uses for it (from its unit and its
+    /// largest magnitude over all rows), so a column reads alike
+    /// everywhere.
+    pub fn of(column: &NumericColumn) -> Scale {
+        Scale::for_values(&column.unit, max_abs(&column.values))
+    }
+
+    /// `v` (SI) in this scale's unit.
+    pub fn show(&self, v: f64) -> f64 {
+        v * self.factor
+    }
+
     fn named(factor: f64, unit: &str) -> Scale {
         Scale {
             factor,
@@ -60,9 +76,25 @@ impl Scale {
         }
     }
 
+    /// Whether the shown unit is dimensionless (no unit to print).
+    pub fn is_dimensionless(&self) -> bool {
+        matches!(self.unit.as_str(), "" | "1" | "-")
+    }
+
+    /// `v` (SI) shown with its unit, e.g. `240.3 bar` (four significant
+    /// digits, as the tables).
+    pub fn text(&self, v: f64) -> String {
+        let n = crate::text_table::num(self.show(v));
+        if self.is_dimensionless() {
+            n
+        } else {
+            format!("{n} {}", self.unit)
+        }
+    }
+
     /// `name [unit]`, or `name` when dimensionless.
     pub fn label(&self, name: &str) -> String {
-        if matches!(self.unit.as_str(), "" | "1" | "-") {
+        if self.is_dimensionless() {
             name.to_string()
         } else {
             format!("{name} [{}]", self.unit)
@@ -107,6 +139,8 @@ mod tests {
         assert_eq!(s.unit, "×10^-4 m^3/(s*Pa^0.5)");
         assert!((5e-4 * s.factor - 5.0).abs() < 1e-12);
         assert_eq!(Scale::for_values("kg", 3000.0), Scale::named(1.0, "kg"));
+        assert_eq!(Scale::for_values("kg", 13530.0), Scale::named(1.0, "kg"));
+        assert_eq!(Scale::for_values("kg", 2e5).unit, "×10^5 kg");
         assert_eq!(Scale::for_values("", 2e-5).unit, "×10^-5");
     }
 }

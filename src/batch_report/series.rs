@@ -45,7 +45,22 @@ pub fn load(cx: &Context, path: &Path, cycles: &[u64]) -> Result<Loaded, String>
     }
     let have = recorded(path)?;
     if have.is_empty() {
-        return Err(format!("--timeseries {name}: no recorded samples"));
+        if !cycles.is_empty() {
+            return Err(format!(
+                "--cycles {}: {name} holds no recorded samples",
+                cycles[0]
+            ));
+        }
+        // No rows (e.g. every recorded cycle failed at once): the section
+        // says so.
+        return Ok(Loaded {
+            ts: Timeseries {
+                channels: Vec::new(),
+                cycles: Vec::new(),
+            },
+            why: Vec::new(),
+            path: name,
+        });
     }
     let mut chosen: Vec<((u64, String), String)> = Vec::new();
     if !cycles.is_empty() {
@@ -126,16 +141,17 @@ fn by_lead_metric(cx: &Context, have: &[(u64, String)]) -> Vec<((u64, String), S
 pub fn section(page: &mut Page, cx: &Context, l: &Loaded) {
     page.section("timeseries", "Time series");
     page.note(&format!("From {}.", l.path));
+    if l.ts.cycles.is_empty() {
+        page.push("<p class=\"note\" id=\"timeseries-empty\">The time-series file holds no samples (no recorded cycle got to its first sample): nothing to plot.</p>\n");
+        return;
+    }
     let f = cx.file;
     let mut header: Vec<String> = vec!["line".into(), "cycle".into(), "model".into(), "chosen as".into()];
     // Values in display units, as the figures.
     let mut shown: Vec<&scenarios::analysis::results_file::NumericColumn> =
         cx.metrics.first().into_iter().copied().collect();
     shown.extend(&f.parameters);
-    let scales: Vec<Scale> = shown
-        .iter()
-        .map(|c| Scale::for_values(&c.unit, max_abs(&c.values)))
-        .collect();
+    let scales: Vec<Scale> = shown.iter().map(|c| Scale::of(c)).collect();
     header.extend(shown.iter().zip(&scales).map(|(c, s)| s.label(&c.name)));
     let mut rows = Vec::new();
     for (k, s) in l.ts.cycles.iter().enumerate() {
