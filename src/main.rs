@@ -1,8 +1,9 @@
 //! `cranesim`: command-line front end.
 //!
-//! * `cranesim list` — models and scenarios;
+//! * `cranesim list [--json]` — models and scenarios;
 //! * `cranesim params MODEL` — every dotted parameter path with unit, default, bounds, source;
 //! * `cranesim metrics MODEL` — every metric with unit and meaning;
+//! * `cranesim channels MODEL` — every recorded channel (the `simulate --out` and `--timeseries` columns);
 //! * `cranesim simulate MODEL [--preset NAME] [--set path=value]... [--out ts.parquet] [--json]` — one cycle;
 //! * `cranesim run [NAME|FILE] ...` — a Monte-Carlo batch to Parquet; `cranesim show NAME`;
 //! * `cranesim summarize FILE [--json]` — a results file at a glance;
@@ -28,7 +29,11 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// List the models and built-in scenarios.
-    List,
+    List {
+        /// Print as JSON: `models` and `scenarios`, each a list of `{name, description}`.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run a scenario's batch of cycles in parallel, writing one Parquet row per cycle.
     Run(cranesim::run::RunArgs),
     /// Compare a model with measured data, name the cause of the discrepancy, measure the gain.
@@ -84,6 +89,9 @@ enum Command {
         /// Overwrite existing outputs.
         #[arg(long)]
         force: bool,
+        /// Worker threads (default: every core); the result does not depend on it.
+        #[arg(long)]
+        jobs: Option<usize>,
     },
     /// First-order and total Sobol' indices of every metric to the scenario's varied parameters (Saltelli design).
     Sensitivity(cranesim::sensitivity::SensitivityArgs),
@@ -110,6 +118,14 @@ enum Command {
     },
     /// List the metrics of a model (name, unit, meaning): the metric columns of `cranesim run`.
     Metrics {
+        /// Model name (see `cranesim list`).
+        model: String,
+        /// Print as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the channels a model records (name, unit, meaning): the columns of `simulate --out` and `run --timeseries`.
+    Channels {
         /// Model name (see `cranesim list`).
         model: String,
         /// Print as JSON.
@@ -157,12 +173,13 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::List => {
-            models::print_list();
+        Command::List { json } => {
+            models::print_list(json);
             Ok(())
         }
         Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
         Command::Metrics { model, json } => models::find(&model).map(|m| models::print_metrics(m, json)),
+        Command::Channels { model, json } => models::find(&model).map(|m| models::print_channels(m, json)),
         Command::Run(args) => match run::run(args) {
             Ok(0) => Ok(()),
             Ok(code) => return ExitCode::from(code),
@@ -176,7 +193,8 @@ fn main() -> ExitCode {
             best,
             plot,
             force,
-        } => optimize::run(&file, out, best, plot, force),
+            jobs,
+        } => optimize::run(&file, out, best, plot, force, jobs),
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Operability(args) => operability::run(args),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),

@@ -1,11 +1,18 @@
-//! `cranesim list`, `cranesim params` and `cranesim metrics`.
+//! `cranesim list`, `cranesim params`, `cranesim metrics` and `cranesim channels`.
 
 use engine::sim::Model;
 use scenarios::builtin::BUILTIN;
 pub use scenarios::models::find;
 
-/// `cranesim list`.
-pub fn print_list() {
+/// `cranesim list`; `--json`: [`list_json`].
+pub fn print_list(json: bool) {
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&list_json()).expect("serialisable")
+        );
+        return;
+    }
     println!("models:");
     for m in scenarios::models::all() {
         println!("  {:<18} {}", m.name(), m.description());
@@ -19,6 +26,65 @@ pub fn print_list() {
             .unwrap_or_default();
         println!("  {name:<18} {desc}");
     }
+}
+
+/// What `cranesim list --json` prints: `{models: [{name, description}],
+/// scenarios: [{name, description, models}]}`, the scenarios in the order of
+/// `cranesim list` (the first is the default of `cranesim run`).
+pub fn list_json() -> serde_json::Value {
+    let models: Vec<_> = scenarios::models::all()
+        .iter()
+        .map(|m| serde_json::json!({"name": m.name(), "description": m.description()}))
+        .collect();
+    let scenarios: Vec<_> = BUILTIN
+        .iter()
+        .map(|(name, text)| {
+            let s = scenarios::scenario::parse(text, name).ok();
+            serde_json::json!({
+                "name": name,
+                "description": s.as_ref().map(|s| s.description.clone()).unwrap_or_default(),
+                "models": s.and_then(|s| s.model_names().ok()).unwrap_or_default(),
+            })
+        })
+        .collect();
+    serde_json::json!({"models": models, "scenarios": scenarios})
+}
+
+/// `cranesim channels MODEL`: every channel the model records (name, unit,
+/// meaning), in the column order of `simulate --out` after `t`; `--json`:
+/// [`channels_json`].
+pub fn print_channels(model: &dyn Model, json: bool) {
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&channels_json(model)).expect("serialisable")
+        );
+        return;
+    }
+    let channels = model.channels();
+    let w = channels.iter().map(|c| c.name.len()).max().unwrap_or(7).max(7);
+    let u = channels.iter().map(|c| c.unit.len()).max().unwrap_or(4).max(4);
+    println!("{:<w$}  {:<u$}  meaning", "channel", "unit");
+    println!("{:<w$}  {:<u$}  simulated time", "t", "s");
+    for c in &channels {
+        println!("{:<w$}  {:<u$}  {}", c.name, c.unit, c.doc);
+    }
+    println!(
+        "({} channels; `cranesim simulate {} --out ts.parquet` writes them, one row per --record-interval)",
+        channels.len(),
+        model.name()
+    );
+}
+
+/// What `cranesim channels MODEL --json` prints: `{model, channels: [{name,
+/// unit, description}]}` (without the time column `t` [s]).
+pub fn channels_json(model: &dyn Model) -> serde_json::Value {
+    let list: Vec<_> = model
+        .channels()
+        .iter()
+        .map(|c| serde_json::json!({"name": c.name, "unit": c.unit, "description": c.doc}))
+        .collect();
+    serde_json::json!({"model": model.name(), "channels": list})
 }
 
 /// `cranesim params MODEL`: the parameters, then the presets (name,

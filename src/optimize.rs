@@ -32,14 +32,19 @@ fn convergence_svg(r: &OptimizationResult, name: &str) -> String {
     c.finish()
 }
 
-/// `cranesim optimize FILE [--out F] [--best F] [--plot F] [--force]`.
+/// `cranesim optimize FILE [--out F] [--best F] [--plot F] [--force] [--jobs J]`.
 pub fn run(
     file: &Path,
     out: Option<PathBuf>,
     best: Option<PathBuf>,
     plot: Option<PathBuf>,
     force: bool,
+    jobs: Option<usize>,
 ) -> Result<(), String> {
+    let jobs = match jobs {
+        Some(j) => scenarios::limits::check_jobs(j)?,
+        None => scenarios::limits::cores(),
+    };
     let name = file.to_string_lossy();
     let (text, origin) = match scenarios::builtin::builtin_optimization(&name) {
         Some(t) if !file.exists() => (t.to_string(), format!("built-in:{name}")),
@@ -72,7 +77,13 @@ pub fn run(
             ));
         }
     }
-    let steps = f.search(model);
+    // The Complex-RF's parallel evaluations on `jobs` threads; the
+    // evaluation order, and so the result, does not depend on them.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| format!("--jobs {jobs}: cannot start the worker threads: {e}"))?;
+    let steps = pool.install(|| f.search(model));
     scenarios::optimize::write_evaluations(&out, &steps, &f, model, &text)?;
     if let Some(ls) = &f.load_search {
         for s in &steps {

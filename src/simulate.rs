@@ -91,6 +91,14 @@ pub fn options(
 /// and from `run`'s too-many-failed 3.
 pub const INVALID_CYCLE_EXIT: u8 = 4;
 
+/// The results file's status word of a failed cycle's `cause`.
+fn status_of(cause: &engine::sim::ModelError) -> &'static str {
+    match cause {
+        engine::sim::ModelError::TimedOut { .. } => "timeout",
+        _ => "diverged",
+    }
+}
+
 /// Runs one cycle (the model's defaults, then the preset, then `set`) and
 /// reports it; `out` is the channel file and whether it may be overwritten.
 /// Returns the exit code: 0, or [`INVALID_CYCLE_EXIT`].
@@ -120,9 +128,9 @@ pub fn run(
     }
     let opts = options(model, out.map(|_| record_interval), rao_table)?;
     let start = std::time::Instant::now();
-    let result = model.simulate(&overrides, &opts).map_err(|e| e.to_string())?;
+    let result = model.simulate(&overrides, &opts);
     let wall = start.elapsed().as_secs_f64();
-    if let Some(path) = out {
+    let meta = |status: &str| {
         let mut meta = vec![
             (
                 "cranesim.version".to_string(),
@@ -146,15 +154,45 @@ pub fn run(
                 .iter()
                 .map(|(p, v)| (format!("cranesim.set.{p}"), v.to_string())),
         );
-        engine::output::write_recording(path, &result.recording, &meta)?;
+        meta.push(("cranesim.status".to_string(), status.to_string()));
+        meta
+    };
+    let result = match result {
+        Ok(r) => r,
+        Err(e) => {
+            // A diverged or timed-out cycle (issue 36 item 3): its channels
+            // up to the failure still go to --out, flagged in the metadata.
+            if let (Some(path), Some(trace)) = (out, e.trace()) {
+                let mut m = meta(status_of(e.cause()));
+                m.push(("cranesim.failure".to_string(), e.to_string()));
+                engine::output::write_recording(path, trace, &m)?;
+                let end = trace.time.last().copied().unwrap_or(0.0);
+                return Err(format!(
+                    "{e}\n(the channels up to t = {end:.3} s are written to {}, flagged cranesim.status = {} in its metadata)",
+                    path.display(),
+                    status_of(e.cause())
+                ));
+            }
+            return Err(e.to_string());
+        }
+    };
+    if let Some(path) = out {
+        let status = if result.violations.is_empty() {
+            "ok"
+        } else {
+            "invalid"
+        };
+        engine::output::write_recording(path, &result.recording, &meta(status))?;
     }
     if json {
-        // The metrics by name (the contract since issue 2), and beside them
-        // `units`: each metric's unit (SI, `-` dimensionless).
-        // Every declared metric is a key; one the run left out as not
-        // applicable (e.g. a tracking error in open loop) is null.
-        // `undefined_metrics`: why each null metric has no value.
+        // `metrics`: every declared metric by name, null for one the run
+        // left out as not applicable (e.g. a tracking error in open loop);
+        // `units`: each metric's unit (SI, `-` dimensionless);
+        // `undefined_metrics`: why each null metric has no value (issue 36
+        // item 5). The metrics also stay top-level keys, the contract since
+        // issue 2 that scripts read.
         let mut obj = serde_json::Map::new();
+        let mut metrics = serde_json::Map::new();
         let mut units = serde_json::Map::new();
         let mut undefined = serde_json::Map::new();
         for (name, unit, value) in metric_values(model, &result) {
@@ -162,8 +200,11 @@ pub fn run(
                 undefined.insert(name.to_string(), serde_json::json!(result.why_no_value(name)));
             }
             obj.insert(name.to_string(), serde_json::json!(value));
+            metrics.insert(name.to_string(), serde_json::json!(value));
             units.insert(name.to_string(), serde_json::json!(unit));
         }
+        obj.insert("model".to_string(), serde_json::json!(model.name()));
+        obj.insert("metrics".to_string(), serde_json::Value::Object(metrics));
         obj.insert("units".to_string(), serde_json::Value::Object(units));
         obj.insert(
             "undefined_metrics".to_string(),

@@ -79,6 +79,143 @@ fn simulate_json_has_the_contract_metrics_and_set_changes_them() {
     assert!(m1["oscillation_p2"].as_f64().unwrap() < m["oscillation_p2"].as_f64().unwrap());
 }
 
+/// `simulate --json` (issue 36 item 5): `metrics` and `units` are separate
+/// objects with the same keys, the metrics also stay top-level keys (the
+/// contract since issue 2), and a null metric is explained.
+#[test]
+fn simulate_json_has_metrics_and_units_as_separate_objects() {
+    for model in ["boom", "c22", "knuckle"] {
+        let o = cranesim(&["simulate", model, "--json"]);
+        assert!(o.status.success(), "{model}: {}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(j["model"], model);
+        let metrics = j["metrics"].as_object().unwrap();
+        let units = j["units"].as_object().unwrap();
+        let declared: serde_json::Value =
+            serde_json::from_str(&stdout(&cranesim(&["metrics", model, "--json"]))).unwrap();
+        let declared: Vec<&str> = declared["metrics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(metrics.len(), declared.len(), "{model}: every declared metric");
+        for name in &declared {
+            assert!(units[*name].is_string(), "{model}: unit of {name}");
+            assert_eq!(j[*name], metrics[*name], "{model}: top-level {name} as before");
+            if metrics[*name].is_null() {
+                assert!(
+                    j["undefined_metrics"][*name].is_string(),
+                    "{model}: why {name} is null"
+                );
+            } else {
+                assert!(metrics[*name].is_number(), "{model}: {name} is a number");
+            }
+        }
+        assert!(!metrics.contains_key("units") && !units.contains_key("units"));
+    }
+}
+
+/// `cranesim channels MODEL` (issue 36 item 6) lists exactly the columns
+/// `simulate --out` writes, in their order after `t`, with the same units.
+#[test]
+fn channels_lists_the_columns_simulate_writes() {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let dir = std::env::temp_dir().join(format!("cranesim-channels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for model in ["boom", "c2", "ahc"] {
+        let o = cranesim(&["channels", model, "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(j["model"], model);
+        let listed: Vec<(String, String)> = j["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                assert!(!c["description"].as_str().unwrap().is_empty(), "{c}");
+                (
+                    c["name"].as_str().unwrap().into(),
+                    c["unit"].as_str().unwrap().into(),
+                )
+            })
+            .collect();
+        let path = dir.join(format!("{model}.parquet"));
+        let o = cranesim(&["simulate", model, "--out", path.to_str().unwrap()]);
+        assert!(o.status.success(), "{model}: {}", stderr(&o));
+        let schema = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&path).unwrap())
+            .unwrap()
+            .schema()
+            .clone();
+        let written: Vec<(String, String)> = schema
+            .fields()
+            .iter()
+            .skip(1)
+            .map(|f| (f.name().clone(), f.metadata()["unit"].clone()))
+            .collect();
+        assert_eq!(listed, written, "{model}");
+        let text = stdout(&cranesim(&["channels", model]));
+        assert!(listed.iter().all(|(n, _)| text.contains(n.as_str())), "{text}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `cranesim list --json` (issue 36 item 6): the models and scenarios of
+/// `cranesim list`, each scenario naming models that exist.
+#[test]
+fn list_json_names_every_model_and_scenario() {
+    let o = cranesim(&["list", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let text = stdout(&cranesim(&["list"]));
+    let models: Vec<&str> = j["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert!(models.contains(&"boom") && models.contains(&"ahc"), "{models:?}");
+    for m in &models {
+        assert!(text.contains(&format!("  {m} ")), "{m} in `cranesim list`");
+    }
+    let scenarios = j["scenarios"].as_array().unwrap();
+    assert!(scenarios.len() > 5);
+    for s in scenarios {
+        let name = s["name"].as_str().unwrap();
+        assert!(text.contains(name), "{name}");
+        assert!(!s["description"].as_str().unwrap().is_empty(), "{name}");
+        let used = s["models"].as_array().unwrap();
+        assert!(!used.is_empty(), "{name} names its models");
+        for m in used {
+            assert!(models.contains(&m.as_str().unwrap()), "{name}: {m}");
+        }
+    }
+}
+
+/// `cranesim metrics MODEL` (issue 36 item 6): every metric says what it
+/// is; no two metrics of a model share a description (the boom's ten
+/// ledger terms were all "energy ledger term").
+#[test]
+fn every_metric_has_its_own_description() {
+    let list: serde_json::Value = serde_json::from_str(&stdout(&cranesim(&["list", "--json"]))).unwrap();
+    for m in list["models"].as_array().unwrap() {
+        let model = m["name"].as_str().unwrap();
+        let j: serde_json::Value =
+            serde_json::from_str(&stdout(&cranesim(&["metrics", model, "--json"]))).unwrap();
+        let mut seen = std::collections::HashMap::new();
+        for metric in j["metrics"].as_array().unwrap() {
+            let (name, doc) = (
+                metric["name"].as_str().unwrap(),
+                metric["description"].as_str().unwrap(),
+            );
+            assert!(doc.len() > 10, "{model}.{name}: {doc:?}");
+            if let Some(other) = seen.insert(doc.to_string(), name.to_string()) {
+                panic!("{model}: {name} and {other} share the description {doc:?}");
+            }
+        }
+    }
+}
+
 #[test]
 fn bad_parameters_are_clear_errors_naming_the_path() {
     let o = cranesim(&["simulate", "boom", "--set", "cbv.pis=1"]);

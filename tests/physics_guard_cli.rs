@@ -147,3 +147,98 @@ fn simulate_reports_an_invalid_cycle_with_its_own_exit_code() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("outer.ports.shock.p_crack"));
 }
+
+/// The failure time [s] in a divergence message ("diverged at t = 13.0350 s: ...").
+fn failure_time(message: &str) -> f64 {
+    let rest = message
+        .split("diverged at t = ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{message}"));
+    rest.split(' ').next().unwrap().parse().unwrap()
+}
+
+/// Issue 36 item 3: a diverged cycle keeps its channels up to the failure.
+/// A divergence bound of 250 bar (numerics.max_pressure), which the
+/// lowering's piston pressure exceeds, makes
+/// every cycle diverge; `run --timeseries` writes each cycle's channels,
+/// flagged `diverged` in the series' `status` column, ending within one
+/// recording interval (0.05 s for the scenario, 0.01 s for simulate)
+/// before the failure time the results file states; `simulate --out`
+/// writes the trace with `cranesim.status = diverged` and exits 1. Before,
+/// the time series had 0 rows and simulate wrote nothing.
+#[test]
+fn a_diverged_cycle_keeps_its_trace_up_to_the_failure() {
+    let dir = scratch("trace");
+    let (out, ts) = (dir.join("r.parquet"), dir.join("ts.parquet"));
+    let o = cranesim(&[
+        "run",
+        "boom-robustness",
+        "--cycles",
+        "3",
+        "--quiet",
+        "--set",
+        "numerics.max_pressure=2.5e7",
+        "--out",
+        out.to_str().unwrap(),
+        "--timeseries",
+        ts.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success(), "every cycle failed");
+    let results = table(&out);
+    let series = table(&ts);
+    let cycles = results.column_by_name("cycle").unwrap();
+    let cycles = cycles
+        .as_any()
+        .downcast_ref::<arrow_array::UInt64Array>()
+        .unwrap();
+    let ts_cycle = series.column_by_name("cycle").unwrap();
+    let ts_cycle = ts_cycle
+        .as_any()
+        .downcast_ref::<arrow_array::UInt64Array>()
+        .unwrap();
+    let (ts_status, ts_t) = (strings(&series, "status"), floats(&series, "t"));
+    for (k, (status, message)) in strings(&results, "status")
+        .iter()
+        .zip(strings(&results, "message"))
+        .enumerate()
+    {
+        assert_eq!(status, "diverged", "{message}");
+        let t_fail = failure_time(&message);
+        let rows: Vec<usize> = (0..series.num_rows())
+            .filter(|&i| ts_cycle.value(i) == cycles.value(k))
+            .collect();
+        assert!(rows.len() > 100, "cycle {k}: {} rows", rows.len());
+        assert!(rows.iter().all(|&i| ts_status[i] == "diverged"));
+        let last = ts_t[*rows.last().unwrap()].unwrap();
+        assert!(
+            last <= t_fail && last > t_fail - 0.05 - 1e-9,
+            "cycle {k}: last sample {last} s, failure {t_fail} s"
+        );
+    }
+    let div = dir.join("div.parquet");
+    let o = cranesim(&[
+        "simulate",
+        "boom",
+        "--set",
+        "numerics.max_pressure=2.5e7",
+        "--out",
+        div.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let t_fail = failure_time(&err);
+    let b = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
+        std::fs::File::open(&div).unwrap(),
+    )
+    .unwrap();
+    let meta = b.schema().metadata().clone();
+    assert_eq!(meta.get("cranesim.status").map(String::as_str), Some("diverged"));
+    assert!(meta["cranesim.failure"].contains("numerics.max_pressure"));
+    let t = floats(&table(&div), "t");
+    let last = t.last().unwrap().unwrap();
+    assert!(
+        last <= t_fail && last > t_fail - 0.01 - 1e-9,
+        "simulate: last sample {last} s, failure {t_fail} s"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

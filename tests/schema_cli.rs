@@ -91,6 +91,16 @@ a = pa.concat_tables([pq.read_table(f) for f in files]).num_rows
 b = pl.concat([pl.read_parquet(f) for f in files]).filter(pl.col("cbv.psi") == 1.0).height
 glob = files[0].rsplit("/", 1)[0] + "/*.parquet"
 c = duckdb.sql(f"""select count(*) from read_parquet('{glob}') where "cbv.psi" = 1.0""").fetchall()[0][0]
+# Units where DuckDB and polars look (issue 36 item 5): the file-level
+# cranesim.columns entry, one JSON object of every column's unit.
+import json
+kv = duckdb.sql(f"""select value from parquet_kv_metadata('{files[0]}') where key = 'cranesim.columns'""").fetchall()[0][0]
+units = json.loads(kv.decode() if isinstance(kv, bytes) else kv)
+assert units["supply_energy"]["unit"] == "J", units["supply_energy"]
+assert units["cbv.psi"]["unit"] == "-", units["cbv.psi"]
+assert units["oscillation_p2"]["description"], units["oscillation_p2"]
+meta = pl.read_parquet_metadata(files[0])
+assert json.loads(meta["cranesim.columns"]) == units
 print(a, b, c)
 "#;
     let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());

@@ -28,6 +28,40 @@ fn metric(name: &'static str, unit: &'static str, doc: &'static str) -> Metric {
     }
 }
 
+/// What the work metric `name` is: the hydraulic work F_h dx integrated
+/// on that cylinder (`cranesim metrics c2`; issue 36 item 6, one meaning
+/// per metric).
+fn work_doc(name: &str) -> &'static str {
+    match name {
+        "work_lift" => "hydraulic work on the lift cylinder, integral of F_h dx",
+        "work_tilt" => "hydraulic work on the tilt cylinder, integral of F_h dx",
+        "work_luff" => "hydraulic work on the luff cylinder, integral of F_h dx",
+        "work_pump" => "hydraulic work on the C22's pump cylinder (strokes with the luffing cylinder and pumps oil into the lift cylinder, seed 002 §2.2.2), integral of F_h dx",
+        "work_extension" => "hydraulic work on the extension cylinder, integral of F_h dx",
+        _ => "hydraulic work on a cylinder, integral of F_h dx",
+    }
+}
+
+/// What the throttling metric `name` is: the loss of that section's
+/// valve (compensator, metering and return edges).
+fn throttling_doc(name: &str) -> &'static str {
+    match name {
+        "throttling_lift" => {
+            "throttling loss of the lift section's valve (compensator, metering and return edges)"
+        }
+        "throttling_tilt" => {
+            "throttling loss of the tilt section's valve (compensator, metering and return edges)"
+        }
+        "throttling_luff" => {
+            "throttling loss of the luff section's valve (compensator, metering and return edges)"
+        }
+        "throttling_extension" => {
+            "throttling loss of the extension section's valve (compensator, metering and return edges)"
+        }
+        _ => "throttling loss of a section's valve (compensator, metering and return edges)",
+    }
+}
+
 /// The metrics a cycle reports, in order (values NaN).
 pub fn declarations(names: &MetricNames) -> Vec<Metric> {
     let mut m = vec![
@@ -48,18 +82,10 @@ pub fn declarations(names: &MetricNames) -> Vec<Metric> {
         ),
     ];
     for w in names.work {
-        m.push(metric(
-            w,
-            "J",
-            "hydraulic work on the cylinder, integral of F_h dx",
-        ));
+        m.push(metric(w, "J", work_doc(w)));
     }
     for v in names.valves {
-        m.push(metric(
-            v.throttling,
-            "J",
-            "throttling loss of the valve (compensator, metering and return edges)",
-        ));
+        m.push(metric(v.throttling, "J", throttling_doc(v.throttling)));
     }
     m.extend([
         metric("throttling_relief", "J", "loss in the pump-line relief valve"),

@@ -283,166 +283,174 @@ pub fn run_cycle(
     let mut chain_follow = (0.0, 0.0);
     let mut damping = PressureFeedback::new(prm.control.damping_time, prm.control.pressure_high_pass);
 
-    for n in 0..steps {
-        let t = n as f64 * dt;
-        opts.check_progress(n, t, rec.values(), n_ch)?;
-        let r = reference.at(t);
-        let mut u = [0.0; MAX_VALVES];
-        let corrections = damping.corrections(&rig, &p, &x[..nc], setup.beta, dt);
-        // Expected stroke rates: the valve-driven cylinders' references, the
-        // followers' (C22 pump) those of the valve they follow.
-        let mut expected = v;
-        for (i, c) in rig.cylinders.iter().enumerate() {
-            if let Some(k) = c.follows {
-                expected[i] = r.rate[k];
+    // The step loop, so that a failure keeps the channels recorded up to
+    // it (ModelError::with_trace; issue 36 item 3).
+    let stepped = (|| -> Result<(), ModelError> {
+        for n in 0..steps {
+            let t = n as f64 * dt;
+            opts.check_progress(n, t, rec.values(), n_ch)?;
+            let r = reference.at(t);
+            let mut u = [0.0; MAX_VALVES];
+            let corrections = damping.corrections(&rig, &p, &x[..nc], setup.beta, dt);
+            // Expected stroke rates: the valve-driven cylinders' references, the
+            // followers' (C22 pump) those of the valve they follow.
+            let mut expected = v;
+            for (i, c) in rig.cylinders.iter().enumerate() {
+                if let Some(k) = c.follows {
+                    expected[i] = r.rate[k];
+                }
             }
-        }
-        for (k, valve) in rig.valves.iter().enumerate() {
-            let i = valve.cylinder;
-            let v_eff = r.rate[k] + lambda * (r.stroke[k] - x[i]) + corrections[k];
-            u[k] = valve_command(&rig, k, v_eff, &p, &expected, &setup.valve, setup.compensated)
-                .clamp(-1.0, 1.0);
-        }
-        let tip = rig.mech.point(rig.tip.0, rig.tip.1);
-        let err = ((tip.x - r.tip[0]).powi(2) + (tip.y - r.tip[1]).powi(2)).sqrt();
-        ledger.tip_error_sq += err * err * dt;
-        ledger.tip_error_max = ledger.tip_error_max.max(err);
-        // The thesis's extension 2 is moved "the right movement" (§5.1.1):
-        // ratio x extension 1's stroke reference, by the chain spring with
-        // its reaction on the boom. Following extension 1's actual travel
-        // instead closes a loop (the reaction shoves the pillar, extension
-        // 1 lags on its oil spring) that grows within 0.3 s (measured).
-        let chain_force = rig.chain.map(|ch| {
-            if ch.loads_cylinder {
-                ch.force(&rig.mech)
-            } else {
-                chain_follow = (r.stroke[ch.reference_valve], r.rate[ch.reference_valve]);
-                ch.force_following(&rig.mech, chain_follow.0, chain_follow.1)
-            }
-        });
-        let chain_q = rig.chain.map_or([0.0; 2], |ch| {
-            [
-                rig.mech.joint_position(ch.ext1_joint),
-                rig.mech.joint_position(ch.ext2_joint),
-            ]
-        });
-        if rec.due(t) {
-            let f = flows(&rig, prm, &setup, &p, &u, &x[..nc], &v[..nc]);
-            row[0] = tip.x;
-            row[1] = tip.y;
-            row[2] = r.tip[0];
-            row[3] = r.tip[1];
-            row[4] = f.pump.flow;
-            row[5] = f.pump.fraction;
-            row[6] = chain_force.map_or(0.0, |cf| cf.tension);
-            row[7..7 + NODES].copy_from_slice(&p);
             for (k, valve) in rig.valves.iter().enumerate() {
-                let base = 7 + NODES + 3 * k;
-                row[base] = x[valve.cylinder];
-                row[base + 1] = r.stroke[k];
-                row[base + 2] = u[k];
+                let i = valve.cylinder;
+                let v_eff = r.rate[k] + lambda * (r.stroke[k] - x[i]) + corrections[k];
+                u[k] = valve_command(&rig, k, v_eff, &p, &expected, &setup.valve, setup.compensated)
+                    .clamp(-1.0, 1.0);
             }
-            rec.push(t, &row);
-        }
-
-        // Mechanics over [t, t + dt] with the forces of the pressures at t.
-        rig.mech.clear_forces();
-        let mut fh = [0.0; MAX_CYLINDERS];
-        let mut ff = [0.0; MAX_CYLINDERS];
-        for i in 0..nc {
-            fh[i] = hydraulic_force(&rig, i, &p);
-            ff[i] = rig.cylinders[i].friction.friction_force(v[i], fh[i]);
-            rig.cylinders[i]
-                .element
-                .apply(&mut rig.mech, &kin[i], fh[i] + ff[i]);
-        }
-        if let (Some(ch), Some(cf)) = (rig.chain, chain_force) {
-            ch.apply(&mut rig.mech, cf.tension);
-            ledger.chain_tension_max = ledger.chain_tension_max.max(cf.tension.abs());
-        }
-        if viscous {
-            rig.update_viscous_damping();
-        }
-        rig.mech.step_measured();
-        ledger.end_stop_loss -= rig.mech.limit_work(LIMIT_CONTACT);
-        if viscous {
-            // Implicit joint damping (the cylinders' viscous friction)
-            // dissipates c q_dot^2 at the end-of-step rates (implicit Euler).
-            ledger.friction += rig.mech.damping_power() * dt;
-        }
-        let x_before = x;
-        (kin, x, v) = cylinder_states(&rig);
-        let mut v_half = [0.0; MAX_CYLINDERS];
-        for i in 0..nc {
-            let dx = x[i] - x_before[i];
-            v_half[i] = dx / dt;
-            ledger.work[i] += fh[i] * dx;
-            ledger.friction -= ff[i] * dx;
-            if !v[i].is_finite() || v[i].abs() > prm.numerics.max_velocity {
-                return Err(ModelError::Diverged {
-                    time: t + dt,
-                    reason: format!(
-                        "{} cylinder velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
-                        rig.cylinders[i].name, v[i], prm.numerics.max_velocity
-                    ),
-                });
+            let tip = rig.mech.point(rig.tip.0, rig.tip.1);
+            let err = ((tip.x - r.tip[0]).powi(2) + (tip.y - r.tip[1]).powi(2)).sqrt();
+            ledger.tip_error_sq += err * err * dt;
+            ledger.tip_error_max = ledger.tip_error_max.max(err);
+            // The thesis's extension 2 is moved "the right movement" (§5.1.1):
+            // ratio x extension 1's stroke reference, by the chain spring with
+            // its reaction on the boom. Following extension 1's actual travel
+            // instead closes a loop (the reaction shoves the pillar, extension
+            // 1 lags on its oil spring) that grows within 0.3 s (measured).
+            let chain_force = rig.chain.map(|ch| {
+                if ch.loads_cylinder {
+                    ch.force(&rig.mech)
+                } else {
+                    chain_follow = (r.stroke[ch.reference_valve], r.rate[ch.reference_valve]);
+                    ch.force_following(&rig.mech, chain_follow.0, chain_follow.1)
+                }
+            });
+            let chain_q = rig.chain.map_or([0.0; 2], |ch| {
+                [
+                    rig.mech.joint_position(ch.ext1_joint),
+                    rig.mech.joint_position(ch.ext2_joint),
+                ]
+            });
+            if rec.due(t) {
+                let f = flows(&rig, prm, &setup, &p, &u, &x[..nc], &v[..nc]);
+                row[0] = tip.x;
+                row[1] = tip.y;
+                row[2] = r.tip[0];
+                row[3] = r.tip[1];
+                row[4] = f.pump.flow;
+                row[5] = f.pump.fraction;
+                row[6] = chain_force.map_or(0.0, |cf| cf.tension);
+                row[7..7 + NODES].copy_from_slice(&p);
+                for (k, valve) in rig.valves.iter().enumerate() {
+                    let base = 7 + NODES + 3 * k;
+                    row[base] = x[valve.cylinder];
+                    row[base + 1] = r.stroke[k];
+                    row[base + 2] = u[k];
+                }
+                rec.push(t, &row);
             }
-        }
-        if let (Some(ch), Some(cf)) = (rig.chain, chain_force) {
-            // The chain force was held over the step: its work on the bodies
-            // is the generalized forces times the joint displacements, its
-            // damper's loss c e_dot x the change of stretch.
-            let dq1 = rig.mech.joint_position(ch.ext1_joint) - chain_q[0];
-            let dq2 = rig.mech.joint_position(ch.ext2_joint) - chain_q[1];
-            ledger.chain_on_bodies += ch.generalized_force_q1(cf.tension) * dq1 + cf.tension * dq2;
-            let de = if ch.loads_cylinder {
-                ch.ratio * dq1 - dq2
-            } else {
-                ch.force_following(&rig.mech, chain_follow.0, 0.0).stretch - cf.stretch
-            };
-            ledger.chain_damping += (cf.tension - ch.stiffness * cf.stretch) * de;
-        }
 
-        // Hydraulics over [t, t + dt] along the strokes the mechanics just took.
-        for k in 0..substeps {
-            let mut xs = [0.0; MAX_CYLINDERS];
+            // Mechanics over [t, t + dt] with the forces of the pressures at t.
+            rig.mech.clear_forces();
+            let mut fh = [0.0; MAX_CYLINDERS];
+            let mut ff = [0.0; MAX_CYLINDERS];
             for i in 0..nc {
-                xs[i] = x_before[i] + v_half[i] * ((k + 1) as f64 * h);
+                fh[i] = hydraulic_force(&rig, i, &p);
+                ff[i] = rig.cylinders[i].friction.friction_force(v[i], fh[i]);
+                rig.cylinders[i]
+                    .element
+                    .apply(&mut rig.mech, &kin[i], fh[i] + ff[i]);
             }
-            let before = p;
-            if !integrator.step(&mut p, h, |s| {
-                flows(&rig, prm, &setup, s, &u, &xs[..nc], &v_half[..nc]).rates
-            }) {
-                return Err(ModelError::Diverged {
-                    time: t,
-                    reason: "singular hydraulic Jacobian".into(),
-                });
+            if let (Some(ch), Some(cf)) = (rig.chain, chain_force) {
+                ch.apply(&mut rig.mech, cf.tension);
+                ledger.chain_tension_max = ledger.chain_tension_max.max(cf.tension.abs());
             }
-            let raw = p;
-            for (i, cv) in cav.iter_mut().enumerate() {
-                p[i] = cv.clamp(p[i], prm.fluid.vapour_pressure, h);
+            if viscous {
+                rig.update_viscous_damping();
             }
-            let f = flows(&rig, prm, &setup, &p, &u, &xs[..nc], &v_half[..nc]);
-            // Where the make-up check cannot keep up, the floor holds the
-            // chamber at the vapour pressure while it grows: flow work
-            // p_vap dV, with dV the volume the clamp added.
-            let pv = prm.fluid.vapour_pressure;
-            for (c, r) in f.capacitance.iter().zip(&raw) {
-                ledger.vapour_fill += pv * c * (pv - r).max(0.0);
+            rig.mech.step_measured();
+            ledger.end_stop_loss -= rig.mech.limit_work(LIMIT_CONTACT);
+            if viscous {
+                // Implicit joint damping (the cylinders' viscous friction)
+                // dissipates c q_dot^2 at the end-of-step rates (implicit Euler).
+                ledger.friction += rig.mech.damping_power() * dt;
             }
-            ledger.add_hydraulics(&f, &before, &p, h, nv);
+            let x_before = x;
+            (kin, x, v) = cylinder_states(&rig);
+            let mut v_half = [0.0; MAX_CYLINDERS];
+            for i in 0..nc {
+                let dx = x[i] - x_before[i];
+                v_half[i] = dx / dt;
+                ledger.work[i] += fh[i] * dx;
+                ledger.friction -= ff[i] * dx;
+                if !v[i].is_finite() || v[i].abs() > prm.numerics.max_velocity {
+                    return Err(ModelError::Diverged {
+                        time: t + dt,
+                        reason: format!(
+                            "{} cylinder velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
+                            rig.cylinders[i].name, v[i], prm.numerics.max_velocity
+                        ),
+                    });
+                }
+            }
+            if let (Some(ch), Some(cf)) = (rig.chain, chain_force) {
+                // The chain force was held over the step: its work on the bodies
+                // is the generalized forces times the joint displacements, its
+                // damper's loss c e_dot x the change of stretch.
+                let dq1 = rig.mech.joint_position(ch.ext1_joint) - chain_q[0];
+                let dq2 = rig.mech.joint_position(ch.ext2_joint) - chain_q[1];
+                ledger.chain_on_bodies += ch.generalized_force_q1(cf.tension) * dq1 + cf.tension * dq2;
+                let de = if ch.loads_cylinder {
+                    ch.ratio * dq1 - dq2
+                } else {
+                    ch.force_following(&rig.mech, chain_follow.0, 0.0).stretch - cf.stretch
+                };
+                ledger.chain_damping += (cf.tension - ch.stiffness * cf.stretch) * de;
+            }
+
+            // Hydraulics over [t, t + dt] along the strokes the mechanics just took.
+            for k in 0..substeps {
+                let mut xs = [0.0; MAX_CYLINDERS];
+                for i in 0..nc {
+                    xs[i] = x_before[i] + v_half[i] * ((k + 1) as f64 * h);
+                }
+                let before = p;
+                if !integrator.step(&mut p, h, |s| {
+                    flows(&rig, prm, &setup, s, &u, &xs[..nc], &v_half[..nc]).rates
+                }) {
+                    return Err(ModelError::Diverged {
+                        time: t,
+                        reason: "singular hydraulic Jacobian".into(),
+                    });
+                }
+                let raw = p;
+                for (i, cv) in cav.iter_mut().enumerate() {
+                    p[i] = cv.clamp(p[i], prm.fluid.vapour_pressure, h);
+                }
+                let f = flows(&rig, prm, &setup, &p, &u, &xs[..nc], &v_half[..nc]);
+                // Where the make-up check cannot keep up, the floor holds the
+                // chamber at the vapour pressure while it grows: flow work
+                // p_vap dV, with dV the volume the clamp added.
+                let pv = prm.fluid.vapour_pressure;
+                for (c, r) in f.capacitance.iter().zip(&raw) {
+                    ledger.vapour_fill += pv * c * (pv - r).max(0.0);
+                }
+                ledger.add_hydraulics(&f, &before, &p, h, nv);
+            }
+            for (i, &pi) in p.iter().enumerate() {
+                if !pi.is_finite() || pi.abs() > prm.numerics.max_pressure {
+                    return Err(ModelError::Diverged {
+                        time: t + dt,
+                        reason: format!(
+                            "{} = {pi:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
+                            rig.node_channels[i], prm.numerics.max_pressure
+                        ),
+                    });
+                }
+            }
         }
-        for (i, &pi) in p.iter().enumerate() {
-            if !pi.is_finite() || pi.abs() > prm.numerics.max_pressure {
-                return Err(ModelError::Diverged {
-                    time: t + dt,
-                    reason: format!(
-                        "{} = {pi:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
-                        rig.node_channels[i], prm.numerics.max_pressure
-                    ),
-                });
-            }
-        }
+        Ok(())
+    })();
+    if let Err(e) = stepped {
+        return Err(e.with_trace(rec.finish()));
     }
     let final_joints = [
         rig.mech.joint_position(rig.joints[0]),

@@ -8,7 +8,7 @@
 use crate::limits::MAX_SERIES_VALUES_PER_CHUNK;
 use crate::parts::{ChunkState, PartSet};
 use crate::progress::Progress;
-use crate::scenario::Plan;
+use crate::scenario::{Plan, PlanModel};
 use crate::table::{self, merge_by_cycle};
 use arrow_array::{Array, BooleanArray, RecordBatch, UInt64Array};
 use arrow_schema::SchemaRef;
@@ -169,6 +169,24 @@ pub fn run_cycle(
         .collect()
 }
 
+/// `recording` when it has every channel the model declares at every
+/// sample, else why not.
+fn complete_series(plan: &Plan, pm: &PlanModel, recording: Recording) -> Result<Recording, String> {
+    let samples = recording.time.len();
+    let missing = plan
+        .channels
+        .iter()
+        .zip(&pm.has_channel)
+        .find(|(c, &has)| has && recording.channel(c.name).is_none_or(|v| v.len() != samples));
+    match missing {
+        Some((c, _)) => Err(format!(
+            "model `{}` declares channel `{}` but did not record it at every sample",
+            pm.name, c.name
+        )),
+        None => Ok(recording),
+    }
+}
+
 /// Simulates model `rec.model` on `rec.params`, filling in status,
 /// message, metrics and series.
 fn simulate_into(
@@ -226,29 +244,27 @@ fn simulate_into(
                 rec.message = Some(engine::sim::guard::describe(&out.violations));
             }
             if keep_series {
-                let samples = out.recording.time.len();
-                let missing = plan.channels.iter().zip(&pm.has_channel).find(|(c, &has)| {
-                    has && out.recording.channel(c.name).is_none_or(|v| v.len() != samples)
-                });
-                match missing {
-                    Some((c, _)) => {
+                match complete_series(plan, pm, out.recording) {
+                    Ok(series) => rec.series = Some(series),
+                    Err(why) => {
                         rec.status = Status::Error;
-                        rec.message = Some(format!(
-                            "model `{}` declares channel `{}` but did not record it at every sample",
-                            pm.name, c.name
-                        ));
+                        rec.message = Some(why);
                     }
-                    None => rec.series = Some(out.recording),
                 }
             }
         }
         Ok(Err(e)) => {
-            rec.status = match e {
+            rec.status = match e.cause() {
                 ModelError::Diverged { .. } => Status::Diverged,
                 ModelError::TimedOut { .. } => Status::Timeout,
-                ModelError::Param(_) | ModelError::Invalid(_) => Status::Error,
+                ModelError::Param(_) | ModelError::Invalid(_) | ModelError::Traced { .. } => Status::Error,
             };
             rec.message = Some(e.to_string());
+            // A diverged or timed-out cycle's channels up to the failure
+            // (issue 36 item 3): in the time series, flagged by the status.
+            if let (true, ModelError::Traced { recording, .. }) = (keep_series, e) {
+                rec.series = complete_series(plan, pm, *recording).ok();
+            }
         }
         Err(panic) => {
             let what = panic

@@ -85,6 +85,13 @@ pub fn timeseries_schema(plan: &Plan) -> SchemaRef {
     let mut fields = vec![
         index_field("cycle", "cycle index"),
         text_field("model", "model name", false),
+        // Issue 36 item 3: a diverged or timed-out cycle's channels are kept
+        // up to its failure; this says which rows are such a trace.
+        text_field(
+            "status",
+            "the cycle's status (as in the results file): ok, invalid (broke the physics guard), or diverged / timeout, whose channels end at the failure",
+            false,
+        ),
         field_with_unit("t", "s", "simulated time", false),
     ];
     for (k, c) in plan.channels.iter().enumerate() {
@@ -154,6 +161,7 @@ pub fn results_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -
 pub fn timeseries_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]) -> Option<RecordBatch> {
     let mut cycle = Vec::new();
     let mut model = Vec::new();
+    let mut status = Vec::new();
     let mut t = Vec::new();
     let mut cols: Vec<Vec<Option<f64>>> = vec![Vec::new(); plan.channels.len()];
     for r in records {
@@ -162,6 +170,7 @@ pub fn timeseries_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]
         let pm = &plan.models[r.model];
         cycle.extend(std::iter::repeat_n(r.cycle, n));
         model.extend(std::iter::repeat_n(pm.name.as_str(), n));
+        status.extend(std::iter::repeat_n(r.status.as_str(), n));
         t.extend_from_slice(&rec.time);
         for (k, c) in plan.channels.iter().enumerate() {
             // The runner checked that a declared channel has every sample.
@@ -177,6 +186,7 @@ pub fn timeseries_batch(plan: &Plan, schema: &SchemaRef, records: &[CycleRecord]
     let mut arrays: Vec<ArrayRef> = vec![
         Arc::new(UInt64Array::from(cycle)),
         Arc::new(StringArray::from(model)),
+        Arc::new(StringArray::from(status)),
         Arc::new(Float64Array::from(t)),
     ];
     arrays.extend(

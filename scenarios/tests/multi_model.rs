@@ -350,10 +350,11 @@ fn paired_models_share_the_draws_one_row_each_metrics_united_with_nulls() {
         40,
         "statuses counted per row"
     );
-    // The time series: `model` after `cycle`, `z` null for mock-b.
+    // The time series: `model` after `cycle`, then the cycle's `status`
+    // (issue 36 item 3), `z` null for mock-b.
     let ts = table(&d.join("whole-ts.parquet"));
     let names: Vec<String> = ts.schema().fields().iter().map(|f| f.name().clone()).collect();
-    assert_eq!(names, ["cycle", "model", "t", "y", "z"]);
+    assert_eq!(names, ["cycle", "model", "status", "t", "y", "z"]);
     assert!(!ts.schema().field_with_name("y").unwrap().is_nullable());
     assert!(ts.schema().field_with_name("z").unwrap().is_nullable());
     let (tm, z) = (strings(&ts, "model"), floats(&ts, "z"));

@@ -3,6 +3,13 @@
 //! each field's unit in its metadata (`unit`, `description`), the producer's
 //! facts in the file's key-value metadata. Written to a temporary name and
 //! renamed when complete, so a reader never sees a half-written file.
+//!
+//! The field metadata is seen only by Arrow readers (pyarrow); DuckDB's
+//! `parquet_kv_metadata` and polars' `read_parquet_metadata` see the
+//! file-level key-value entries alone. So every file also carries
+//! [`COLUMNS_KEY`]: one JSON object, `{"column": {"unit": "Pa",
+//! "description": "..."}, ...}`, for every column that has a unit or a
+//! description (issue 36 item 5).
 
 pub mod bode;
 
@@ -36,6 +43,29 @@ pub fn writer_properties(metadata: &[(String, String)]) -> WriterProperties {
         .set_compression(Compression::SNAPPY)
         .set_key_value_metadata(Some(kv))
         .build()
+}
+
+/// The file-level key-value entry holding every column's unit and
+/// description as one JSON object (column name → `{"unit", "description"}`).
+pub const COLUMNS_KEY: &str = "cranesim.columns";
+
+/// The [`COLUMNS_KEY`] value for `schema`: the `unit` and `description` of
+/// each field's metadata, for the fields that have either.
+pub fn columns_entry(schema: &Schema) -> String {
+    let mut columns = serde_json::Map::new();
+    for f in schema.fields() {
+        let m = f.metadata();
+        let mut entry = serde_json::Map::new();
+        for key in ["unit", "description"] {
+            if let Some(v) = m.get(key) {
+                entry.insert(key.into(), v.clone().into());
+            }
+        }
+        if !entry.is_empty() {
+            columns.insert(f.name().clone(), entry.into());
+        }
+    }
+    serde_json::Value::Object(columns).to_string()
 }
 
 /// A probe file in `dir` is created and removed: whether files can be
@@ -149,7 +179,15 @@ pub struct ParquetFile {
 
 impl ParquetFile {
     /// Starts `path` (written as [`temporary_path`] until finished).
+    /// A [`COLUMNS_KEY`] entry in `metadata` is replaced by the one of `schema`.
     pub fn create(path: &Path, schema: &SchemaRef, metadata: &[(String, String)]) -> Result<Self, String> {
+        let mut metadata: Vec<(String, String)> = metadata
+            .iter()
+            .filter(|(k, _)| k != COLUMNS_KEY)
+            .cloned()
+            .collect();
+        metadata.push((COLUMNS_KEY.to_string(), columns_entry(schema)));
+        let metadata = metadata.as_slice();
         let meta: HashMap<String, String> = metadata.iter().cloned().collect();
         let schema = Arc::new(schema.as_ref().clone().with_metadata(meta));
         let tmp = temporary_path(path);
@@ -276,6 +314,11 @@ mod tests {
         assert_eq!(meta.file_metadata().num_rows(), 2);
         let kv = meta.file_metadata().key_value_metadata().unwrap();
         assert!(kv.iter().any(|k| k.key == "cranesim.version"));
+        let columns = kv.iter().find(|k| k.key == COLUMNS_KEY).unwrap();
+        let columns: serde_json::Value = serde_json::from_str(columns.value.as_deref().unwrap()).unwrap();
+        assert_eq!(columns["p2"]["unit"], "Pa");
+        assert_eq!(columns["p2"]["description"], "piston pressure");
+        assert_eq!(columns["t"]["unit"], "s");
         let arrow_meta = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
             std::fs::File::open(&path).unwrap(),
         )

@@ -163,6 +163,45 @@ pub enum ModelError {
     Diverged { time: f64, reason: String },
     /// The wall-time budget ran out at simulated `time`.
     TimedOut { time: f64 },
+    /// `error`, with the channels recorded up to it (issue 36 item 3): the
+    /// trace of a diverged or timed-out cycle, which `simulate --out` and
+    /// `run --timeseries` write, flagged by the cycle's status.
+    Traced {
+        /// What ended the cycle.
+        error: Box<ModelError>,
+        /// The channels up to the failure.
+        recording: Box<super::recorder::Recording>,
+    },
+}
+
+impl ModelError {
+    /// `self` carrying `recording`, the channels recorded up to it (an
+    /// error already traced keeps its own).
+    pub fn with_trace(self, recording: super::recorder::Recording) -> Self {
+        match self {
+            ModelError::Traced { .. } => self,
+            error => ModelError::Traced {
+                error: Box::new(error),
+                recording: Box::new(recording),
+            },
+        }
+    }
+
+    /// What ended the cycle, without its trace.
+    pub fn cause(&self) -> &ModelError {
+        match self {
+            ModelError::Traced { error, .. } => error.cause(),
+            e => e,
+        }
+    }
+
+    /// The channels recorded up to the failure, if kept.
+    pub fn trace(&self) -> Option<&super::recorder::Recording> {
+        match self {
+            ModelError::Traced { recording, .. } => Some(recording),
+            _ => None,
+        }
+    }
 }
 
 impl fmt::Display for ModelError {
@@ -176,6 +215,7 @@ impl fmt::Display for ModelError {
             ModelError::TimedOut { time } => {
                 write!(f, "wall-time budget exhausted at simulated t = {time:.4} s")
             }
+            ModelError::Traced { error, .. } => write!(f, "{error}"),
         }
     }
 }

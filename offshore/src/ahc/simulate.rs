@@ -263,303 +263,312 @@ pub fn run(
         home: [tip_home.x.hypot(tip_home.z), tip_home.y],
         home_slew: slew_angle,
     };
-    for n in 0..steps {
-        let t = n as f64 * dt;
-        opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
-        let base = vessel.map(|v| v.base_state(t));
-        let tip = am.mech.point(am.tip.0, am.tip.1);
-        let payload = am.mech.point(am.payload, Vec3::ZERO);
-        let (tip_w, payload_w) = (world(&base, tip), world(&base, payload));
-        // What the motion reference unit gives: the vessel's motion carried
-        // to the tip sheave's current position as a point of the hull (the
-        // crane's own elastic motion under the rope is not the sea's, and
-        // feeding it back through the winch would close a loop over the
-        // crane's compliance).
-        let tip_rate = base
-            .as_ref()
-            .map_or(0.0, |b| world_vertical_velocity(b, tip, Vec3::ZERO));
-        let measured = sensor.sample(tip_rate, dt);
-        let drum = *drive.drum();
-        let rope_kin = am.rope.kinematics(&am.mech);
-        let rope_t = tension(
-            &prm.rope,
-            prm.payload.mass,
-            rope_kin.length,
-            rope_kin.rate,
-            drum.payout,
-            drum.payout_rate(winch),
-        );
-        // The winch's rope-speed set point: the heave feedforward when it
-        // compensates, plus the lowering onto a landing site.
-        let lowering = match &site {
-            Some(s) if t >= prm.cycle.settle_time && drum.payout < s.final_payout => {
-                prm.landing.lowering_speed
-            }
-            _ => 0.0,
-        };
-        let payout_ref = if winch_compensates { measured } else { 0.0 } + lowering;
-        let u_winch = match &drive {
-            _ if winch_braked => 0.0,
-            WinchDrive::Secondary(sw) => {
-                let speed = controller.set_point(&prm.ahc, payout_ref, drum.payout_rate(winch), dt);
-                sw.command(winch, &prm.secondary, &prm.supply, speed, rope_t)
-            }
-            WinchDrive::Valve(_) => controller.command(&prm.ahc, payout_ref, drum.payout_rate(winch), dt),
-        };
-        let pad_force = match &mut site {
-            Some(s) => {
-                s.place(&mut am.mech, base.as_ref());
-                s.force(&am.mech, &prm.landing, payload_w.y)
-            }
-            None => Vec3::ZERO,
-        };
-        let rope_state = RopeState {
-            distance: rope_kin.length,
-            distance_rate: rope_kin.rate,
-            drum,
-        };
-        ledger.add_forces(&prm.rope, prm.payload.mass, &rope_state, winch, site.as_ref(), dt);
-        // The crane's plane: outward (radial) and across it (the slew's
-        // tangential direction), base frame.
-        let (s1, c1) = slew_angle.sin_cos();
-        let (radial, across) = (Vec3::new(c1, 0.0, -s1), Vec3::new(-s1, 0.0, -c1));
-        let hanging = payload - tip;
-        let state = TipState {
-            heave_rate: measured,
-            rise: tip_w.y - tip0.y,
-            lift: tip.y - tip_controller.home[1],
-            sway: hanging.dot(radial),
-            sway_across: hanging.dot(across),
-            reach: tip.dot(radial),
-            slew_angle,
-        };
-        let u_derrick = if mode == Mode::CraneKinematic || prm.ahc.anti_sway > 0.0 {
-            let theta = am.derrick_joints.map(|j| am.mech.joint_angle(j));
-            tip_controller.commands(
-                &prm.ahc,
-                &prm.geometry,
-                [&prm.boom, &prm.jib],
-                &state,
-                mode == Mode::CraneKinematic,
-                theta,
-            )
-        } else {
-            [0.0; 2]
-        };
-        let u_slew = if prm.ahc.anti_sway > 0.0 {
-            tip_controller.slew_command(&prm.ahc, &prm.geometry, &prm.slew, &state)
-        } else {
-            0.0
-        };
-        let lengths = kin.map(|k| k.length);
-        // The sway: the payload's horizontal distance from the plumb line
-        // through the sheave (world frame).
-        let offset = {
-            let d = payload_w - tip_w;
-            [d.x, d.z]
-        };
-        let sway = offset[0].hypot(offset[1]);
-        let winch_p = drive.pressures(&prm.supply);
-        let slew_rate = am.mech.joint_rate(am.slew_joint);
-        // Each sub-system's supply flow: its own pump's delivery (seed
-        // 001 §3.5-3.7 gives the slew, the main and the elbow derrick a
-        // pressure-compensated pump each), the line's pressure where the
-        // pump holds it: the setting, or lower where the valve would draw
-        // more than the pump gives (`held_supply`), at this step's start.
-        let derrick_q = |i: usize, s: &ConstantPressureSupply| {
-            let x = lengths[i] - l_min[i];
-            let c = PcCircuit {
-                supply: s,
-                ..circuits[i]
-            };
-            c.flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
-                .dcv
-                .q_p
-        };
-        let slew_q = |s: &ConstantPressureSupply| {
-            let c = SlewCircuit { supply: s, ..slew_c };
-            c.flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
-                .dcv
-                .q_p
-        };
-        let winch_q = |s: &ConstantPressureSupply| drive.supply_flow(&WinchCircuit { supply: s, ..winch_c });
-        let held = [
-            held_supply(&prm.supply, |s| derrick_q(0, s)),
-            held_supply(&prm.supply, |s| derrick_q(1, s)),
-            held_supply(&prm.supply, slew_q),
-            held_supply(&prm.supply, winch_q),
-        ];
-        let pump_q = held.each_ref().map(|h| h.2);
-        let winch_q = pump_q[3];
-        let secondary_cut = matches!(&drive, WinchDrive::Secondary(sw) if sw.saturated);
-        let pump_saturated = held.iter().any(|h| h.1) || secondary_cut;
-        if rec.due(t) {
-            let mut row = [0.0; Ch::Count as usize];
-            if let Some((s, v)) = sea {
-                row[Ch::WAVE_ELEVATION as usize] = s.elevation(t);
-                row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
-            }
-            row[Ch::TIP_Z as usize] = tip_w.y - tip0.y;
-            row[Ch::PAYLOAD_Z as usize] = payload_w.y - payload0.y;
-            row[Ch::PAYLOAD_SWAY as usize] = sway;
-            row[Ch::ROPE_TENSION as usize] = rope_t;
-            row[Ch::PAYOUT as usize] = drum.payout;
-            row[Ch::PAYOUT_RATE as usize] = drum.payout_rate(winch);
-            row[Ch::TIP_RATE_MEASURED as usize] = measured;
-            row[Ch::U_WINCH as usize] = u_winch;
-            for (k, ch) in [Ch::P1_WINCH, Ch::P2_WINCH, Ch::P3_WINCH, Ch::P4_WINCH]
-                .into_iter()
-                .enumerate()
-            {
-                row[ch as usize] = winch_p[k];
-            }
-            row[Ch::Q_WINCH as usize] = winch_q;
-            row[Ch::P2_BOOM as usize] = axes[0].p[1];
-            row[Ch::P3_BOOM as usize] = axes[0].p[2];
-            row[Ch::P2_JIB as usize] = axes[1].p[1];
-            row[Ch::P3_JIB as usize] = axes[1].p[2];
-            row[Ch::X_BOOM as usize] = lengths[0];
-            row[Ch::X_JIB as usize] = lengths[1];
-            row[Ch::CONTACT_FORCE as usize] = pad_force.length();
-            row[Ch::SLEW_ANGLE as usize] = slew_angle;
-            row[Ch::U_SLEW as usize] = u_slew;
-            row[Ch::P2_SLEW as usize] = slew_axis.p[1];
-            row[Ch::P3_SLEW as usize] = slew_axis.p[2];
-            row[Ch::PAYLOAD_SWAY_ACROSS as usize] = state.sway_across;
-            rec.push(t, &row);
-        }
-        samples.sample(
-            t,
-            super::metrics::Sample {
-                tip_z: tip_w.y,
-                payload_z: payload_w.y,
-                sway,
-                sway_offset: offset,
-                tension: rope_t,
-                winch_flow: winch_q,
-                pump_flow: pump_q.iter().sum(),
-                // A pump delivers; flow the secondary unit pumps back (q < 0)
-                // the line takes, as the thesis's constant-pressure source
-                // does (an accumulator the seed does not give).
-                pump_load: pump_q.iter().fold(0.0_f64, |a, &q| a.max(q)) / PUMP_MAX_FLOW,
-                winch_pressure: winch_p[1].max(winch_p[2]),
-                pump_saturated,
-            },
-            dt,
-        );
-
-        // Mechanics over [t, t + dt] with the forces at t.
-        am.mech.clear_forces();
-        for i in 0..2 {
-            apply_cylinder(
-                &mut am.mech,
-                (&am.cylinders[i], &kin[i]),
-                cyls[i],
-                axes[i].chambers(),
-                lengths[i] - l_min[i],
-                am.derrick_joints[i],
-                prm.fluid.bulk_modulus,
+    // The step loop, so that a failure keeps the channels recorded up to
+    // it (ModelError::with_trace; issue 36 item 3).
+    let stepped = (|| -> Result<(), ModelError> {
+        for n in 0..steps {
+            let t = n as f64 * dt;
+            opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
+            let base = vessel.map(|v| v.base_state(t));
+            let tip = am.mech.point(am.tip.0, am.tip.1);
+            let payload = am.mech.point(am.payload, Vec3::ZERO);
+            let (tip_w, payload_w) = (world(&base, tip), world(&base, payload));
+            // What the motion reference unit gives: the vessel's motion carried
+            // to the tip sheave's current position as a point of the hull (the
+            // crane's own elastic motion under the rope is not the sea's, and
+            // feeding it back through the winch would close a loop over the
+            // crane's compliance).
+            let tip_rate = base
+                .as_ref()
+                .map_or(0.0, |b| world_vertical_velocity(b, tip, Vec3::ZERO));
+            let measured = sensor.sample(tip_rate, dt);
+            let drum = *drive.drum();
+            let rope_kin = am.rope.kinematics(&am.mech);
+            let rope_t = tension(
+                &prm.rope,
+                prm.payload.mass,
+                rope_kin.length,
+                rope_kin.rate,
+                drum.payout,
+                drum.payout_rate(winch),
             );
-        }
-        let (p2s, p3s) = slew_axis.chambers();
-        am.mech
-            .add_torque(am.slew, Vec3::Y * slew::torque(&prm.slew, p2s, p3s));
-        am.rope.apply(&mut am.mech, &rope_kin, -rope_t);
-        if site.is_some() {
-            am.mech.add_force_at(am.payload, Vec3::ZERO, pad_force);
-        }
-        let base_loads = base.as_ref().map(|b| {
-            (
-                apply_base_motion(&mut am.mech, b, g_world),
-                am.mech.body_motions(),
-            )
-        });
-        am.mech.step();
-        ledger.add_step(&am.mech, base_loads.as_ref().map(|(l, m)| (&l[..], &m[..])), dt);
-        let next = am.cylinders.map(|c| c.kinematics(&am.mech));
-        let payload_speed = am.mech.body_motion(am.payload).velocity.length();
-        if !payload_speed.is_finite() || payload_speed > prm.numerics.max_velocity {
-            return Err(ModelError::Diverged {
-                time: t + dt,
-                reason: format!(
-                    "payload speed {payload_speed:.4e} m/s beyond numerics.max_velocity = {} m/s",
-                    prm.numerics.max_velocity
-                ),
+            // The winch's rope-speed set point: the heave feedforward when it
+            // compensates, plus the lowering onto a landing site.
+            let lowering = match &site {
+                Some(s) if t >= prm.cycle.settle_time && drum.payout < s.final_payout => {
+                    prm.landing.lowering_speed
+                }
+                _ => 0.0,
+            };
+            let payout_ref = if winch_compensates { measured } else { 0.0 } + lowering;
+            let u_winch = match &drive {
+                _ if winch_braked => 0.0,
+                WinchDrive::Secondary(sw) => {
+                    let speed = controller.set_point(&prm.ahc, payout_ref, drum.payout_rate(winch), dt);
+                    sw.command(winch, &prm.secondary, &prm.supply, speed, rope_t)
+                }
+                WinchDrive::Valve(_) => controller.command(&prm.ahc, payout_ref, drum.payout_rate(winch), dt),
+            };
+            let pad_force = match &mut site {
+                Some(s) => {
+                    s.place(&mut am.mech, base.as_ref());
+                    s.force(&am.mech, &prm.landing, payload_w.y)
+                }
+                None => Vec3::ZERO,
+            };
+            let rope_state = RopeState {
+                distance: rope_kin.length,
+                distance_rate: rope_kin.rate,
+                drum,
+            };
+            ledger.add_forces(&prm.rope, prm.payload.mass, &rope_state, winch, site.as_ref(), dt);
+            // The crane's plane: outward (radial) and across it (the slew's
+            // tangential direction), base frame.
+            let (s1, c1) = slew_angle.sin_cos();
+            let (radial, across) = (Vec3::new(c1, 0.0, -s1), Vec3::new(-s1, 0.0, -c1));
+            let hanging = payload - tip;
+            let state = TipState {
+                heave_rate: measured,
+                rise: tip_w.y - tip0.y,
+                lift: tip.y - tip_controller.home[1],
+                sway: hanging.dot(radial),
+                sway_across: hanging.dot(across),
+                reach: tip.dot(radial),
+                slew_angle,
+            };
+            let u_derrick = if mode == Mode::CraneKinematic || prm.ahc.anti_sway > 0.0 {
+                let theta = am.derrick_joints.map(|j| am.mech.joint_angle(j));
+                tip_controller.commands(
+                    &prm.ahc,
+                    &prm.geometry,
+                    [&prm.boom, &prm.jib],
+                    &state,
+                    mode == Mode::CraneKinematic,
+                    theta,
+                )
+            } else {
+                [0.0; 2]
+            };
+            let u_slew = if prm.ahc.anti_sway > 0.0 {
+                tip_controller.slew_command(&prm.ahc, &prm.geometry, &prm.slew, &state)
+            } else {
+                0.0
+            };
+            let lengths = kin.map(|k| k.length);
+            // The sway: the payload's horizontal distance from the plumb line
+            // through the sheave (world frame).
+            let offset = {
+                let d = payload_w - tip_w;
+                [d.x, d.z]
+            };
+            let sway = offset[0].hypot(offset[1]);
+            let winch_p = drive.pressures(&prm.supply);
+            let slew_rate = am.mech.joint_rate(am.slew_joint);
+            // Each sub-system's supply flow: its own pump's delivery (seed
+            // 001 §3.5-3.7 gives the slew, the main and the elbow derrick a
+            // pressure-compensated pump each), the line's pressure where the
+            // pump holds it: the setting, or lower where the valve would draw
+            // more than the pump gives (`held_supply`), at this step's start.
+            let derrick_q = |i: usize, s: &ConstantPressureSupply| {
+                let x = lengths[i] - l_min[i];
+                let c = PcCircuit {
+                    supply: s,
+                    ..circuits[i]
+                };
+                c.flows(&axes[i].p, axes[i].spool.position, x, kin[i].rate)
+                    .dcv
+                    .q_p
+            };
+            let slew_q = |s: &ConstantPressureSupply| {
+                let c = SlewCircuit { supply: s, ..slew_c };
+                c.flows(&slew_axis.p, slew_axis.spool.position, slew_angle, slew_rate)
+                    .dcv
+                    .q_p
+            };
+            let winch_q =
+                |s: &ConstantPressureSupply| drive.supply_flow(&WinchCircuit { supply: s, ..winch_c });
+            let held = [
+                held_supply(&prm.supply, |s| derrick_q(0, s)),
+                held_supply(&prm.supply, |s| derrick_q(1, s)),
+                held_supply(&prm.supply, slew_q),
+                held_supply(&prm.supply, winch_q),
+            ];
+            let pump_q = held.each_ref().map(|h| h.2);
+            let winch_q = pump_q[3];
+            let secondary_cut = matches!(&drive, WinchDrive::Secondary(sw) if sw.saturated);
+            let pump_saturated = held.iter().any(|h| h.1) || secondary_cut;
+            if rec.due(t) {
+                let mut row = [0.0; Ch::Count as usize];
+                if let Some((s, v)) = sea {
+                    row[Ch::WAVE_ELEVATION as usize] = s.elevation(t);
+                    row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
+                }
+                row[Ch::TIP_Z as usize] = tip_w.y - tip0.y;
+                row[Ch::PAYLOAD_Z as usize] = payload_w.y - payload0.y;
+                row[Ch::PAYLOAD_SWAY as usize] = sway;
+                row[Ch::ROPE_TENSION as usize] = rope_t;
+                row[Ch::PAYOUT as usize] = drum.payout;
+                row[Ch::PAYOUT_RATE as usize] = drum.payout_rate(winch);
+                row[Ch::TIP_RATE_MEASURED as usize] = measured;
+                row[Ch::U_WINCH as usize] = u_winch;
+                for (k, ch) in [Ch::P1_WINCH, Ch::P2_WINCH, Ch::P3_WINCH, Ch::P4_WINCH]
+                    .into_iter()
+                    .enumerate()
+                {
+                    row[ch as usize] = winch_p[k];
+                }
+                row[Ch::Q_WINCH as usize] = winch_q;
+                row[Ch::P2_BOOM as usize] = axes[0].p[1];
+                row[Ch::P3_BOOM as usize] = axes[0].p[2];
+                row[Ch::P2_JIB as usize] = axes[1].p[1];
+                row[Ch::P3_JIB as usize] = axes[1].p[2];
+                row[Ch::X_BOOM as usize] = lengths[0];
+                row[Ch::X_JIB as usize] = lengths[1];
+                row[Ch::CONTACT_FORCE as usize] = pad_force.length();
+                row[Ch::SLEW_ANGLE as usize] = slew_angle;
+                row[Ch::U_SLEW as usize] = u_slew;
+                row[Ch::P2_SLEW as usize] = slew_axis.p[1];
+                row[Ch::P3_SLEW as usize] = slew_axis.p[2];
+                row[Ch::PAYLOAD_SWAY_ACROSS as usize] = state.sway_across;
+                rec.push(t, &row);
+            }
+            samples.sample(
+                t,
+                super::metrics::Sample {
+                    tip_z: tip_w.y,
+                    payload_z: payload_w.y,
+                    sway,
+                    sway_offset: offset,
+                    tension: rope_t,
+                    winch_flow: winch_q,
+                    pump_flow: pump_q.iter().sum(),
+                    // A pump delivers; flow the secondary unit pumps back (q < 0)
+                    // the line takes, as the thesis's constant-pressure source
+                    // does (an accumulator the seed does not give).
+                    pump_load: pump_q.iter().fold(0.0_f64, |a, &q| a.max(q)) / PUMP_MAX_FLOW,
+                    winch_pressure: winch_p[1].max(winch_p[2]),
+                    pump_saturated,
+                },
+                dt,
+            );
+
+            // Mechanics over [t, t + dt] with the forces at t.
+            am.mech.clear_forces();
+            for i in 0..2 {
+                apply_cylinder(
+                    &mut am.mech,
+                    (&am.cylinders[i], &kin[i]),
+                    cyls[i],
+                    axes[i].chambers(),
+                    lengths[i] - l_min[i],
+                    am.derrick_joints[i],
+                    prm.fluid.bulk_modulus,
+                );
+            }
+            let (p2s, p3s) = slew_axis.chambers();
+            am.mech
+                .add_torque(am.slew, Vec3::Y * slew::torque(&prm.slew, p2s, p3s));
+            am.rope.apply(&mut am.mech, &rope_kin, -rope_t);
+            if site.is_some() {
+                am.mech.add_force_at(am.payload, Vec3::ZERO, pad_force);
+            }
+            let base_loads = base.as_ref().map(|b| {
+                (
+                    apply_base_motion(&mut am.mech, b, g_world),
+                    am.mech.body_motions(),
+                )
             });
-        }
+            am.mech.step();
+            ledger.add_step(&am.mech, base_loads.as_ref().map(|(l, m)| (&l[..], &m[..])), dt);
+            let next = am.cylinders.map(|c| c.kinematics(&am.mech));
+            let payload_speed = am.mech.body_motion(am.payload).velocity.length();
+            if !payload_speed.is_finite() || payload_speed > prm.numerics.max_velocity {
+                return Err(ModelError::Diverged {
+                    time: t + dt,
+                    reason: format!(
+                        "payload speed {payload_speed:.4e} m/s beyond numerics.max_velocity = {} m/s",
+                        prm.numerics.max_velocity
+                    ),
+                });
+            }
 
-        // The hydraulics along the motion just taken; the winch with the
-        // payload's distance frozen at its new value.
-        let mut ok = true;
-        for i in 0..2 {
-            let dx = next[i].length - lengths[i];
-            let c = PcCircuit {
-                supply: &held[i].0,
-                ..circuits[i]
+            // The hydraulics along the motion just taken; the winch with the
+            // payload's distance frozen at its new value.
+            let mut ok = true;
+            for i in 0..2 {
+                let dx = next[i].length - lengths[i];
+                let c = PcCircuit {
+                    supply: &held[i].0,
+                    ..circuits[i]
+                };
+                ok &= axes[i].step(
+                    &c,
+                    u_derrick[i],
+                    lengths[i] - l_min[i],
+                    dx / dt,
+                    pv,
+                    held[i].0.pressure,
+                    pt,
+                );
+            }
+            let slew_next = am.mech.joint_angle(am.slew_joint);
+            let turned = (slew_next - slew_angle + PI).rem_euclid(2.0 * PI) - PI;
+            let c = SlewCircuit {
+                supply: &held[2].0,
+                ..slew_c
             };
-            ok &= axes[i].step(
-                &c,
-                u_derrick[i],
-                lengths[i] - l_min[i],
-                dx / dt,
-                pv,
-                held[i].0.pressure,
-                pt,
-            );
-        }
-        let slew_next = am.mech.joint_angle(am.slew_joint);
-        let turned = (slew_next - slew_angle + PI).rem_euclid(2.0 * PI) - PI;
-        let c = SlewCircuit {
-            supply: &held[2].0,
-            ..slew_c
-        };
-        ok &= slew_axis.step(&c, u_slew, slew_angle, turned / dt, pv, held[2].0.pressure, pt);
-        slew_angle = slew_next;
-        let rope_next = am.rope.kinematics(&am.mech);
-        let rope_next = RopePath::between(rope_kin.length, rope_next.length, dt);
-        match &mut drive {
-            WinchDrive::Valve(a) => {
-                ok &= a.step(
-                    &WinchCircuit {
-                        supply: &held[3].0,
-                        ..winch_c
-                    },
+            ok &= slew_axis.step(&c, u_slew, slew_angle, turned / dt, pv, held[2].0.pressure, pt);
+            slew_angle = slew_next;
+            let rope_next = am.rope.kinematics(&am.mech);
+            let rope_next = RopePath::between(rope_kin.length, rope_next.length, dt);
+            match &mut drive {
+                WinchDrive::Valve(a) => {
+                    ok &= a.step(
+                        &WinchCircuit {
+                            supply: &held[3].0,
+                            ..winch_c
+                        },
+                        u_winch,
+                        rope_next,
+                        &prm.rope,
+                        prm.payload.mass,
+                        pv,
+                        winch_braked,
+                    );
+                }
+                WinchDrive::Secondary(sw) => sw.step(
+                    winch,
+                    &prm.secondary,
+                    &prm.supply,
                     u_winch,
                     rope_next,
                     &prm.rope,
                     prm.payload.mass,
-                    pv,
-                    winch_braked,
-                );
+                    PUMP_MAX_FLOW,
+                ),
             }
-            WinchDrive::Secondary(sw) => sw.step(
-                winch,
-                &prm.secondary,
-                &prm.supply,
-                u_winch,
-                rope_next,
-                &prm.rope,
-                prm.payload.mass,
-                PUMP_MAX_FLOW,
-            ),
+            if !ok {
+                return Err(ModelError::Diverged {
+                    time: t,
+                    reason: "singular hydraulic Jacobian".into(),
+                });
+            }
+            crate::check_pressures(
+                &[
+                    ("boom", &axes[0].p[..]),
+                    ("jib", &axes[1].p[..]),
+                    ("slew", &slew_axis.p[..]),
+                    ("winch", &drive.pressures(&prm.supply)[..]),
+                ],
+                prm.numerics.max_pressure,
+                t + dt,
+            )?;
+            kin = next;
         }
-        if !ok {
-            return Err(ModelError::Diverged {
-                time: t,
-                reason: "singular hydraulic Jacobian".into(),
-            });
-        }
-        crate::check_pressures(
-            &[
-                ("boom", &axes[0].p[..]),
-                ("jib", &axes[1].p[..]),
-                ("slew", &slew_axis.p[..]),
-                ("winch", &drive.pressures(&prm.supply)[..]),
-            ],
-            prm.numerics.max_pressure,
-            t + dt,
-        )?;
-        kin = next;
+        Ok(())
+    })();
+    if let Err(e) = stepped {
+        return Err(e.with_trace(rec.finish()));
     }
     let winch_energy = drive.energy();
     let axes_energy = [&axes[0].energy, &axes[1].energy, &slew_axis.energy];

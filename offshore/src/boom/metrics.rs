@@ -207,6 +207,26 @@ pub fn ledger(acc: &Accumulators, mech: &Mechanism) -> EnergyLedger {
     }
 }
 
+/// What the ledger term `name` of [`ledger`] is (`cranesim metrics boom`;
+/// issue 36 item 6: each term says where its energy goes). The DCV's edges
+/// and compensator are paper III eqs. 3-6, the CBV eq. 10, the friction
+/// eq. 8, the chambers' compression eq. 7.
+fn ledger_term_doc(name: &str) -> &'static str {
+    match name {
+        "loss_compensator" => "ledger, dissipated: throttling across the DCV's pressure compensator (supply to the compensated inlet)",
+        "loss_metering" => "ledger, dissipated: throttling across the DCV's meter-in edge (P to A or B)",
+        "loss_return" => "ledger, dissipated: throttling across the DCV's meter-out edge (A or B to tank)",
+        "loss_cbv" => "ledger, dissipated: throttling across the counterbalance valve (lowering, and its check on lifting)",
+        "loss_leakage" => "ledger, dissipated: internal leakage across the piston, Q_leak (p2 - p3)",
+        "friction_loss" => "ledger, dissipated: cylinder friction (Coulomb, Stribeck and viscous), F_f x_dot",
+        "end_stop_loss" => "ledger, dissipated: damping of the cylinder's end-stop contacts",
+        "potential_energy_change" => "ledger, stored: boom and payload potential energy, end minus start",
+        "kinetic_energy_change" => "ledger, stored: kinetic energy of the multibody, end minus start",
+        "compression_energy_change" => "ledger, stored: oil compression energy in the lines and chambers, end minus start",
+        _ => "energy ledger term",
+    }
+}
+
 /// All metrics of the cycle.
 pub fn collect_metrics(
     prm: &BoomParams,
@@ -240,7 +260,7 @@ pub fn collect_metrics(
         ),
     ];
     for (name, e) in led.dissipated.iter().chain(&led.stored) {
-        out.push(m(name, *e, "J", "energy ledger term"));
+        out.push(m(name, *e, "J", ledger_term_doc(name)));
     }
     out.extend([
         m(

@@ -161,137 +161,145 @@ pub fn simulate_with(prm: &BoomParams, drive: Drive, opts: &RunOptions) -> Resul
     let mut kin = boom.cylinder.kinematics(&boom.mech);
     // The stroke rate of the step before, for the second-order rate at t.
     let mut v_before = kin.rate;
-    for n in 0..steps {
-        let t = n as f64 * dt;
-        opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
-        // kin.rate is the rate over the step just taken, v(t - dt/2) in
-        // the leapfrog's staggering.
-        let (x, v) = (kin.length - l_min, kin.rate);
-        let Command { x_ref, v_ref, u_ref } = commander.command(t, x, dt);
-        let u_valve = apply_command_deadband(u_ref, prm.dcv.command_deadband);
-        sensors.update([x, p[P1], p[P2], p[P3]], dt);
+    // The step loop, so that a failure keeps the channels recorded up to
+    // it (ModelError::with_trace; issue 36 item 3).
+    let stepped = (|| -> Result<(), ModelError> {
+        for n in 0..steps {
+            let t = n as f64 * dt;
+            opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
+            // kin.rate is the rate over the step just taken, v(t - dt/2) in
+            // the leapfrog's staggering.
+            let (x, v) = (kin.length - l_min, kin.rate);
+            let Command { x_ref, v_ref, u_ref } = commander.command(t, x, dt);
+            let u_valve = apply_command_deadband(u_ref, prm.dcv.command_deadband);
+            sensors.update([x, p[P1], p[P2], p[P3]], dt);
 
-        if rec.due(t) {
-            let f = circuit_flows(prm, &p, spool.position, x, v);
-            let fh = cyl.hydraulic_force(p[P2], p[P3]);
-            let [xs, p1s, p2s, p3s] = sensors.readings(&prm.sensors);
-            let mut row = [0.0; Ch::Count as usize];
-            row[Ch::X as usize] = xs;
-            row[Ch::V as usize] = v;
-            row[Ch::THETA as usize] = boom.mech.joint_angle(boom.joint);
-            row[Ch::P1 as usize] = p1s;
-            row[Ch::P2 as usize] = p2s;
-            row[Ch::P3 as usize] = p3s;
-            row[Ch::PC as usize] = f.dcv.p_comp;
-            row[Ch::UREF as usize] = u_ref;
-            row[Ch::USPOOL as usize] = spool.position;
-            row[Ch::XREF as usize] = x_ref;
-            row[Ch::VREF as usize] = v_ref;
-            row[Ch::QMETER as usize] = f.dcv.q_meter;
-            row[Ch::QCBV as usize] = f.cbv.q;
-            row[Ch::XICBV as usize] = f.cbv.opening;
-            row[Ch::FH as usize] = fh;
-            row[Ch::FF as usize] = cyl.friction_force(v, fh);
-            rec.push(t, &row);
-        }
-        // The CBV opening alone (paper III eq. 13), not the whole circuit.
-        windows.sample(&mut acc, t, &p, || {
-            cbv_flow(p[P1], p[P2], p[P3], &prm.cbv).opening
-        });
-        if x_ref.is_finite() {
-            acc.tracking.add(x_ref - x, dt);
-        }
-
-        // Mechanics over [t, t + dt] with the cylinder force of the pressures
-        // at t (a kick with forces at integer times, as Stormer-Verlet).
-        // The velocity-dependent forces (friction, end-stop damping) take
-        // the rate at t: second order, v(t) = (3 v(t - dt/2) - v(t - 3dt/2))/2
-        // (linear extrapolation of the half-step rates, O(dt^2)); first
-        // order, v(t - dt/2) itself, half a step late. Measured through
-        // plant (iii) at 5 ms: a planted Stribeck hump's effect on p2 is
-        // 27-31 % off in the first-order scheme (1.64 of 5.30 bar rms in
-        // the full stroke) and 15-21 % in this one.
-        let v_now = if second_order { 1.5 * v - 0.5 * v_before } else { v };
-        v_before = v;
-        let fh = cyl.hydraulic_force(p[P2], p[P3]);
-        let f_fric = cyl.friction_force(v_now, fh);
-        let f_end = cyl.end_stop_force(x, v_now);
-        boom.mech.clear_forces();
-        boom.cylinder.apply(&mut boom.mech, &kin, fh + f_fric + f_end);
-        boom.mech.step();
-        kin = boom.cylinder.kinematics(&boom.mech);
-        if !kin.rate.is_finite() || kin.rate.abs() > prm.numerics.max_velocity {
-            return Err(ModelError::Diverged {
-                time: t + dt,
-                reason: format!(
-                    "cylinder velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
-                    kin.rate, prm.numerics.max_velocity
-                ),
+            if rec.due(t) {
+                let f = circuit_flows(prm, &p, spool.position, x, v);
+                let fh = cyl.hydraulic_force(p[P2], p[P3]);
+                let [xs, p1s, p2s, p3s] = sensors.readings(&prm.sensors);
+                let mut row = [0.0; Ch::Count as usize];
+                row[Ch::X as usize] = xs;
+                row[Ch::V as usize] = v;
+                row[Ch::THETA as usize] = boom.mech.joint_angle(boom.joint);
+                row[Ch::P1 as usize] = p1s;
+                row[Ch::P2 as usize] = p2s;
+                row[Ch::P3 as usize] = p3s;
+                row[Ch::PC as usize] = f.dcv.p_comp;
+                row[Ch::UREF as usize] = u_ref;
+                row[Ch::USPOOL as usize] = spool.position;
+                row[Ch::XREF as usize] = x_ref;
+                row[Ch::VREF as usize] = v_ref;
+                row[Ch::QMETER as usize] = f.dcv.q_meter;
+                row[Ch::QCBV as usize] = f.cbv.q;
+                row[Ch::XICBV as usize] = f.cbv.opening;
+                row[Ch::FH as usize] = fh;
+                row[Ch::FF as usize] = cyl.friction_force(v, fh);
+                rec.push(t, &row);
+            }
+            // The CBV opening alone (paper III eq. 13), not the whole circuit.
+            windows.sample(&mut acc, t, &p, || {
+                cbv_flow(p[P1], p[P2], p[P3], &prm.cbv).opening
             });
-        }
-        let dx = kin.length - l_min - x;
-        acc.add_mechanics(fh, f_fric, f_end, dx);
+            if x_ref.is_finite() {
+                acc.tracking.add(x_ref - x, dt);
+            }
 
-        // Hydraulics over [t, t + dt] along the stroke the mechanics just
-        // took: volumes follow the displacement exactly (leapfrog staggering:
-        // pressures at integer times, stroke rate at half steps).
-        let v_half = dx / dt;
-        for k in 0..substeps {
-            let x_start = x + v_half * (k as f64 * h);
-            let x_end = x + v_half * ((k + 1) as f64 * h);
-            // Second order: the command at the substep's midpoint (held
-            // over the substep, the midpoint rule); first order, the
-            // command at t held over the whole step.
-            let u_valve = if second_order {
-                let t_mid = t + (k as f64 + 0.5) * h;
-                apply_command_deadband(commander.valve_command(t_mid), prm.dcv.command_deadband)
-            } else {
-                u_valve
-            };
-            let u_start = spool.position;
-            spool.step_with(u_valve, &spool_k);
-            let u = spool.position;
-            let before = p;
-            // Spool and stroke move linearly within the substep; the form
-            // (1 - s) a + s b is exact at both ends, so the first-order
-            // scheme, which takes s = 1, sees u and x_end themselves.
-            let rates = |s: f64, state: &[f64; STATES]| {
-                let lerp = |a: f64, b: f64| (1.0 - s) * a + s * b;
-                circuit_flows(prm, state, lerp(u_start, u), lerp(x_start, x_end), v_half).rates
-            };
-            if !integrator.step(&mut p, h, rates) {
-                return Err(ModelError::Diverged {
-                    time: t,
-                    reason: "singular hydraulic Jacobian".into(),
-                });
-            }
-            for (i, c) in cav.iter_mut().enumerate() {
-                p[i] = c.clamp(p[i], pv, h);
-            }
-            let f = circuit_flows(prm, &p, u, x_end, v_half);
-            acc.add_hydraulics(
-                &f,
-                &before,
-                &p,
-                h,
-                prm,
-                full_comp,
-                beta,
-                v_half * (0.5 * (p[P2] + before[P2]) * ap - 0.5 * (p[P3] + before[P3]) * aa),
-            );
-        }
-        for (i, &pi_) in p.iter().enumerate() {
-            if !pi_.is_finite() || pi_.abs() > prm.numerics.max_pressure {
-                let name = ["p1", "p2", "p3", "pc"][i];
+            // Mechanics over [t, t + dt] with the cylinder force of the pressures
+            // at t (a kick with forces at integer times, as Stormer-Verlet).
+            // The velocity-dependent forces (friction, end-stop damping) take
+            // the rate at t: second order, v(t) = (3 v(t - dt/2) - v(t - 3dt/2))/2
+            // (linear extrapolation of the half-step rates, O(dt^2)); first
+            // order, v(t - dt/2) itself, half a step late. Measured through
+            // plant (iii) at 5 ms: a planted Stribeck hump's effect on p2 is
+            // 27-31 % off in the first-order scheme (1.64 of 5.30 bar rms in
+            // the full stroke) and 15-21 % in this one.
+            let v_now = if second_order { 1.5 * v - 0.5 * v_before } else { v };
+            v_before = v;
+            let fh = cyl.hydraulic_force(p[P2], p[P3]);
+            let f_fric = cyl.friction_force(v_now, fh);
+            let f_end = cyl.end_stop_force(x, v_now);
+            boom.mech.clear_forces();
+            boom.cylinder.apply(&mut boom.mech, &kin, fh + f_fric + f_end);
+            boom.mech.step();
+            kin = boom.cylinder.kinematics(&boom.mech);
+            if !kin.rate.is_finite() || kin.rate.abs() > prm.numerics.max_velocity {
                 return Err(ModelError::Diverged {
                     time: t + dt,
                     reason: format!(
-                        "{name} = {pi_:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
-                        prm.numerics.max_pressure
+                        "cylinder velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
+                        kin.rate, prm.numerics.max_velocity
                     ),
                 });
             }
+            let dx = kin.length - l_min - x;
+            acc.add_mechanics(fh, f_fric, f_end, dx);
+
+            // Hydraulics over [t, t + dt] along the stroke the mechanics just
+            // took: volumes follow the displacement exactly (leapfrog staggering:
+            // pressures at integer times, stroke rate at half steps).
+            let v_half = dx / dt;
+            for k in 0..substeps {
+                let x_start = x + v_half * (k as f64 * h);
+                let x_end = x + v_half * ((k + 1) as f64 * h);
+                // Second order: the command at the substep's midpoint (held
+                // over the substep, the midpoint rule); first order, the
+                // command at t held over the whole step.
+                let u_valve = if second_order {
+                    let t_mid = t + (k as f64 + 0.5) * h;
+                    apply_command_deadband(commander.valve_command(t_mid), prm.dcv.command_deadband)
+                } else {
+                    u_valve
+                };
+                let u_start = spool.position;
+                spool.step_with(u_valve, &spool_k);
+                let u = spool.position;
+                let before = p;
+                // Spool and stroke move linearly within the substep; the form
+                // (1 - s) a + s b is exact at both ends, so the first-order
+                // scheme, which takes s = 1, sees u and x_end themselves.
+                let rates = |s: f64, state: &[f64; STATES]| {
+                    let lerp = |a: f64, b: f64| (1.0 - s) * a + s * b;
+                    circuit_flows(prm, state, lerp(u_start, u), lerp(x_start, x_end), v_half).rates
+                };
+                if !integrator.step(&mut p, h, rates) {
+                    return Err(ModelError::Diverged {
+                        time: t,
+                        reason: "singular hydraulic Jacobian".into(),
+                    });
+                }
+                for (i, c) in cav.iter_mut().enumerate() {
+                    p[i] = c.clamp(p[i], pv, h);
+                }
+                let f = circuit_flows(prm, &p, u, x_end, v_half);
+                acc.add_hydraulics(
+                    &f,
+                    &before,
+                    &p,
+                    h,
+                    prm,
+                    full_comp,
+                    beta,
+                    v_half * (0.5 * (p[P2] + before[P2]) * ap - 0.5 * (p[P3] + before[P3]) * aa),
+                );
+            }
+            for (i, &pi_) in p.iter().enumerate() {
+                if !pi_.is_finite() || pi_.abs() > prm.numerics.max_pressure {
+                    let name = ["p1", "p2", "p3", "pc"][i];
+                    return Err(ModelError::Diverged {
+                        time: t + dt,
+                        reason: format!(
+                            "{name} = {pi_:.4e} Pa beyond numerics.max_pressure = {:.3e} Pa",
+                            prm.numerics.max_pressure
+                        ),
+                    });
+                }
+            }
         }
+        Ok(())
+    })();
+    if let Err(e) = stepped {
+        return Err(e.with_trace(rec.finish()));
     }
     let final_stroke = kin.length - l_min;
     let metrics = collect_metrics(prm, &acc, &boom.mech, &cav, duration, final_stroke, &ff);

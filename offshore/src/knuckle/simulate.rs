@@ -279,139 +279,149 @@ fn run(
         lengths0,
         prm.cycle.start_time + prm.cycle.ramp_time,
     );
-    for n in 0..steps {
-        let t = n as f64 * dt;
-        opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
-        let lengths = kin.map(|k| k.length);
-        let mut cmd = commander.command(t, lengths, dt);
-        // The base's state and the yoke's position at t, once per step (the
-        // vessel's state sums every wave component).
-        let base_now = base.map(|b| b.state(t));
-        let tip = km.mech.point(km.yoke.0, km.yoke.1);
-        if let Some(comp) = &mut compensator {
-            let b = base_now.unwrap_or(BaseState::AT_REST);
-            let [u2, u3] = comp.commands(prm, &km, &b, dt);
-            cmd.u[1] = u2;
-            cmd.u[2] = u3;
-        }
-        if rec.due(t) {
-            let mut row = [0.0; Ch::Count as usize];
-            row[Ch::X_INNER as usize] = lengths[0];
-            row[Ch::X_INTERMEDIATE as usize] = lengths[1];
-            row[Ch::X_OUTER as usize] = lengths[2];
-            row[Ch::V_OUTER as usize] = kin[2].rate;
-            row[Ch::P1_INNER as usize] = inner.p[0];
-            row[Ch::P2_INNER as usize] = inner.p[1];
-            row[Ch::P3_INNER as usize] = inner.p[2];
-            for (k, ch) in [
-                Ch::P1_INTERMEDIATE,
-                Ch::P2_INTERMEDIATE,
-                Ch::P3_INTERMEDIATE,
-                Ch::P4_INTERMEDIATE,
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                row[ch as usize] = inter.p[k];
+    // The step loop, so that a failure keeps the channels recorded up to
+    // it (ModelError::with_trace; issue 36 item 3).
+    let stepped = (|| -> Result<(), ModelError> {
+        for n in 0..steps {
+            let t = n as f64 * dt;
+            opts.check_progress(n, t, rec.values(), Ch::Count as usize)?;
+            let lengths = kin.map(|k| k.length);
+            let mut cmd = commander.command(t, lengths, dt);
+            // The base's state and the yoke's position at t, once per step (the
+            // vessel's state sums every wave component).
+            let base_now = base.map(|b| b.state(t));
+            let tip = km.mech.point(km.yoke.0, km.yoke.1);
+            if let Some(comp) = &mut compensator {
+                let b = base_now.unwrap_or(BaseState::AT_REST);
+                let [u2, u3] = comp.commands(prm, &km, &b, dt);
+                cmd.u[1] = u2;
+                cmd.u[2] = u3;
             }
-            for (k, ch) in [Ch::P1_OUTER, Ch::P2_OUTER, Ch::P3_OUTER, Ch::P4_OUTER]
+            if rec.due(t) {
+                let mut row = [0.0; Ch::Count as usize];
+                row[Ch::X_INNER as usize] = lengths[0];
+                row[Ch::X_INTERMEDIATE as usize] = lengths[1];
+                row[Ch::X_OUTER as usize] = lengths[2];
+                row[Ch::V_OUTER as usize] = kin[2].rate;
+                row[Ch::P1_INNER as usize] = inner.p[0];
+                row[Ch::P2_INNER as usize] = inner.p[1];
+                row[Ch::P3_INNER as usize] = inner.p[2];
+                for (k, ch) in [
+                    Ch::P1_INTERMEDIATE,
+                    Ch::P2_INTERMEDIATE,
+                    Ch::P3_INTERMEDIATE,
+                    Ch::P4_INTERMEDIATE,
+                ]
                 .into_iter()
                 .enumerate()
-            {
-                row[ch as usize] = outer.p[k];
+                {
+                    row[ch as usize] = inter.p[k];
+                }
+                for (k, ch) in [Ch::P1_OUTER, Ch::P2_OUTER, Ch::P3_OUTER, Ch::P4_OUTER]
+                    .into_iter()
+                    .enumerate()
+                {
+                    row[ch as usize] = outer.p[k];
+                }
+                row[Ch::U_OUTER as usize] = cmd.u[2];
+                row[Ch::U_SPOOL_OUTER as usize] = outer.spool.position;
+                row[Ch::X_REF_OUTER as usize] = cmd.x_ref_outer;
+                let x3 = lengths[2] - l0[2];
+                let f = outer_c.flows(&outer.p, outer.spool.position, x3, kin[2].rate);
+                row[Ch::Q_CBV1_OUTER as usize] = f.cbv[0].q;
+                row[Ch::Q_CBV2_OUTER as usize] = f.cbv[1].q;
+                row[Ch::TIP_X as usize] = tip.x;
+                row[Ch::TIP_Y as usize] = tip.y;
+                if let Some((sea, v)) = vessel {
+                    row[Ch::WAVE_ELEVATION as usize] = sea.elevation(t);
+                    row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
+                }
+                if let Some(b) = &base_now {
+                    row[Ch::PAYLOAD_HEAVE as usize] = heave_of(b, tip) - heave0;
+                }
+                rec.push(t, &row);
             }
-            row[Ch::U_OUTER as usize] = cmd.u[2];
-            row[Ch::U_SPOOL_OUTER as usize] = outer.spool.position;
-            row[Ch::X_REF_OUTER as usize] = cmd.x_ref_outer;
-            let x3 = lengths[2] - l0[2];
-            let f = outer_c.flows(&outer.p, outer.spool.position, x3, kin[2].rate);
-            row[Ch::Q_CBV1_OUTER as usize] = f.cbv[0].q;
-            row[Ch::Q_CBV2_OUTER as usize] = f.cbv[1].q;
-            row[Ch::TIP_X as usize] = tip.x;
-            row[Ch::TIP_Y as usize] = tip.y;
-            if let Some((sea, v)) = vessel {
-                row[Ch::WAVE_ELEVATION as usize] = sea.elevation(t);
-                row[Ch::VESSEL_HEAVE as usize] = v.motion(t).position[0];
+            samples.sample(t, outer.chambers(), lengths, cmd.x_ref_outer);
+            match &base_now {
+                Some(b) if !holding || t >= prm.ahc.settle_time => {
+                    samples.sample_payload_heave(heave_of(b, tip))
+                }
+                _ => {}
             }
-            if let Some(b) = &base_now {
-                row[Ch::PAYLOAD_HEAVE as usize] = heave_of(b, tip) - heave0;
-            }
-            rec.push(t, &row);
-        }
-        samples.sample(t, outer.chambers(), lengths, cmd.x_ref_outer);
-        match &base_now {
-            Some(b) if !holding || t >= prm.ahc.settle_time => samples.sample_payload_heave(heave_of(b, tip)),
-            _ => {}
-        }
 
-        // Mechanics over [t, t + dt] with the cylinder forces at t.
-        km.mech.clear_forces();
-        let chambers = [inner.chambers(), inter.chambers(), outer.chambers()];
-        let mut friction_damping = [0.0; 3];
-        let mut end_zones = [JointSpringDamper::default(); 3];
-        for i in 0..3 {
-            let load = apply_cylinder(
-                &mut km.mech,
-                (&km.cylinders[i], &kin[i]),
-                cyls[i],
-                chambers[i],
-                lengths[i] - l0[i],
-                km.jib_joints[i],
-                prm.fluid.bulk_modulus,
-            );
-            friction_damping[i] = load.joint_damping;
-            end_zones[i] = load.end_zone;
-            samples.forces[i] = load.hydraulic;
-        }
-        let base_loads = base_now.map(|b| {
-            let loads = apply_base_motion(&mut km.mech, &b, g_world);
-            (loads, km.mech.body_motions())
-        });
-        km.mech.step();
-        if let Some((loads, before)) = base_loads {
-            samples.add_base_work(base_work(&loads, &before, &km.mech.body_motions(), dt));
-        }
-        let next = km.cylinders.map(|c| c.kinematics(&km.mech));
-        for (i, k) in next.iter().enumerate() {
-            if !k.rate.is_finite() || k.rate.abs() > prm.numerics.max_velocity {
+            // Mechanics over [t, t + dt] with the cylinder forces at t.
+            km.mech.clear_forces();
+            let chambers = [inner.chambers(), inter.chambers(), outer.chambers()];
+            let mut friction_damping = [0.0; 3];
+            let mut end_zones = [JointSpringDamper::default(); 3];
+            for i in 0..3 {
+                let load = apply_cylinder(
+                    &mut km.mech,
+                    (&km.cylinders[i], &kin[i]),
+                    cyls[i],
+                    chambers[i],
+                    lengths[i] - l0[i],
+                    km.jib_joints[i],
+                    prm.fluid.bulk_modulus,
+                );
+                friction_damping[i] = load.joint_damping;
+                end_zones[i] = load.end_zone;
+                samples.forces[i] = load.hydraulic;
+            }
+            let base_loads = base_now.map(|b| {
+                let loads = apply_base_motion(&mut km.mech, &b, g_world);
+                (loads, km.mech.body_motions())
+            });
+            km.mech.step();
+            if let Some((loads, before)) = base_loads {
+                samples.add_base_work(base_work(&loads, &before, &km.mech.body_motions(), dt));
+            }
+            let next = km.cylinders.map(|c| c.kinematics(&km.mech));
+            for (i, k) in next.iter().enumerate() {
+                if !k.rate.is_finite() || k.rate.abs() > prm.numerics.max_velocity {
+                    return Err(ModelError::Diverged {
+                        time: t + dt,
+                        reason: format!(
+                            "cylinder {} velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
+                            i + 1,
+                            k.rate,
+                            prm.numerics.max_velocity
+                        ),
+                    });
+                }
+            }
+            let dx = [0, 1, 2].map(|i| next[i].length - lengths[i]);
+            let rates = km.jib_joints.map(|j| km.mech.joint_rate(j));
+            let angles = km.jib_joints.map(|j| km.mech.joint_angle(j));
+            samples.add_mechanics(&km.mech, dx, dt, friction_damping, rates);
+            samples.add_end_zones(&end_zones, angles, rates, dt);
+
+            // Hydraulics over [t, t + dt] along the strokes just taken.
+            let x = [0, 1, 2].map(|i| lengths[i] - l0[i]);
+            let ok = inner.step(&inner_c, cmd.u[0], x[0], dx[0] / dt, pv, ps, pt)
+                && inter.step(&inter_c, cmd.u[1], x[1], dx[1] / dt, pv, ps, pt)
+                && outer.step(&outer_c, cmd.u[2], x[2], dx[2] / dt, pv, ps, pt);
+            if !ok {
                 return Err(ModelError::Diverged {
-                    time: t + dt,
-                    reason: format!(
-                        "cylinder {} velocity {:.4e} m/s beyond numerics.max_velocity = {} m/s",
-                        i + 1,
-                        k.rate,
-                        prm.numerics.max_velocity
-                    ),
+                    time: t,
+                    reason: "singular hydraulic Jacobian".into(),
                 });
             }
+            crate::check_pressures(
+                &[
+                    ("inner jib", &inner.p[..]),
+                    ("intermediate jib", &inter.p[..]),
+                    ("outer jib", &outer.p[..]),
+                ],
+                prm.numerics.max_pressure,
+                t + dt,
+            )?;
+            kin = next;
         }
-        let dx = [0, 1, 2].map(|i| next[i].length - lengths[i]);
-        let rates = km.jib_joints.map(|j| km.mech.joint_rate(j));
-        let angles = km.jib_joints.map(|j| km.mech.joint_angle(j));
-        samples.add_mechanics(&km.mech, dx, dt, friction_damping, rates);
-        samples.add_end_zones(&end_zones, angles, rates, dt);
-
-        // Hydraulics over [t, t + dt] along the strokes just taken.
-        let x = [0, 1, 2].map(|i| lengths[i] - l0[i]);
-        let ok = inner.step(&inner_c, cmd.u[0], x[0], dx[0] / dt, pv, ps, pt)
-            && inter.step(&inter_c, cmd.u[1], x[1], dx[1] / dt, pv, ps, pt)
-            && outer.step(&outer_c, cmd.u[2], x[2], dx[2] / dt, pv, ps, pt);
-        if !ok {
-            return Err(ModelError::Diverged {
-                time: t,
-                reason: "singular hydraulic Jacobian".into(),
-            });
-        }
-        crate::check_pressures(
-            &[
-                ("inner jib", &inner.p[..]),
-                ("intermediate jib", &inter.p[..]),
-                ("outer jib", &outer.p[..]),
-            ],
-            prm.numerics.max_pressure,
-            t + dt,
-        )?;
-        kin = next;
+        Ok(())
+    })();
+    if let Err(e) = stepped {
+        return Err(e.with_trace(rec.finish()));
     }
     let axes = [
         (inner.energy, inner.extremes, inner.cavitation_time()),

@@ -3,10 +3,12 @@
 //! / sigma_channel, sigma the sensor noise estimated from the data, so a
 //! model that explains everything but the noise has sum(r^2) ≈ N.
 
+use super::replay_cache::{ReplayCache, ReplayKey};
 use crate::measured::sanity::robust_span;
 use crate::measured::Experiment;
 use engine::sim::{Model, ReplayInput, RunOptions};
 use rayon::prelude::*;
+use std::sync::Arc;
 
 pub use crate::measured::sanity::noise_std_oscillating;
 
@@ -44,6 +46,9 @@ pub struct Evaluator<'a> {
     /// (issue 11 item 3): an override of one is a deviation common to all
     /// experiments, applied to each experiment's known value.
     pub known: Vec<(String, Deviation)>,
+    /// Replays already integrated, shared with every evaluator derived
+    /// from this one ([`ReplayCache`]).
+    cache: Arc<ReplayCache>,
 }
 
 /// How an override of a known setting applies to each experiment's value.
@@ -67,6 +72,7 @@ impl Deviation {
 }
 
 /// Simulated outputs of one experiment at the measured sample times.
+#[derive(Clone, Debug)]
 pub struct Replayed {
     /// Output series in `Evaluator::channels` order.
     pub outputs: Vec<Vec<f64>>,
@@ -129,6 +135,7 @@ impl<'a> Evaluator<'a> {
             step_fraction: 1.0,
             model_dt: model_step(model),
             known,
+            cache: Arc::default(),
         }
     }
 
@@ -184,6 +191,7 @@ impl<'a> Evaluator<'a> {
             step_fraction: self.step_fraction,
             model_dt: self.model_dt,
             known: self.known.clone(),
+            cache: self.cache.clone(),
         }
     }
 
@@ -252,14 +260,36 @@ impl<'a> Evaluator<'a> {
         if let Some(first) = initial.first_mut() {
             first.1 += self.initial_shift;
         }
+        let key = ReplayKey::new(i, &all, &initial);
+        let replayed = self
+            .cache
+            .get_or_insert(key, || self.integrate(i, &all, &initial));
+        (*replayed).clone()
+    }
+
+    /// Replays served from memory and replays integrated by this evaluator
+    /// and those derived from it.
+    pub fn replay_counts(&self) -> (usize, usize) {
+        self.cache.counts()
+    }
+
+    /// Integrates experiment `i` with the overrides `all` from `initial`.
+    fn integrate(
+        &self,
+        i: usize,
+        all: &[(String, f64)],
+        initial: &[(String, f64)],
+    ) -> Result<Replayed, String> {
+        let e = &self.experiments[i];
+        let dt = e.dt();
         let input = ReplayInput {
             dt,
             inputs: &e.inputs,
-            initial: &initial,
+            initial,
         };
         let out = self
             .model
-            .replay(&all, &input, &RunOptions::recording(Some(dt)))
+            .replay(all, &input, &RunOptions::recording(Some(dt)))
             .map_err(|e| e.to_string())?;
         let rec = &out.recording;
         let mut outputs = Vec::with_capacity(self.channels.len());

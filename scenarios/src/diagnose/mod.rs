@@ -47,6 +47,7 @@ pub mod folds;
 mod library;
 pub mod offsets;
 mod pairs;
+mod replay_cache;
 mod rival;
 pub mod sanity;
 pub mod signature;
@@ -559,6 +560,10 @@ pub(crate) fn diagnose_at_step(
         &signature,
         opts,
     );
+    let (remembered, integrated) = ev.replay_counts();
+    stages.stage(&format!(
+        "done: {integrated} replays integrated, {remembered} served from memory"
+    ));
     Ok(Diagnosis {
         estimation: est.iter().map(|&i| ev.name(i).to_string()).collect(),
         heldout: held.iter().map(|&i| ev.name(i).to_string()).collect(),
