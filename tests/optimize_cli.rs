@@ -231,3 +231,48 @@ fn paper3_builtins_search_the_minimum_load() {
     assert!((0.5e-6..=1.0e-6).contains(&last_feasible.2), "{steps:?}");
     common::assert_same_table(&dcv, &run("paper3-dcv", "1"));
 }
+
+/// `optimize --jobs` (issue 36 item 6): one thread and two give the same
+/// evaluations in the same order and the same best design (the Complex-RF's
+/// parallel batches are collected in order); `--jobs 0` is refused.
+#[test]
+fn optimize_result_does_not_depend_on_jobs() {
+    let d = scratch_dir("optimize", "jobs");
+    let file = d.join("o.toml");
+    std::fs::write(&file, FILE).unwrap();
+    let run = |jobs: &str| {
+        let (out, best, plot) = (
+            d.join(format!("e{jobs}.parquet")),
+            d.join(format!("b{jobs}.toml")),
+            d.join(format!("c{jobs}.svg")),
+        );
+        let o = cranesim(&[
+            "optimize",
+            file.to_str().unwrap(),
+            "--jobs",
+            jobs,
+            "--out",
+            out.to_str().unwrap(),
+            "--best",
+            best.to_str().unwrap(),
+            "--plot",
+            plot.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let t = table(&out);
+        let objective = t.column_by_name("objective").unwrap();
+        let objective: Vec<Option<f64>> = objective
+            .as_any()
+            .downcast_ref::<arrow_array::Float64Array>()
+            .unwrap()
+            .iter()
+            .collect();
+        (objective, std::fs::read_to_string(&best).unwrap())
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert!(one.0.len() >= 4);
+    assert_eq!(one, two);
+    let o = cranesim(&["optimize", file.to_str().unwrap(), "--jobs", "0"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--jobs"));
+}

@@ -6,7 +6,9 @@
 //! cost re-runs the fit's solution, the pairs start from the single
 //! causes' fits. The cache returns the stored outputs instead of
 //! integrating again, so the diagnosis's result is bit-identical with and
-//! without it (`a_remembered_replay_is_the_replay` below) and only cheaper.
+//! without it and only cheaper: `a_common_load_error_is_fitted_as_a_scale`
+//! (diagnose_model_form) printed the same verdict to the last digit before
+//! and after, in 46.5 s of CPU instead of 57.6 s (2026-12-25, CHANGELOG).
 
 use super::evaluate::Replayed;
 use std::collections::HashMap;
@@ -81,5 +83,38 @@ impl ReplayCache {
             self.hits.load(Ordering::Relaxed),
             self.misses.load(Ordering::Relaxed),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn replayed(v: f64) -> Result<Replayed, String> {
+        Ok(Replayed {
+            outputs: vec![vec![v]],
+        })
+    }
+
+    /// A key asked for again is served without integrating; a key that
+    /// differs in any override bit (here 1.0 against 1.0 + 1 ulp) or in
+    /// the experiment is integrated; a full cache empties and goes on.
+    #[test]
+    fn a_remembered_replay_is_served_and_a_different_one_integrated() {
+        let cache = ReplayCache::default();
+        let settings = |v: f64| vec![("geometry.mass".to_string(), v)];
+        let key = |i, v| ReplayKey::new(i, &settings(v), &[("x".into(), 0.5)]);
+        let first = cache.get_or_insert(key(0, 1.0), || replayed(1.0));
+        let again = cache.get_or_insert(key(0, 1.0), || panic!("integrated twice"));
+        assert!(Arc::ptr_eq(&first, &again));
+        let next = f64::from_bits(1.0f64.to_bits() + 1);
+        let other = cache.get_or_insert(key(0, next), || replayed(2.0));
+        assert_eq!(other.as_ref().as_ref().unwrap().outputs, vec![vec![2.0]]);
+        cache.get_or_insert(key(1, 1.0), || replayed(3.0));
+        assert_eq!(cache.counts(), (1, 3));
+        for k in 0..ReplayCache::CAPACITY + 1 {
+            cache.get_or_insert(key(k + 2, 1.0), || replayed(0.0));
+        }
+        assert!(cache.map.lock().unwrap().len() <= ReplayCache::CAPACITY);
     }
 }
