@@ -229,10 +229,14 @@ def load_results(path: str | Path) -> Results:
     path = Path(path)
     schema = read_schema(path)
     missing = [c for c in ("cycle", "status") if c not in schema.names]
+    if "t" in schema.names:
+        # A time-series file has cycle and status too (the cycle's status on
+        # each of its rows), and a time column t that a results file has not.
+        raise AnalysisError(f"{path} is not a cranesim results file: it has a time column t "
+                            "(a time-series file? pass it with --timeseries)")
     if missing:
-        hint = " (a time-series file? pass it with --timeseries)" if "t" in schema.names else ""
         raise AnalysisError(f"{path} is not a cranesim results file: it has no column "
-                            f"{', '.join(missing)}{hint}")
+                            f"{', '.join(missing)}")
     meta = file_metadata(schema)
     params, metrics, notes = discover_columns(schema, meta)
     df = pl.read_parquet(path)
@@ -251,6 +255,7 @@ def load_timeseries(path: str | Path) -> Timeseries:
     missing = [c for c in ("cycle", "t") if c not in schema.names]
     if missing:
         hint = " (a results file? pass it as the first argument)" if "status" in schema.names else ""
+        # (A results file has status but no t; a time-series file has both.)
         raise AnalysisError(f"{path} is not a cranesim timeseries file: it has no column "
                             f"{', '.join(missing)}{hint}")
     return Timeseries(path=path, df=pl.read_parquet(path), units=field_metadata(schema, "unit"))
