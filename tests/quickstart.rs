@@ -68,11 +68,15 @@ fn the_readme_quickstart_runs_as_written() {
     let sql = get("sql");
     let sql: String = sql
         .lines()
-        .filter(|l| !l.trim_start().starts_with("--"))
+        .map(|l| l.split("--").next().unwrap())
         .collect::<Vec<_>>()
         .join(" ");
+    // Two statements: the counts per status, then the units' JSON.
+    let statements: Vec<&str> = sql.split(';').map(str::trim).filter(|s| !s.is_empty()).collect();
+    assert_eq!(statements.len(), 2, "{sql}");
+    let (counts, units) = (statements[0], statements[1]);
     let script = format!(
-        "{}\nassert units['supply_energy'] == 'J', units.get('supply_energy')\nimport duckdb\nrows = duckdb.sql({sql:?}).fetchall()\nassert any(r[0] == 'ok' and r[1] > 0 for r in rows), rows\nprint('quickstart ok', len(df), rows)\n",
+        "{}\nassert units['supply_energy'] == 'J', units.get('supply_energy')\nimport duckdb, json\nrows = duckdb.sql({counts:?}).fetchall()\nassert any(r[0] == 'ok' and r[1] > 0 for r in rows), rows\nkv = duckdb.sql({units:?}).fetchall()[0][0]\nkv = json.loads(kv.decode() if isinstance(kv, bytes) else kv)\nassert kv['p_max']['unit'] == 'Pa' and kv == columns, kv['p_max']\nprint('quickstart ok', len(df), rows)\n",
         get("python")
     );
     let o = Command::new("python3")
