@@ -5,10 +5,31 @@ use scenarios::analysis::compare::{Comparison, Method};
 use scenarios::analysis::results_file::ResultsFile;
 use std::path::Path;
 
+/// Whether `a` and `b` are one file: the same path once resolved, or two
+/// copies with the same bytes.
+fn same_file(a: &Path, b: &Path) -> bool {
+    if let (Ok(x), Ok(y)) = (a.canonicalize(), b.canonicalize()) {
+        if x == y {
+            return true;
+        }
+    }
+    let size = |p: &Path| std::fs::metadata(p).map(|m| m.len()).ok();
+    size(a).is_some() && size(a) == size(b) && std::fs::read(a).ok() == std::fs::read(b).ok()
+}
+
 /// Prints the comparison of `a` and `b` (warnings on stderr; `--json`: one
 /// object with the warnings in it).
 pub fn run(a: &Path, b: &Path, json: bool) -> Result<(), String> {
-    let c = Comparison::of(&ResultsFile::read(a)?, &ResultsFile::read(b)?)?;
+    let mut c = Comparison::of(&ResultsFile::read(a)?, &ResultsFile::read(b)?)?;
+    if same_file(a, b) {
+        c.warnings.insert(
+            0,
+            format!(
+                "A and B are the same file ({}): every difference is 0 by construction",
+                a.display()
+            ),
+        );
+    }
     for w in &c.warnings {
         eprintln!("warning: {w}");
     }
@@ -17,6 +38,9 @@ pub fn run(a: &Path, b: &Path, json: bool) -> Result<(), String> {
         return Ok(());
     }
     println!("A = {}\nB = {}\nmodel {}", c.a, c.b, c.model);
+    // One table per model; its heading only when there are several (a
+    // paired file), else the line above already names the model.
+    let headed = c.models.len() > 1;
     println!(
         "differences B - A with {:.0} % confidence intervals, {}: {}",
         c.level * 100.0,
@@ -31,7 +55,11 @@ pub fn run(a: &Path, b: &Path, json: bool) -> Result<(), String> {
         "95 % CI", "n",
     ]);
     for m in &c.models {
-        println!("\nmodel {}", m.model);
+        if headed {
+            println!("\nmodel {}", m.model);
+        } else {
+            println!();
+        }
         let rows: Vec<Vec<String>> = m
             .metrics
             .iter()

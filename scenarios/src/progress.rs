@@ -1,7 +1,7 @@
 //! Progress of a batch: a bar with cycles/s and ETA on a terminal, a plain
 //! line every few seconds otherwise (logs, CI), and nothing with `quiet`.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
@@ -28,9 +28,26 @@ impl Progress {
             let b = ProgressBar::new(total);
             b.set_style(
                 ProgressStyle::with_template(
-                    "{elapsed_precise} [{wide_bar}] {pos}/{len} cycles  {per_sec}  ETA {eta}",
+                    "{elapsed_precise} [{wide_bar}] {pos}/{len} cycles  {rate}  ETA {eta_or_dash}",
                 )
-                .expect("valid template"),
+                .expect("valid template")
+                // "12.3 cycles/s", not indicatif's "12.3456/s"; and no
+                // rate or ETA before the first cycle of this run is done
+                // (it would read "0s").
+                .with_key("rate", move |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                    if s.pos() > already {
+                        let _ = write!(w, "{:.1} cycles/s", s.per_sec());
+                    } else {
+                        let _ = write!(w, "- cycles/s");
+                    }
+                })
+                .with_key("eta_or_dash", move |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                    if s.pos() > already {
+                        let _ = write!(w, "{}", indicatif::HumanDuration(s.eta()));
+                    } else {
+                        let _ = write!(w, "-");
+                    }
+                }),
             );
             b.set_position(already);
             b.reset_eta();

@@ -96,19 +96,29 @@ impl Split {
                     .chain(&file.metrics)
                     .find(|c| c.name == column)
                     .ok_or_else(|| {
-                        let names: Vec<&str> = ["model", "status"]
+                        // Only the columns a split accepts (at most
+                        // MAX_GROUPS values), nearest first if one is close.
+                        let names: Vec<String> = ["model", "status"]
                             .into_iter()
-                            .chain(file.parameters.iter().chain(&file.fixed).map(|c| c.name.as_str()))
+                            .map(String::from)
+                            .chain(
+                                file.parameters
+                                    .iter()
+                                    .chain(&file.fixed)
+                                    .filter(|c| distinct(&c.values).len() <= MAX_GROUPS)
+                                    .map(|c| c.name.clone()),
+                            )
                             .collect();
+                        let hint = engine::params::nearest(column, &names)
+                            .map(|n| format!("did you mean `{n}`? "))
+                            .unwrap_or_default();
                         format!(
-                            "--by {column}: no such column in {}; it can split by {}",
+                            "--by {column}: no such column in {}; {hint}it can split by {}",
                             file.path.display(),
                             names.join(", ")
                         )
                     })?;
-                let mut values: Vec<f64> = col.values.clone();
-                values.sort_by(f64::total_cmp);
-                values.dedup_by(|a, b| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+                let values = distinct(&col.values);
                 if values.len() > MAX_GROUPS {
                     return Err(format!(
                         "--by {column}: {} distinct values; a split takes a column of at most {MAX_GROUPS} values (a choice or grid parameter, or `model`)",
@@ -249,4 +259,12 @@ mod tests {
             .unwrap_err()
             .contains("model, status, cbv.psi"));
     }
+}
+
+/// The distinct values of `values`, sorted (NaN counted once).
+fn distinct(values: &[f64]) -> Vec<f64> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+    v
 }
