@@ -172,13 +172,24 @@ fn compare_pairs_by_cycle_when_seed_and_cycles_agree() {
         m["difference"]["high"].as_f64().unwrap(),
     );
     assert!(lo < est && est < hi);
-    // The text form says which method it used.
+    // The text form says which method it used, and names the one model
+    // once (it printed "model boom" twice).
     let o = cranesim(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
     let out = text(&o.stdout);
     assert!(
         out.contains("paired by cycle") && out.contains("95 % CI"),
         "{out}"
     );
+    assert_eq!(out.matches("model boom").count(), 1, "{out}");
+    assert!(!text(&o.stderr).contains("same file"));
+    // A file compared with itself, or with a copy, is warned of.
+    let copy = d.join("copy.parquet");
+    std::fs::copy(&a, &copy).unwrap();
+    for other in [&a, &copy] {
+        let o = cranesim(&["compare", a.to_str().unwrap(), other.to_str().unwrap()]);
+        assert!(o.status.success());
+        assert!(text(&o.stderr).contains("warning: A and B are the same file"), "{}", text(&o.stderr));
+    }
 }
 
 #[test]
