@@ -188,7 +188,11 @@ fn compare_pairs_by_cycle_when_seed_and_cycles_agree() {
     for other in [&a, &copy] {
         let o = cranesim(&["compare", a.to_str().unwrap(), other.to_str().unwrap()]);
         assert!(o.status.success());
-        assert!(text(&o.stderr).contains("warning: A and B are the same file"), "{}", text(&o.stderr));
+        assert!(
+            text(&o.stderr).contains("warning: A and B are the same file"),
+            "{}",
+            text(&o.stderr)
+        );
     }
 }
 

@@ -467,7 +467,10 @@ fn report_refuses_bad_requests_and_writes_nothing() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("did you mean `cbv.psi`?"), "{err}");
-    assert!(!err.contains("geometry.mass"), "a continuous column offered: {err}");
+    assert!(
+        !err.contains("geometry.mass"),
+        "a continuous column offered: {err}"
+    );
     // Wrong output names and an existing output.
     let o = cranesim(&["report", s(&res), "--out", s(&d.join("x.parquet"))]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("the report is HTML"));

@@ -51,9 +51,10 @@ def test_simulate_gives_the_cli_numbers(tmp_path):
     want = json.loads(cli("simulate", "boom", *args, "--json", "--out", str(ts_file)).stdout)
     sim = cranesim.simulate("boom", set=set_)
     row = sim.metrics.to_pylist()[0]
-    units = want.pop("units")
-    assert _reasons(row.pop("undefined_metrics")) == want.pop("undefined_metrics")
-    assert row == want  # floats equal bit for bit (JSON round-trips f64)
+    units = want["units"]
+    assert _reasons(row.pop("undefined_metrics")) == want["undefined_metrics"]
+    assert want["model"] == "boom"
+    assert row == want["metrics"]  # floats equal bit for bit (JSON round-trips f64)
     for name, unit in units.items():
         assert sim.metrics.schema.field(name).metadata[b"unit"] == unit.encode()
     assert sim.timeseries.equals(pq.read_table(ts_file))
@@ -65,11 +66,10 @@ def test_simulate_with_a_preset_and_an_absent_metric():
     want = json.loads(
         cli("simulate", "ahc", "--preset", "uncompensated", "--set", "cycle.duration=15", "--json").stdout
     )
-    want.pop("units")
     got = cranesim.simulate("ahc", preset="uncompensated", set={"cycle.duration": 15}).metrics.to_pylist()[0]
     reasons = _reasons(got.pop("undefined_metrics"))
-    assert reasons == want.pop("undefined_metrics")
-    assert got == want
+    assert reasons == want["undefined_metrics"]
+    assert got == want["metrics"]
     assert got["sway_decay_time"] is None and "sway_decay_time" in reasons
 
 

@@ -41,13 +41,16 @@ impl Progress {
                         let _ = write!(w, "- cycles/s");
                     }
                 })
-                .with_key("eta_or_dash", move |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-                    if s.pos() > already {
-                        let _ = write!(w, "{}", indicatif::HumanDuration(s.eta()));
-                    } else {
-                        let _ = write!(w, "-");
-                    }
-                }),
+                .with_key(
+                    "eta_or_dash",
+                    move |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                        if s.pos() > already {
+                            let _ = write!(w, "{}", indicatif::HumanDuration(s.eta()));
+                        } else {
+                            let _ = write!(w, "-");
+                        }
+                    },
+                ),
             );
             b.set_position(already);
             b.reset_eta();
