@@ -193,6 +193,14 @@ impl Split {
     }
 }
 
+/// The distinct values of `values`, sorted (NaN counted once).
+fn distinct(values: &[f64]) -> Vec<f64> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+    v
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -259,12 +267,4 @@ mod tests {
             .unwrap_err()
             .contains("model, status, cbv.psi"));
     }
-}
-
-/// The distinct values of `values`, sorted (NaN counted once).
-fn distinct(values: &[f64]) -> Vec<f64> {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    v.dedup_by(|a, b| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
-    v
 }
