@@ -135,7 +135,8 @@ fn boom_robustness_report_opens_in_chromium() {
     // Scatter plots of the strongest pairs only.
     let scatter = section_of(&html, "id=\"scatter\"").matches("<svg").count();
     assert!((1..=MAX_SCATTER).contains(&scatter), "{scatter} scatter plots");
-    let channels = table(&ts).num_columns() - 3;
+    // The channels: every column but cycle, model, status and t.
+    let channels = table(&ts).num_columns() - 4;
     assert_eq!(
         section_of(&html, "id=\"timeseries\"").matches("<svg").count(),
         channels
