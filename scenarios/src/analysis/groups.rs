@@ -263,8 +263,14 @@ mod tests {
         assert!(Split::by(&g, "cbv.psi")
             .unwrap_err()
             .contains("13 distinct values"));
-        assert!(Split::by(&g, "nope")
+        // An unknown column: the list offers only columns a split takes
+        // (cbv.psi with 2 values, not with 13), the nearest one named.
+        assert!(Split::by(&f, "nope")
             .unwrap_err()
-            .contains("model, status, cbv.psi"));
+            .ends_with("model, status, cbv.psi"));
+        let e = Split::by(&g, "nope").unwrap_err();
+        assert!(e.ends_with("it can split by model, status"), "{e}");
+        let e = Split::by(&f, "cbv.psii").unwrap_err();
+        assert!(e.contains("did you mean `cbv.psi`?"), "{e}");
     }
 }
