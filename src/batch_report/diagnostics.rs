@@ -4,19 +4,12 @@
 //! engineering results: they say whether to trust a run, not how the
 //! designs compare.
 
-use super::classify::is_engineering;
 use super::html::Page;
 use super::Context;
-use scenarios::analysis::results_file::NumericColumn;
 
 /// Appends the section (nothing when the file has no diagnostic metric).
 pub fn section(page: &mut Page, cx: &Context) {
-    let metrics: Vec<&NumericColumn> = cx
-        .metrics
-        .iter()
-        .copied()
-        .filter(|m| !is_engineering(&m.name))
-        .collect();
+    let metrics = cx.metrics_of_kind(false);
     if metrics.is_empty() {
         return;
     }

@@ -6,7 +6,6 @@
 //! well away from zero ([`relative_is_meaningful`]), in the metric's own
 //! display unit otherwise (one small axis per metric).
 
-use super::classify::is_engineering;
 use super::html::{figure, fmt, table, Cell, Page};
 use super::scale::Scale;
 use super::spread::{of_metric, Spread};
@@ -146,12 +145,7 @@ fn difference_table(page: &mut Page, cx: &Context, g: usize, rows: &[Row]) {
 pub fn section(page: &mut Page, cx: &Context) {
     page.section("differences", "Differences between groups");
     method_note(page, cx);
-    let metrics: Vec<&NumericColumn> = cx
-        .metrics
-        .iter()
-        .copied()
-        .filter(|m| is_engineering(&m.name))
-        .collect();
+    let metrics = cx.metrics_of_kind(true);
     let reference = &cx.split.groups[0].label;
     for g in 1..cx.split.groups.len() {
         let label = &cx.split.groups[g].label;

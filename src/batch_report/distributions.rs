@@ -6,7 +6,6 @@
 //! metrics constant over the ok cycles or without values are named in one
 //! line, not plotted.
 
-use super::classify::is_engineering;
 use super::html::{figure, fmt, table, Cell, Page};
 use super::scale::Scale;
 use super::spread::{of_metric, Spread};
@@ -55,12 +54,7 @@ pub fn legend(cx: &Context) -> String {
 /// Appends the section of the engineering metrics.
 pub fn section(page: &mut Page, cx: &Context) {
     page.section("metrics", "Metric distributions");
-    let metrics: Vec<&NumericColumn> = cx
-        .metrics
-        .iter()
-        .copied()
-        .filter(|m| is_engineering(&m.name))
-        .collect();
+    let metrics = cx.metrics_of_kind(true);
     body(page, cx, &metrics, "metric-figs");
 }
 

@@ -90,7 +90,17 @@ pub struct Context<'a> {
     pub max_points: usize,
 }
 
-impl Context<'_> {
+impl<'a> Context<'a> {
+    /// The reported metrics that are engineering results, or (`false`) the
+    /// solver diagnostics ([`classify::is_engineering`]), in file order.
+    pub fn metrics_of_kind(&self, engineering: bool) -> Vec<&'a NumericColumn> {
+        self.metrics
+            .iter()
+            .copied()
+            .filter(|m| classify::is_engineering(&m.name) == engineering)
+            .collect()
+    }
+
     /// The rows of group `g` that are ok with a finite `values`.
     pub fn ok_rows(&self, g: usize, values: &[f64]) -> Vec<usize> {
         self.split.groups[g]
