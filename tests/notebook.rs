@@ -13,21 +13,39 @@ fn python() -> String {
     std::env::var("PYTHON").unwrap_or_else(|_| "python3".into())
 }
 
-#[test]
-fn analysis_script_and_notebook_run_on_a_fresh_batch() {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let d = std::env::temp_dir().join(format!("cranesim-notebook-{}", std::process::id()));
+/// A new scratch directory `{prefix}-{pid}` and `cycles` cycles of
+/// `scenario` run into it: (directory, results file, time-series file),
+/// named `files`.
+fn fresh_batch(
+    prefix: &str,
+    scenario: &str,
+    cycles: &str,
+    files: (&str, &str),
+) -> (std::path::PathBuf, std::path::PathBuf, std::path::PathBuf) {
+    let d = std::env::temp_dir().join(format!("{prefix}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    let (res, ts) = (d.join("results.parquet"), d.join("ts.parquet"));
+    let (res, ts) = (d.join(files.0), d.join(files.1));
     let o = Command::new(env!("CARGO_BIN_EXE_cranesim"))
-        .args(["run", "boom-robustness", "--cycles", "32", "--quiet", "--out"])
+        .args(["run", scenario, "--cycles", cycles, "--quiet", "--out"])
         .arg(&res)
         .arg("--timeseries")
         .arg(&ts)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (d, res, ts)
+}
+
+#[test]
+fn analysis_script_and_notebook_run_on_a_fresh_batch() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let (d, res, ts) = fresh_batch(
+        "cranesim-notebook",
+        "boom-robustness",
+        "32",
+        ("results.parquet", "ts.parquet"),
+    );
     let check = Command::new(python())
         .args(["-c", "import polars, pyarrow, matplotlib, nbclient, ipykernel"])
         .output();
@@ -140,18 +158,12 @@ fn assert_figure_set(dir: &std::path::Path) {
 #[test]
 fn analysis_script_and_notebook_split_a_paired_file() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let d = std::env::temp_dir().join(format!("cranesim-notebook-paired-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    let (res, ts) = (d.join("h.parquet"), d.join("hts.parquet"));
-    let o = Command::new(env!("CARGO_BIN_EXE_cranesim"))
-        .args(["run", "harvester-compare", "--cycles", "4", "--quiet", "--out"])
-        .arg(&res)
-        .arg("--timeseries")
-        .arg(&ts)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (d, res, ts) = fresh_batch(
+        "cranesim-notebook-paired",
+        "harvester-compare",
+        "4",
+        ("h.parquet", "hts.parquet"),
+    );
     let plots = d.join("plots");
     let o = Command::new(python())
         .arg(format!("{root}/examples/analysis.py"))
