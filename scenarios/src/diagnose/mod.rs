@@ -275,18 +275,62 @@ pub fn diagnose(
     settings: Vec<Vec<(String, f64)>>,
     opts: &DiagnoseOptions,
 ) -> Result<Diagnosis, String> {
-    let first = diagnose_at_step(model, experiments, settings.clone(), opts, 1.0)?;
+    let first = diagnose_at_step(model, experiments, settings.clone(), opts, StepRun::OWN)?
+        .expect("a whole diagnosis is always finished");
     step::rejudge_at_half_step(model, experiments, settings, opts, first)
 }
 
-/// [`diagnose`] with the model's mechanical step multiplied by `step_fraction`.
+/// What a caller of [`diagnose_at_step`] needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Wanted {
+    /// The whole diagnosis, whatever its verdict.
+    Diagnosis,
+    /// Only a diagnosis that names a cause (the halved-step rejudge keeps
+    /// nothing else, [`step::rejudge_at_half_step`]): once the single
+    /// causes are judged and none is relevant, no cause can be named (a
+    /// pair names its second cause only beside a relevant first), so the
+    /// pairs, sensor offsets, signature and step refit are not computed
+    /// and the answer is `None`. The verdicts are those of the whole run.
+    OnlyIfNamed,
+}
+
+/// How [`diagnose_at_step`] runs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepRun<'a> {
+    /// Factor on the model's mechanical step `numerics.dt` (1: its own).
+    pub step_fraction: f64,
+    /// What the caller keeps.
+    pub wanted: Wanted,
+    /// The same causes fitted to the same data at another step: each
+    /// single cause found here starts from its fitted values, without the
+    /// coarse scan ([`fitting::fit`]); empty: every cause scans from its
+    /// declared start.
+    pub warm: &'a [CauseResult],
+}
+
+impl StepRun<'_> {
+    /// The model's own step, the whole diagnosis, every cause scanned.
+    pub const OWN: StepRun<'static> = StepRun {
+        step_fraction: 1.0,
+        wanted: Wanted::Diagnosis,
+        warm: &[],
+    };
+}
+
+/// [`diagnose`] at the step and with the starts of `run`; `None` only for
+/// [`Wanted::OnlyIfNamed`] when nothing can be named.
 pub(crate) fn diagnose_at_step(
     model: &dyn Model,
     experiments: &[Experiment],
     settings: Vec<Vec<(String, f64)>>,
     opts: &DiagnoseOptions,
-    step_fraction: f64,
-) -> Result<Diagnosis, String> {
+    run: StepRun,
+) -> Result<Option<Diagnosis>, String> {
+    let StepRun {
+        step_fraction,
+        wanted,
+        warm,
+    } = run;
     if experiments.is_empty() {
         return Err("no experiments to diagnose".into());
     }
@@ -409,8 +453,18 @@ pub(crate) fn diagnose_at_step(
         .par_iter()
         .map(|c| {
             let pairs: Vec<(&Cause, usize)> = (0..c.params.len()).map(|i| (c, i)).collect();
-            let start = c.params.iter().map(|p| p.start).collect();
-            let r = fitter.fit(c.name.to_string(), c.description, c.signature, pairs, start, 0);
+            let (start, scan_from) = match warm.iter().find(|w| w.name == c.name) {
+                Some(w) => (w.params.iter().map(|p| p.value).collect(), c.params.len()),
+                None => (c.params.iter().map(|p| p.start).collect(), 0),
+            };
+            let r = fitter.fit(
+                c.name.to_string(),
+                c.description,
+                c.signature,
+                pairs,
+                start,
+                scan_from,
+            );
             stages.item(c.name, causes.len());
             r
         })
@@ -422,6 +476,10 @@ pub(crate) fn diagnose_at_step(
         fitter.judge(r, allowed_single, 0);
     }
     warnings.extend(rival::demote_outexplained(&mut results, n_held, opts));
+    if wanted == Wanted::OnlyIfNamed && !results.iter().any(|r| r.relevant) {
+        stages.stage("no single cause relevant: none can be named");
+        return Ok(None);
+    }
     let rank = |a: &CauseResult, b: &CauseResult| {
         b.relevant
             .cmp(&a.relevant)
@@ -564,7 +622,7 @@ pub(crate) fn diagnose_at_step(
     stages.stage(&format!(
         "done: {integrated} replays integrated, {remembered} served from memory"
     ));
-    Ok(Diagnosis {
+    Ok(Some(Diagnosis {
         estimation: est.iter().map(|&i| ev.name(i).to_string()).collect(),
         heldout: held.iter().map(|&i| ev.name(i).to_string()).collect(),
         folds: folds
@@ -588,5 +646,5 @@ pub(crate) fn diagnose_at_step(
         sensor_findings,
         final_overrides,
         warnings,
-    })
+    }))
 }

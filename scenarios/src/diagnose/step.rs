@@ -13,7 +13,8 @@ use super::evaluate::{model_step, Evaluator, STEP_PATH};
 use super::fitting::{fit, sum_sq};
 use super::folds::Fold;
 use super::{
-    bound_of, cause_param, diagnose_at_step, stages, CauseResult, DiagnoseOptions, Diagnosis, VerdictKind,
+    bound_of, cause_param, diagnose_at_step, stages, CauseResult, DiagnoseOptions, Diagnosis, StepRun,
+    VerdictKind, Wanted,
 };
 use crate::measured::Experiment;
 use engine::identify::cause::{Cause, CauseParam};
@@ -31,6 +32,14 @@ use engine::sim::Model;
 /// better than the load itself) and is named alone at 2.5 ms (docs/diagnosis.md).
 /// The halved verdict carries a note, a warning and `numerics.dt` among
 /// the final overrides.
+///
+/// The halved run starts each single cause from its fit at the model's
+/// own step instead of scanning its range again (as
+/// [`allowed_at_half_step`] does): halving the step moves an optimum by
+/// the discretisation error, which is what the rejudge is about, not to
+/// another basin of the cost, and the own-step scan has already searched
+/// the range. It stops once no single cause is relevant
+/// ([`Wanted::OnlyIfNamed`]), since only a named cause replaces `first`.
 pub fn rejudge_at_half_step(
     model: &dyn Model,
     experiments: &[Experiment],
@@ -51,14 +60,19 @@ pub fn rejudge_at_half_step(
     stages::Stages::new(opts.progress).stage(&format!(
         "unexplained at the model's step ({own_step} s): the diagnosis again with the step halved"
     ));
-    let mut halved = diagnose_at_step(model, experiments, settings, opts, 0.5)?;
     // Only a named cause replaces the verdict. A halved run that merely
     // agrees is not trusted: through a plant integrated at the model's own
     // step (plant ii) a 4.9 kN Stribeck hump, whose stick-slip that step
     // does not resolve, "agreed" at half the step (fitted 139 N [0, 3e4]).
-    if halved.verdict_kind != VerdictKind::Explained {
+    let run = StepRun {
+        step_fraction: 0.5,
+        wanted: Wanted::OnlyIfNamed,
+        warm: &first.causes,
+    };
+    let halved = diagnose_at_step(model, experiments, settings, opts, run)?;
+    let Some(mut halved) = halved.filter(|h| h.verdict_kind == VerdictKind::Explained) else {
         return Ok(first);
-    }
+    };
     let dt = 0.5 * own_step;
     halved.verdict = format!(
         "{} [with the model's step halved, {}: {dt} s; at its own step, {own_step} s, the verdict was unexplained by {:.2} noise variances per sample]",
