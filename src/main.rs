@@ -90,7 +90,7 @@ enum Command {
         #[arg(long)]
         force: bool,
         /// Worker threads (default: every core); the result does not depend on it.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         jobs: Option<usize>,
     },
     /// First-order and total Sobol' indices of every metric to the scenario's varied parameters (Saltelli design).
@@ -180,11 +180,7 @@ fn main() -> ExitCode {
         Command::Params { model, json } => models::find(&model).map(|m| models::print_params(m, json)),
         Command::Metrics { model, json } => models::find(&model).map(|m| models::print_metrics(m, json)),
         Command::Channels { model, json } => models::find(&model).map(|m| models::print_channels(m, json)),
-        Command::Run(args) => match run::run(args) {
-            Ok(0) => Ok(()),
-            Ok(code) => return ExitCode::from(code),
-            Err(e) => Err(e),
-        },
+        Command::Run(args) => return finish(run::run(args)),
         Command::Show { name } => run::show(&name),
         Command::Merge { out, shards, force } => merge::run(&out, &shards, force),
         Command::Optimize {
@@ -194,12 +190,12 @@ fn main() -> ExitCode {
             plot,
             force,
             jobs,
-        } => optimize::run(&file, out, best, plot, force, jobs),
+        } => return finish(optimize::run(&file, out, best, plot, force, jobs)),
         Command::Summarize { file, json } => summarize::run(&file, json),
         Command::Operability(args) => operability::run(args),
         Command::Compare { a, b, json } => compare::run(&a, &b, json),
         Command::Report(args) => batch_report::run(args),
-        Command::Sensitivity(args) => sensitivity::run(args),
+        Command::Sensitivity(args) => return finish(sensitivity::run(args)),
         Command::Diagnose(args) => diagnose::run(args),
         Command::Causes { model, json } => models::find(&model).map(|m| diagnose::print_causes(m, json)),
         Command::Measure(args) => measure::run(args),
@@ -213,23 +209,27 @@ fn main() -> ExitCode {
             force,
             record_interval,
             json,
-        } => match simulate::run(
-            &model,
-            preset.as_deref(),
-            set_file.as_deref(),
-            &set,
-            rao_table.as_deref(),
-            out.as_deref().map(|p| (p, force)),
-            record_interval,
-            json,
-        ) {
-            Ok(0) => Ok(()),
-            Ok(code) => return ExitCode::from(code),
-            Err(e) => Err(e),
-        },
+        } => {
+            return finish(simulate::run(
+                &model,
+                preset.as_deref(),
+                set_file.as_deref(),
+                &set,
+                rao_table.as_deref(),
+                out.as_deref().map(|p| (p, force)),
+                record_interval,
+                json,
+            ))
+        }
     };
+    finish(result.map(|()| 0))
+}
+
+/// The process's exit: `code` of a command that returned one, or the
+/// error printed as one `error:` line and exit 1.
+fn finish(result: Result<u8, String>) -> ExitCode {
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(code),
         Err(msg) => {
             eprintln!("error: {msg}");
             ExitCode::FAILURE

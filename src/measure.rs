@@ -20,17 +20,20 @@ pub struct MeasureArgs {
     #[arg(long = "offset")]
     pub offsets: Vec<String>,
     /// Seed of the noise.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// Sample spacing of the data [s].
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
     pub sample_dt: f64,
     /// Mechanical step of the plant [s] (default: the model's own `numerics.dt`).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub plant_dt: Option<f64>,
     /// Output file: `.parquet` or `.csv` (by extension).
     #[arg(long)]
     pub out: PathBuf,
+    /// Overwrite an existing --out file.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Resolves `NAME=VALUE`: NAME a cause of the model (its first parameter) or a parameter path.
@@ -126,7 +129,8 @@ fn format_of(out: &Path) -> Result<Format, String> {
 /// Runs `cranesim measure`.
 pub fn run(a: MeasureArgs) -> Result<(), String> {
     let model = scenarios::models::find(&a.model)?;
-    engine::output::check_output_file(&a.out, "--out")?;
+    crate::outputs::check_outputs(&[(&a.out, "--out")], &[])?;
+    crate::outputs::check_overwrite(&a.out, "--out", a.force)?;
     let format = format_of(&a.out)?;
     let effects = a
         .effects

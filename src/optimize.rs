@@ -32,7 +32,9 @@ fn convergence_svg(r: &OptimizationResult, name: &str) -> String {
     c.finish()
 }
 
-/// `cranesim optimize FILE [--out F] [--best F] [--plot F] [--force] [--jobs J]`.
+/// `cranesim optimize FILE [--out F] [--best F] [--plot F] [--force] [--jobs J]`;
+/// returns the exit code: 0, or [`crate::run::TOO_MANY_FAILED_EXIT`] when
+/// every evaluation failed (the evaluations file is written all the same).
 pub fn run(
     file: &Path,
     out: Option<PathBuf>,
@@ -40,7 +42,7 @@ pub fn run(
     plot: Option<PathBuf>,
     force: bool,
     jobs: Option<usize>,
-) -> Result<(), String> {
+) -> Result<u8, String> {
     let jobs = match jobs {
         Some(j) => scenarios::limits::check_jobs(j)?,
         None => scenarios::limits::cores(),
@@ -69,13 +71,19 @@ pub fn run(
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}.evaluations.parquet", f.name)));
     let best = best.unwrap_or_else(|| PathBuf::from(format!("{}.best.toml", f.name)));
     let plot = plot.unwrap_or_else(|| PathBuf::from(format!("{}.convergence.svg", f.name)));
-    for p in [&out, &best, &plot] {
-        if p.exists() && !force {
-            return Err(format!(
-                "{}: the file exists; pass --force to overwrite it",
-                p.display()
-            ));
-        }
+    let outputs = [
+        (out.as_path(), "--out"),
+        (best.as_path(), "--best"),
+        (plot.as_path(), "--plot"),
+    ];
+    let inputs: Vec<(&Path, &str)> = (!origin.starts_with("built-in:"))
+        .then_some((file, "the optimisation file"))
+        .into_iter()
+        .collect();
+    crate::outputs::check_outputs(&outputs, &inputs)?;
+    crate::outputs::check_parquet_name(&out, "--out")?;
+    for (p, flag) in outputs {
+        crate::outputs::check_overwrite(p, flag, force)?;
     }
     // The Complex-RF's parallel evaluations on `jobs` threads; the
     // evaluation order, and so the result, does not depend on them.
@@ -85,6 +93,19 @@ pub fn run(
         .map_err(|e| format!("--jobs {jobs}: cannot start the worker threads: {e}"))?;
     let steps = pool.install(|| f.search(model));
     scenarios::optimize::write_evaluations(&out, &steps, &f, model, &text)?;
+    let evaluations: Vec<f64> = steps
+        .iter()
+        .flat_map(|s| s.result.history.iter().map(|(e, _)| e.f))
+        .collect();
+    if evaluations.iter().all(|f| !f.is_finite()) {
+        eprintln!(
+            "error: every one of the {} evaluations failed (a simulation error in some load case, objective +inf); no best design written; the evaluations are in {} (`cranesim simulate {}` with the file's [set] shows the error)",
+            evaluations.len(),
+            out.display(),
+            f.model
+        );
+        return Ok(crate::run::TOO_MANY_FAILED_EXIT);
+    }
     if let Some(ls) = &f.load_search {
         for s in &steps {
             println!(
@@ -127,5 +148,5 @@ pub fn run(
         best.display(),
         plot.display()
     );
-    Ok(())
+    Ok(0)
 }

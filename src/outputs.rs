@@ -1,7 +1,10 @@
-//! What `run` and `simulate` do with the files they are told to write:
-//! Parquet under a Parquet name only, no overwriting without `--force`,
-//! and `--resume` of a run that already finished.
+//! What the commands do with the files they are told to write: every
+//! output checked before any work (creatable, never one of the command's
+//! inputs nor another of its outputs), Parquet under a Parquet name only,
+//! no overwriting without `--force`, and `--resume` of a run that already
+//! finished.
 
+use engine::output::check_output_file;
 use std::path::Path;
 
 /// Extensions of other formats, refused as output names: the files are
@@ -40,7 +43,7 @@ pub fn check_overwrite(path: &Path, flag: &str, force: bool) -> Result<(), Strin
 
 /// File metadata that make two runs the same run (what `--resume` of a
 /// finished file compares).
-const SAME_RUN_KEYS: [(&str, &str); 8] = [
+const SAME_RUN_KEYS: [(&str, &str); 9] = [
     ("cranesim.scenario", "scenario texts"),
     ("cranesim.model", "models"),
     ("cranesim.preset", "presets"),
@@ -49,6 +52,7 @@ const SAME_RUN_KEYS: [(&str, &str); 8] = [
     ("cranesim.shard", "shards"),
     ("cranesim.set", "fixed values ([set], --set)"),
     ("cranesim.rao_table", "RAO tables"),
+    ("cranesim.sample_only", "--sample-only settings"),
 ];
 
 /// `--resume` where the results file `out` exists and no parts are left:
@@ -70,6 +74,60 @@ pub fn check_finished_run(out: &Path, metadata: &[(String, String)]) -> Result<(
                 out.display(),
                 show(then),
                 show(now)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The path `p` resolved for comparison: canonical when it exists; else
+/// its folder canonical and its name appended (an output not yet written).
+fn resolved(p: &Path) -> std::path::PathBuf {
+    if let Ok(c) = p.canonicalize() {
+        return c;
+    }
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    match (dir.canonicalize(), p.file_name()) {
+        (Ok(d), Some(name)) => d.join(name),
+        _ => std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()),
+    }
+}
+
+/// Whether `a` and `b` are the same file: the same canonical path
+/// (relative paths, `..` and symbolic links resolved) or, both existing,
+/// the same device and inode (a hard link).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    if resolved(a) == resolved(b) {
+        return true;
+    }
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => false,
+    }
+}
+
+/// Checks every file one command writes before any work starts: each can
+/// be created (its folder exists and is writable, it is no directory:
+/// [`check_output_file`]), none is one of the command's `inputs` and no two
+/// are the same file. `outputs` and `inputs` are (path, what names it),
+/// e.g. `(out, "--out")`, `(scenario, "the scenario file")`.
+pub fn check_outputs(outputs: &[(&Path, &str)], inputs: &[(&Path, &str)]) -> Result<(), String> {
+    for (i, (path, flag)) in outputs.iter().enumerate() {
+        check_output_file(path, flag)?;
+        if let Some((_, what)) = inputs.iter().find(|(input, _)| same_file(path, input)) {
+            return Err(format!(
+                "{flag} {}: the output is also {what}, an input of this command; writing it would destroy the input — choose another name",
+                path.display()
+            ));
+        }
+        if let Some((_, other)) = outputs[..i].iter().find(|(q, _)| same_file(path, q)) {
+            return Err(format!(
+                "{flag} {} is also {other}: two outputs of one command must be different files",
+                path.display()
             ));
         }
     }

@@ -3,9 +3,8 @@
 //! [--set path=value]... [--force] [--max-failed F] [--checkpoint-interval S]`
 //! and `cranesim show NAME`.
 
-use crate::outputs::{check_finished_run, check_overwrite, check_parquet_name};
+use crate::outputs::{check_finished_run, check_outputs, check_overwrite, check_parquet_name};
 use crate::simulate::parse_overrides;
-use engine::output::check_output_file;
 use scenarios::builtin::{builtin, default_name, BUILTIN};
 use scenarios::limits;
 use scenarios::parts::sha256_hex;
@@ -106,6 +105,12 @@ pub fn load_scenario(arg: Option<&str>) -> Result<(String, String), String> {
         "no built-in scenario or file named `{name}`{hint}; built-in scenarios: {}",
         names.join(", ")
     ))
+}
+
+/// The scenario file behind a [`load_scenario`] origin (none for a
+/// built-in): an input no output of the command may overwrite.
+pub fn scenario_input(origin: &str) -> Option<PathBuf> {
+    (!origin.starts_with("built-in:")).then(|| PathBuf::from(origin))
 }
 
 /// Parses `--shard K/N` into the cycle range [start, end) of the K-th (1-based) of N slices.
@@ -270,14 +275,16 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
         }
     }
     let out_flag = if args.out.is_some() { "--out" } else { "output" };
-    check_output_file(&out, out_flag)?;
-    check_parquet_name(&out, out_flag)?;
-    if let Some(ts) = &args.timeseries {
-        check_output_file(ts, "--timeseries")?;
-        check_parquet_name(ts, "--timeseries")?;
-        if ts == &out {
-            return Err("--timeseries must name a different file than --out".into());
-        }
+    let mut outputs = vec![(out.as_path(), out_flag)];
+    outputs.extend(args.timeseries.as_deref().map(|t| (t, "--timeseries")));
+    let scenario_file = scenario_input(&origin);
+    let mut inputs = vec![];
+    inputs.extend(scenario_file.as_deref().map(|p| (p, "the scenario file")));
+    inputs.extend(args.set_file.as_deref().map(|p| (p, "the --set-file")));
+    inputs.extend(args.rao_table.as_deref().map(|p| (p, "the --rao-table")));
+    check_outputs(&outputs, &inputs)?;
+    for (path, flag) in &outputs {
+        check_parquet_name(path, flag)?;
     }
     if !(0.0..=1.0).contains(&args.max_failed) {
         return Err(format!(
@@ -298,7 +305,11 @@ pub fn run(mut args: RunArgs) -> Result<u8, String> {
         eprintln!("warning: {origin}: {w}");
     }
     let set_json = serde_json::to_string(&plan.scenario.set).expect("serialisable");
-    let metadata = run_metadata(&plan, &text, &origin, &names, range);
+    let mut metadata = run_metadata(&plan, &text, &origin, &names, range);
+    if args.sample_only {
+        // Only a drawn-only file carries the key, so earlier files compare equal.
+        metadata.push(("cranesim.sample_only".into(), "true".into()));
+    }
     let unfinished =
         scenarios::parts::partial_dir(&out).exists() || scenarios::parts::manifest_path(&out).exists();
     if args.resume && !unfinished && out.exists() {
@@ -505,7 +516,7 @@ pub fn run_metadata(
 /// Exit code after a finished batch: [`TOO_MANY_FAILED_EXIT`] (with a
 /// one-line error) when every row, or more than `max_failed` of them,
 /// failed (diverged, error, timeout), counted over the whole file.
-fn too_many_failed(out: &Path, max_failed: f64) -> Result<u8, String> {
+pub fn too_many_failed(out: &Path, max_failed: f64) -> Result<u8, String> {
     let counts = scenarios::analysis::results_file::status_counts(out)?;
     let total: u64 = counts.values().sum();
     let failed: Vec<(&String, &u64)> = counts

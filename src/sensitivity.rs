@@ -4,15 +4,14 @@
 //! [--quiet]`: first-order and total Sobol' indices of every metric to the
 //! scenario's varied parameters (see `scenarios::sensitivity`).
 
-use crate::outputs::{check_overwrite, check_parquet_name};
-use crate::run::{load_scenario, run_metadata};
+use crate::outputs::{check_outputs, check_overwrite, check_parquet_name};
+use crate::run::{load_scenario, run_metadata, scenario_input};
 use crate::text_table::{num, render, strings};
-use engine::output::check_output_file;
 use scenarios::analysis::results_file::ResultsFile;
 use scenarios::runner::{run_batch, RunConfig};
 use scenarios::scenario::{parse, Plan};
 use scenarios::sensitivity::{indices, use_saltelli_design, write_indices, IndexRow};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicUsize;
 use std::sync::Arc;
 
@@ -22,7 +21,7 @@ pub struct SensitivityArgs {
     /// Built-in scenario name or scenario file: its [vary] parameters are the inputs (default: the first built-in).
     pub scenario: Option<String>,
     /// Base samples N of the Saltelli design (N (k + 2) evaluations for k inputs; a power of two keeps the Sobol' points balanced).
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = 512, allow_negative_numbers = true)]
     pub base_samples: u64,
     /// The indices file (default: <scenario name>.sobol.parquet).
     #[arg(long)]
@@ -31,16 +30,16 @@ pub struct SensitivityArgs {
     #[arg(long)]
     pub evaluations: Option<PathBuf>,
     /// Seed of the design's scrambling and of the bootstrap (overrides the scenario's).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub jobs: Option<usize>,
     /// Also time-resolved indices of this channel (repeatable; e.g. p2): at every recorded time.
     #[arg(long = "channel", value_name = "NAME")]
     pub channels: Vec<String>,
     /// Recording interval of --channel [s].
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     pub interval: f64,
     /// The time-resolved indices (default: <scenario name>.sobol-channels.parquet).
     #[arg(long, value_name = "FILE")]
@@ -52,13 +51,13 @@ pub struct SensitivityArgs {
     #[arg(long, default_value = "sobol", value_parser = ["sobol", "morris"])]
     pub method: String,
     /// Morris: trajectories r.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
     pub trajectories: u64,
     /// Morris: grid levels p (even).
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true)]
     pub levels: usize,
     /// Bootstrap resamples for the 95 % intervals.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true)]
     pub resamples: usize,
     /// Overwrite existing outputs.
     #[arg(long)]
@@ -69,8 +68,10 @@ pub struct SensitivityArgs {
 }
 
 /// Runs the design, writes the evaluations and the indices, prints the
-/// ranking by total index.
-pub fn run(args: SensitivityArgs) -> Result<(), String> {
+/// ranking by total index; returns the exit code: 0, or
+/// [`crate::run::TOO_MANY_FAILED_EXIT`] when every evaluation failed (the
+/// evaluations are written, the indices are not: they would be undefined).
+pub fn run(args: SensitivityArgs) -> Result<u8, String> {
     let (text, origin) = load_scenario(args.scenario.as_deref())?;
     let mut scenario = parse(&text, &origin)?;
     let names = scenario.model_names().map_err(|e| format!("{origin}: {e}"))?;
@@ -136,13 +137,17 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
     if timed {
         outputs.extend([(&series, "--timeseries"), (&channel_out, "--channel-out")]);
     }
-    for (i, (p, flag)) in outputs.iter().enumerate() {
-        check_output_file(p, flag)?;
+    let outputs: Vec<(&Path, &str)> = outputs.iter().map(|(p, f)| (p.as_path(), *f)).collect();
+    let scenario_file = scenario_input(&origin);
+    let inputs: Vec<(&Path, &str)> = scenario_file
+        .as_deref()
+        .map(|p| (p, "the scenario file"))
+        .into_iter()
+        .collect();
+    check_outputs(&outputs, &inputs)?;
+    for (p, flag) in &outputs {
         check_parquet_name(p, flag)?;
         check_overwrite(p, flag, args.force)?;
-        if let Some((_, other)) = outputs[..i].iter().find(|(q, _)| q == p) {
-            return Err(format!("{flag} and {other} must name different files"));
-        }
     }
     let jobs = match args.jobs {
         Some(j) => scenarios::limits::check_jobs(j)?,
@@ -218,6 +223,10 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
             scenarios::parts::partial_dir(&evals).display()
         ));
     }
+    let code = crate::run::too_many_failed(&evals, 1.0)?;
+    if code != 0 {
+        return Ok(code);
+    }
     let file = ResultsFile::read(&evals)?;
     metadata.push(("cranesim.evaluations".into(), evals.display().to_string()));
     metadata.push(("cranesim.resamples".into(), args.resamples.to_string()));
@@ -232,7 +241,7 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
             out.display(),
             evals.display()
         );
-        return Ok(());
+        return Ok(0);
     }
     let rows = indices(&file, args.resamples, plan.scenario.seed);
     write_indices(&out, &rows, &metadata)?;
@@ -271,7 +280,7 @@ pub fn run(args: SensitivityArgs) -> Result<(), String> {
         evals.display(),
         out.display()
     );
-    Ok(())
+    Ok(0)
 }
 
 /// `rows` (model, metric, parameter rows in file order) as a table: per

@@ -33,6 +33,41 @@ pub const MAX_JOBS_PER_CORE: usize = 4;
 /// series of one chunk of cycles: 5e7 values = 400 MB.
 pub const MAX_SERIES_VALUES_PER_CHUNK: usize = 50_000_000;
 
+/// Most bytes the design of experiments of a sensitivity study may take
+/// in memory: 2 GiB. The design (N (k + 2) Saltelli rows, r (k + 1) Morris
+/// rows, of k values each) is built whole before the first evaluation, in
+/// the unit cube and mapped to the parameters, so each row is held twice
+/// ([`design_bytes`]); past this the allocation would abort the process
+/// (and the evaluations would take weeks at 100 cycles/s anyway).
+pub const MAX_DESIGN_BYTES: u64 = 1 << 31;
+
+/// Most simulations of one optimisation: 10^6 (evaluations x load cases
+/// x minimum-load search steps). Every evaluation's design and metrics are
+/// kept for the evaluations file (about 1 kB each, so 1 GB at the limit),
+/// and at 100 simulations/s that is 2.8 hours; a real Complex-RF study
+/// takes a few hundred evaluations.
+pub const MAX_OPTIMIZATION_SIMULATIONS: u64 = 1_000_000;
+
+/// The memory of a design of `rows` rows of `inputs` values, held twice
+/// (unit cube and mapped): each row a vector (24 bytes) of 8-byte values.
+pub fn design_bytes(rows: u64, inputs: usize) -> u64 {
+    rows.saturating_mul(2 * (24 + 8 * inputs as u64))
+}
+
+/// Checks a design of `rows` rows of `inputs` values against
+/// [`MAX_DESIGN_BYTES`]; `what` names its size (e.g. `--base-samples 1024`).
+pub fn check_design(rows: u64, inputs: usize, what: &str) -> Result<(), String> {
+    let bytes = design_bytes(rows, inputs);
+    if bytes <= MAX_DESIGN_BYTES {
+        return Ok(());
+    }
+    Err(format!(
+        "{what}: the design of {rows} rows x {inputs} inputs needs about {:.1} GB of memory, more than the limit of {:.1} GB; use a smaller design",
+        bytes as f64 / 1e9,
+        MAX_DESIGN_BYTES as f64 / 1e9
+    ))
+}
+
 /// The number of cores of this machine (at least 1).
 pub fn cores() -> usize {
     std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)

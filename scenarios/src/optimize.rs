@@ -289,6 +289,7 @@ pub fn parse(text: &str, origin: &str, model: &dyn Model) -> Result<Optimization
             set: BTreeMap::new(),
         });
     }
+    crate::optimize_check::check(&f, model).map_err(|e| format!("{origin}: {e}"))?;
     Ok(f)
 }
 

@@ -395,7 +395,7 @@ fn select<T: Clone>(
 /// first model's, its range narrowed to what every model allows. A model
 /// lacking the path, another unit, or ranges that do not overlap are errors
 /// naming the path and the model.
-fn declaration(
+pub(crate) fn declaration(
     models: &[&dyn Model],
     params: &[Vec<ParamEntry>],
     section: &str,
@@ -462,28 +462,13 @@ impl Plan {
         let params: Vec<Vec<ParamEntry>> = models.iter().map(|m| m.parameters()).collect();
         let mut fixed = Vec::new();
         for (path, value) in &scenario.set {
-            let e = declaration(models, &params, "set", path)?;
-            if !value.is_finite() || *value < e.info.min || *value > e.info.max {
-                return Err(format!(
-                    "[set] `{path}` = {value} is outside its allowed range [{}, {}] {}{}",
-                    e.info.min,
-                    e.info.max,
-                    e.info.unit,
-                    if models.len() > 1 {
-                        " (allowed by every model)"
-                    } else {
-                        ""
-                    }
-                ));
-            }
+            let e = crate::study_check::fixed_value(models, &params, "set", path, *value)?;
             fixed.push((path.clone(), *value, e));
         }
         let mut varied = Vec::new();
         for (path, dist) in &scenario.vary {
             let e = declaration(models, &params, "vary", path)?;
-            if scenario.set.contains_key(path) {
-                return Err(format!("`{path}` is both in [set] and in [vary]; keep one"));
-            }
+            crate::study_check::not_varied("set", path, scenario.set.contains_key(path), "in [vary]")?;
             dist.validate(e.info.min, e.info.max)
                 .map_err(|m| format!("[vary.\"{path}\"] {m}"))?;
             varied.push((path.clone(), dist.clone(), e));

@@ -59,6 +59,7 @@ pub fn use_saltelli_design(plan: &mut Plan, base_samples: u64) -> Result<(), Str
                 crate::limits::MAX_CYCLES_PER_RUN
             )
         })?;
+    crate::limits::check_design(rows, k, &format!("--base-samples {base_samples}"))?;
     let unit = design(k, base_samples as usize, plan.scenario.seed);
     let mapped: Vec<Vec<f64>> = unit
         .iter()
@@ -456,6 +457,7 @@ pub fn use_morris_design(plan: &mut Plan, trajectories: u64, levels: usize) -> R
         .checked_mul(k as u64 + 1)
         .filter(|r| *r <= crate::limits::MAX_CYCLES_PER_RUN)
         .ok_or_else(|| format!("--trajectories {trajectories}: more evaluations than one run takes"))?;
+    crate::limits::check_design(rows, k, &format!("--trajectories {trajectories}"))?;
     let unit =
         engine::sensitivity::morris::morris_design(k, trajectories as usize, levels, plan.scenario.seed);
     let p = levels as f64;

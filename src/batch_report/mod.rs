@@ -68,10 +68,15 @@ pub struct ReportArgs {
     #[arg(long, value_name = "FILE")]
     pub sobol_channels: Option<PathBuf>,
     /// Plot these recorded cycles (comma-separated indices; default: lowest, median and highest of the first metric).
-    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "LIST",
+        allow_negative_numbers = true
+    )]
     pub cycles: Vec<u64>,
     /// Most points per scatter plot (evenly spaced rows beyond that).
-    #[arg(long, default_value_t = 1500)]
+    #[arg(long, default_value_t = 1500, allow_negative_numbers = true)]
     pub max_points: usize,
     /// Overwrite an existing --out file.
     #[arg(long)]
