@@ -357,6 +357,9 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         if p.extension().and_then(|e| e.to_str()) != Some("toml") {
             return Err(format!("--write-set {}: give a .toml file", p.display()));
         }
+        let mut inputs = vec![(a.measured.as_path(), "the --measured data")];
+        inputs.extend(a.map.as_deref().map(|m| (m, "the --map")));
+        crate::outputs::check_outputs(&[(p, "--write-set")], &inputs)?;
         if p.exists() && !a.force {
             return Err(format!(
                 "--write-set {}: exists; pass --force to overwrite",

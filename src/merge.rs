@@ -25,11 +25,11 @@ pub fn merge(out: &Path, shards: &[PathBuf], force: bool, command: &str) -> Resu
             out.display()
         ));
     }
-    if out.exists() && !force {
-        return Err(format!(
-            "{}: the file exists; pass --force to overwrite it",
-            out.display()
-        ));
-    }
+    let inputs: Vec<(&Path, &str)> = shards
+        .iter()
+        .map(|s| (s.as_path(), "one of the shards"))
+        .collect();
+    crate::outputs::check_outputs(&[(out, "OUT")], &inputs)?;
+    crate::outputs::check_overwrite(out, "OUT", force)?;
     scenarios::merge::merge(out, shards, command)
 }

@@ -116,7 +116,10 @@ pub fn run(
     let model = crate::models::find(model)?;
     let overrides = overrides(model, preset, set_file, parse_overrides(set)?)?;
     if let Some((path, force)) = out {
-        engine::output::check_output_file(path, "--out")?;
+        let mut inputs = vec![];
+        inputs.extend(set_file.map(|p| (p, "the --set-file")));
+        inputs.extend(rao_table.map(|p| (p, "the --rao-table")));
+        crate::outputs::check_outputs(&[(path, "--out")], &inputs)?;
         crate::outputs::check_parquet_name(path, "--out")?;
         crate::outputs::check_overwrite(path, "--out", force)?;
     }
