@@ -58,7 +58,12 @@ fn snapshot(d: &Path) -> Vec<(String, Vec<u8>)> {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.is_file())
-        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
         .collect();
     v.sort();
     v
@@ -78,10 +83,26 @@ fn run_and_simulate_never_write_over_their_inputs() {
         a
     };
     for (case, args, want) in [
-        ("--out the scenario", run(&["--out", "s.toml"]), vec!["--out s.toml", "the scenario file", INPUT]),
-        ("--out ./sub/../s.toml", run(&["--out", "./sub/../s.toml"]), vec!["the scenario file"]),
-        ("--out a symbolic link to it", run(&["--out", "link.toml"]), vec!["the scenario file"]),
-        ("--out a hard link to it", run(&["--out", "hard.toml"]), vec!["the scenario file"]),
+        (
+            "--out the scenario",
+            run(&["--out", "s.toml"]),
+            vec!["--out s.toml", "the scenario file", INPUT],
+        ),
+        (
+            "--out ./sub/../s.toml",
+            run(&["--out", "./sub/../s.toml"]),
+            vec!["the scenario file"],
+        ),
+        (
+            "--out a symbolic link to it",
+            run(&["--out", "link.toml"]),
+            vec!["the scenario file"],
+        ),
+        (
+            "--out a hard link to it",
+            run(&["--out", "hard.toml"]),
+            vec!["the scenario file"],
+        ),
         (
             "--timeseries the scenario",
             run(&["--out", "r.parquet", "--timeseries", "s.toml"]),
@@ -102,10 +123,22 @@ fn run_and_simulate_never_write_over_their_inputs() {
             run(&["--out", "missing/r.parquet"]),
             vec!["--out", "missing", "does not exist"],
         ),
-        ("--out a directory", run(&["--out", "sub"]), vec!["--out", "existing directory"]),
+        (
+            "--out a directory",
+            run(&["--out", "sub"]),
+            vec!["--out", "existing directory"],
+        ),
         (
             "simulate --out the --set-file",
-            vec!["simulate", "boom", "--set-file", "set.toml", "--out", "set.toml", "--force"],
+            vec![
+                "simulate",
+                "boom",
+                "--set-file",
+                "set.toml",
+                "--out",
+                "set.toml",
+                "--force",
+            ],
             vec!["--out set.toml", "the --set-file", INPUT],
         ),
     ] {
@@ -119,7 +152,14 @@ fn sensitivity_and_optimize_never_write_over_their_inputs_and_check_every_output
     let d = inputs("studies");
     std::fs::create_dir_all(d.join("sub")).unwrap();
     let sens = |extra: &[&'static str]| -> Vec<&'static str> {
-        let mut a = vec!["sensitivity", "s.toml", "--base-samples", "4", "--quiet", "--force"];
+        let mut a = vec![
+            "sensitivity",
+            "s.toml",
+            "--base-samples",
+            "4",
+            "--quiet",
+            "--force",
+        ];
         a.extend(extra);
         a
     };
@@ -149,8 +189,16 @@ fn sensitivity_and_optimize_never_write_over_their_inputs_and_check_every_output
             opt(&["--out", "o.toml"]),
             vec!["--out o.toml", "the optimisation file", INPUT],
         ),
-        ("optimize --best the file", opt(&["--best", "o.toml"]), vec!["--best o.toml", "the optimisation file"]),
-        ("optimize --plot the file", opt(&["--plot", "o.toml"]), vec!["--plot o.toml", "the optimisation file"]),
+        (
+            "optimize --best the file",
+            opt(&["--best", "o.toml"]),
+            vec!["--best o.toml", "the optimisation file"],
+        ),
+        (
+            "optimize --plot the file",
+            opt(&["--plot", "o.toml"]),
+            vec!["--plot o.toml", "the optimisation file"],
+        ),
         (
             "optimize --plot the --best",
             opt(&["--best", "b.toml", "--plot", "b.toml"]),
@@ -166,11 +214,21 @@ fn sensitivity_and_optimize_never_write_over_their_inputs_and_check_every_output
             opt(&["--out", "e.parquet", "--plot", "missing/c.svg"]),
             vec!["--plot", "does not exist"],
         ),
-        ("optimize --plot a directory", opt(&["--plot", "sub"]), vec!["--plot", "existing directory"]),
+        (
+            "optimize --plot a directory",
+            opt(&["--plot", "sub"]),
+            vec!["--plot", "existing directory"],
+        ),
     ] {
         refused(&d, case, &args, &want);
     }
-    for f in ["e.parquet", "i.parquet", "o.evaluations.parquet", "b.toml", "o.best.toml"] {
+    for f in [
+        "e.parquet",
+        "i.parquet",
+        "o.evaluations.parquet",
+        "b.toml",
+        "o.best.toml",
+    ] {
         assert!(!d.join(f).exists(), "{f}: nothing evaluated, nothing written");
     }
 }
@@ -186,7 +244,15 @@ fn diagnose_measure_and_merge_check_their_outputs_before_any_work() {
     )
     .unwrap();
     let diag = |extra: &[&'static str]| -> Vec<&'static str> {
-        let mut a = vec!["diagnose", "--model", "boom", "--measured", "m.parquet", "--quiet", "--force"];
+        let mut a = vec![
+            "diagnose",
+            "--model",
+            "boom",
+            "--measured",
+            "m.parquet",
+            "--quiet",
+            "--force",
+        ];
         a.extend(extra);
         a
     };
@@ -222,11 +288,31 @@ fn diagnose_measure_and_merge_check_their_outputs_before_any_work() {
         &["--out", "does not exist"],
     );
     let before = std::fs::read(d.join("m.parquet")).unwrap();
-    let o = cranesim(&["measure", "boom", "--seed", "2", "--out", s(&d.join("m.parquet")), "--force"]);
+    let o = cranesim(&[
+        "measure",
+        "boom",
+        "--seed",
+        "2",
+        "--out",
+        s(&d.join("m.parquet")),
+        "--force",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_ne!(std::fs::read(d.join("m.parquet")).unwrap(), before, "--force replaces it");
+    assert_ne!(
+        std::fs::read(d.join("m.parquet")).unwrap(),
+        before,
+        "--force replaces it"
+    );
     // merge: the output spelled otherwise is still one of the shards.
-    let o = cranesim(&["run", "boom-robustness", "--cycles", "2", "--quiet", "--out", s(&d.join("w.parquet"))]);
+    let o = cranesim(&[
+        "run",
+        "boom-robustness",
+        "--cycles",
+        "2",
+        "--quiet",
+        "--out",
+        s(&d.join("w.parquet")),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     std::fs::create_dir_all(d.join("sub")).unwrap();
     refused(

@@ -6,7 +6,8 @@
 //! same run (scenario text, seed, version, cycles, models, preset, `[set]`,
 //! parameter, fixed and metric columns: the file metadata `cranesim.*`), has
 //! the same schema, holds exactly the rows of its cycle range (the metadata
-//! `cranesim.shard`, `a..b`, times the models), and the ranges are disjoint
+//! `cranesim.shard`, `a..b`, times the models), is drawn or simulated like
+//! the others (`--sample-only`), and the ranges are disjoint
 //! and together cover every cycle 0..cycles (a missing range names the
 //! cycles; an overlap names both files).
 
@@ -15,7 +16,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Metadata keys that must agree between the shards of one run.
-pub const IDENTITY_KEYS: [&str; 11] = [
+pub const IDENTITY_KEYS: [&str; 12] = [
     "cranesim.scenario",
     "cranesim.seed",
     "cranesim.version",
@@ -27,6 +28,7 @@ pub const IDENTITY_KEYS: [&str; 11] = [
     "cranesim.fixed",
     "cranesim.metrics",
     "cranesim.rao_table",
+    "cranesim.sample_only",
 ];
 
 /// One shard file as read for the merge.
@@ -104,8 +106,13 @@ pub fn check(mut shards: Vec<Shard>) -> Result<Vec<Shard>, String> {
         for key in IDENTITY_KEYS {
             if s.metadata.get(key) != first.metadata.get(key) {
                 let short = key.trim_start_matches("cranesim.");
+                let why = if short == "sample_only" {
+                    " (one drawn with --sample-only, one simulated)"
+                } else {
+                    ""
+                };
                 return Err(format!(
-                    "{} and {} are not shards of the same run: their {short} differs",
+                    "{} and {} are not shards of the same run: their {short} differs{why}",
                     first.path.display(),
                     s.path.display()
                 ));
@@ -161,6 +168,30 @@ pub fn check(mut shards: Vec<Shard>) -> Result<Vec<Shard>, String> {
     Ok(shards)
 }
 
+/// Refuses shards that cannot be one table although their metadata agree
+/// (files written before `cranesim.sample_only` existed): one drawn with
+/// `--sample-only` (every row `sampled`) and one simulated.
+fn check_same_kind(shards: &[Shard]) -> Result<(), String> {
+    let mut sampled: Option<(&Shard, bool)> = None;
+    // A time-series shard has no `status` column: nothing to compare.
+    for s in shards.iter().filter(|s| s.schema.index_of("status").is_ok()) {
+        let counts = crate::analysis::results_file::status_counts(&s.path)?;
+        let only_sampled = !counts.is_empty() && counts.keys().all(|k| k == "sampled");
+        match sampled {
+            Some((first, kind)) if kind != only_sampled => {
+                return Err(format!(
+                    "{} and {} are not shards of the same run: one drawn with --sample-only (rows `sampled`), one simulated",
+                    first.path.display(),
+                    s.path.display()
+                ))
+            }
+            Some(_) => {}
+            None => sampled = Some((s, only_sampled)),
+        }
+    }
+    Ok(())
+}
+
 /// Merges the shard files `inputs` (files, or directories whose `*.parquet`
 /// files are the shards) into `out`, written under a temporary name and
 /// renamed when complete. `command` is recorded as `cranesim.command`.
@@ -196,6 +227,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf], command: &str) -> Result<u64, Strin
             .map(|f| read_shard(f))
             .collect::<Result<Vec<_>, _>>()?,
     )?;
+    check_same_kind(&shards)?;
     let schema = shards[0].schema.clone();
     for s in &shards[1..] {
         if s.schema.fields() != schema.fields() {

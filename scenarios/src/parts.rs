@@ -148,6 +148,11 @@ fn run_id(identity: &BTreeMap<String, serde_json::Value>) -> String {
     sha256_hex(serde_json::to_string(identity).expect("serialisable").as_bytes())
 }
 
+/// Whether `dir` can be listed and holds no entry at all.
+fn is_empty_dir(dir: &Path) -> bool {
+    std::fs::read_dir(dir).is_ok_and(|mut entries| entries.next().is_none())
+}
+
 /// Takes an exclusive lock on the directory itself, or says who holds it.
 fn lock(dir: &Path, manifest: &Path) -> Result<std::fs::File, String> {
     let f = std::fs::File::open(dir).map_err(|e| format!("cannot open {}: {e}", dir.display()))?;
@@ -221,6 +226,10 @@ impl PartSet {
         }
         let manifest_path = manifest_path(path);
         let lock = lock(&dir, &manifest_path)?;
+        // Neither a manifest nor a file: a run killed between creating the
+        // directory and writing its first manifest. Nothing was saved, so
+        // the run starts afresh, with or without --resume (issue 38).
+        let fresh = fresh || (!manifest_path.exists() && is_empty_dir(&dir));
         let mut set = PartSet {
             dir,
             manifest_path,
