@@ -352,6 +352,7 @@ pub fn run(a: DiagnoseArgs) -> Result<(), String> {
         engine::output::check_output_dir(dir, "--report")?;
     }
     let tolerances = parse_tolerances(&a.tolerance)?;
+    scenarios::diagnose::check_tolerance_paths(model, &tolerances)?;
     let cross_validation = scenarios::diagnose::CrossValidation::parse(&a.cross_validation)?;
     if let Some(p) = &a.write_set {
         if p.extension().and_then(|e| e.to_str()) != Some("toml") {

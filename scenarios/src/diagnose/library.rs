@@ -35,6 +35,38 @@ pub(crate) fn as_deviations(mut causes: Vec<Cause>, ev: &Evaluator) -> Vec<Cause
     causes
 }
 
+/// Refuses a tolerance whose path no cause of `model` frees, an
+/// `offset.CHANNEL` naming no output channel of the model, and a path
+/// given twice, naming the paths that are allowed.
+pub fn check_tolerance_paths(model: &dyn Model, tolerances: &[(String, Tolerance)]) -> Result<(), String> {
+    let all = model.causes();
+    let channels: Vec<&str> = model.replay_channels().outputs.iter().map(|c| c.name).collect();
+    for (k, (path, _)) in tolerances.iter().enumerate() {
+        if tolerances[..k].iter().any(|(p, _)| p == path) {
+            return Err(format!("--tolerance {path}: given twice; give each path once"));
+        }
+        if let Some(channel) = path.strip_prefix("offset.") {
+            if !channels.contains(&channel) {
+                return Err(format!(
+                    "--tolerance {path}: `{channel}` is not an output channel of `{}`; sensor accuracies apply to offset.{}",
+                    model.name(),
+                    channels.join(", offset.")
+                ));
+            }
+            continue;
+        }
+        if !all.iter().any(|c| c.params.iter().any(|p| p.path == path)) {
+            let known: Vec<&str> = all.iter().flat_map(|c| c.params.iter().map(|p| p.path)).collect();
+            return Err(format!(
+                "--tolerance {path}: no cause of `{}` frees this parameter; tolerances apply to {} (and offset.CHANNEL for a sensor's accuracy)",
+                model.name(),
+                known.join(", ")
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The causes of `model` (those of `opts.only`) with `opts.tolerances`
 /// applied; a tolerance for a path no cause frees (nor `offset.CHANNEL`)
 /// is refused, naming the paths that have one.
@@ -50,18 +82,10 @@ pub(crate) fn with_tolerances(model: &dyn Model, opts: &DiagnoseOptions) -> Resu
             model.name()
         ));
     }
-    let all = model.causes();
+    check_tolerance_paths(model, &opts.tolerances)?;
     for (path, tol) in &opts.tolerances {
         if path.starts_with("offset.") {
             continue;
-        }
-        if !all.iter().any(|c| c.params.iter().any(|p| p.path == path)) {
-            let known: Vec<&str> = all.iter().flat_map(|c| c.params.iter().map(|p| p.path)).collect();
-            return Err(format!(
-                "--tolerance {path}: no cause of `{}` frees this parameter; tolerances apply to {} (and offset.CHANNEL for a sensor's accuracy)",
-                model.name(),
-                known.join(", ")
-            ));
         }
         for p in causes
             .iter_mut()

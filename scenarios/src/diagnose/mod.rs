@@ -63,6 +63,7 @@ use engine::sim::Model;
 use evaluate::Evaluator;
 use fitting::sum_sq;
 pub use folds::{split_holdout, CrossValidation};
+pub use library::check_tolerance_paths;
 use rayon::prelude::*;
 pub use signature::ResidualSignature;
 pub use verdict::VerdictKind;

@@ -195,6 +195,25 @@ fn parse(text: &str, origin: &str) -> Result<ChannelMap, String> {
     for (name, s) in &raw.outputs {
         outputs.push(spec("output", name, s)?);
     }
+    // Two channels read from one column: one of them is mislabelled, and
+    // the diagnosis would see a sensor offset or a cause that is not there.
+    let mut read: Vec<(String, &str, &String)> = vec![(time.column.clone(), "time", &time.name)];
+    for (kind, table) in [("input", &raw.inputs), ("output", &raw.outputs)] {
+        for (name, s) in table {
+            let column = s.get_ref().column.get_ref().trim().to_string();
+            if let Some((_, other_kind, other)) = read.iter().find(|(c, _, _)| *c == column) {
+                return Err(at(
+                    text,
+                    origin,
+                    s.get_ref().column.span(),
+                    format!(
+                        "{kind} `{name}` reads column `{column}`, which {other_kind} `{other}` reads too; each channel needs its own column"
+                    ),
+                ));
+            }
+            read.push((column, kind, name));
+        }
+    }
     // No [inputs] or [outputs] table: the columns named like the model's
     // channels, in SI, as without a map (issue 11 item 3), filled in by
     // [`complete_from_columns`] once the file's columns are known.

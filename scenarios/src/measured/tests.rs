@@ -546,9 +546,10 @@ fn measured_error_unknown_channel_and_unit_mismatch() {
             "u_ref [-]",
         ],
     );
-    // An output listed under inputs.
+    // An output listed under inputs (p3 left out: one column, one channel).
     let m = parse_channel_map(
         &map_text("error")
+            .replace("p3 = { column = \"p_rod\", unit = \"bar\" }\n", "")
             .replace(
                 "[outputs]\n",
                 "x_dummy = { column = \"p_rod\", unit = \"-\" }\n[outputs]\n",
