@@ -87,7 +87,7 @@ pub fn read_shard(path: &Path) -> Result<Shard, String> {
         range,
         rows,
         metadata,
-        schema: b.schema().clone(),
+        schema: crate::analysis::arrow_types::canonical_schema(b.schema()),
     })
 }
 
@@ -261,6 +261,7 @@ pub fn merge(out: &Path, inputs: &[PathBuf], command: &str) -> Result<u64, Strin
             .map_err(|e| format!("{}: {e}", s.path.display()))?;
         for batch in reader {
             let batch = batch.map_err(|e| format!("{}: {e}", s.path.display()))?;
+            let batch = crate::analysis::arrow_types::canonical_batch(batch, &s.path.display().to_string())?;
             rows += batch.num_rows() as u64;
             writer.write(&batch)?;
         }

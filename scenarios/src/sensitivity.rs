@@ -201,6 +201,7 @@ pub fn read_indices(path: &Path) -> Result<Vec<IndexRow>, String> {
     let mut out = Vec::new();
     for batch in reader {
         let b = batch.map_err(|e| format!("--sobol {name}: {e}"))?;
+        let b = crate::analysis::arrow_types::canonical_batch(b, &format!("--sobol {name}"))?;
         let col = |c: &str| {
             b.column_by_name(c).ok_or_else(|| {
                 format!("--sobol {name}: no `{c}` column; not an indices file of `cranesim sensitivity`")
@@ -402,6 +403,7 @@ pub fn read_channel_indices(path: &Path) -> Result<Vec<ChannelIndexRow>, String>
     let mut out = Vec::new();
     for batch in reader {
         let b = batch.map_err(|e| format!("--sobol-channels {name}: {e}"))?;
+        let b = crate::analysis::arrow_types::canonical_batch(b, &format!("--sobol-channels {name}"))?;
         let missing = |c: &str| {
             format!("--sobol-channels {name}: no `{c}` column of the right type; not a file of `cranesim sensitivity --channel`")
         };

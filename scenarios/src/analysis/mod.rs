@@ -9,8 +9,10 @@
 //! commands print (as data, so the CLI renders text or JSON from the same
 //! values); [`rank`] the Spearman sensitivity ranking and [`groups`] the
 //! `--by` split of `cranesim report`, [`timeseries_file`] the time series
-//! it plots.
+//! it plots; [`arrow_types`] reads the Arrow types other tools write as
+//! the ones cranesim writes.
 
+pub mod arrow_types;
 pub mod compare;
 pub mod groups;
 pub mod rank;

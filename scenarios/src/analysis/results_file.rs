@@ -7,6 +7,7 @@
 //! a file that lost it (rewritten by another tool) has every other Float64
 //! column taken as a metric.
 
+use super::arrow_types::canonical_batch;
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use std::collections::BTreeMap;
@@ -80,6 +81,7 @@ impl ResultsFile {
             .map_err(|e| format!("{name}: cannot read Parquet data: {e}"))?;
         let all = arrow_select::concat::concat_batches(&schema, &batches)
             .map_err(|e| format!("{name}: cannot read Parquet data: {e}"))?;
+        let all = canonical_batch(all, &name.to_string())?;
         let listed = |key: &str| -> Result<Option<Vec<String>>, String> {
             metadata
                 .get(key)
@@ -258,6 +260,7 @@ pub fn status_counts(path: &Path) -> Result<BTreeMap<String, u64>, String> {
     let mut counts = BTreeMap::new();
     for batch in reader {
         let batch = batch.map_err(|e| format!("{name}: cannot read Parquet data: {e}"))?;
+        let batch = canonical_batch(batch, &name.to_string())?;
         for s in strings(&batch, "status", path)?.unwrap_or_default() {
             *counts.entry(s.unwrap_or_default()).or_default() += 1;
         }

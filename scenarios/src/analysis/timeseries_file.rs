@@ -48,7 +48,10 @@ fn open(path: &Path) -> Result<(ParquetRecordBatchReaderBuilder<std::fs::File>, 
 }
 
 fn batches(reader: Reader, name: &str) -> impl Iterator<Item = Result<RecordBatch, String>> + '_ {
-    reader.map(move |b| b.map_err(|e| format!("--timeseries {name}: cannot read Parquet data: {e}")))
+    reader.map(move |b| {
+        let b = b.map_err(|e| format!("--timeseries {name}: cannot read Parquet data: {e}"))?;
+        super::arrow_types::canonical_batch(b, &format!("--timeseries {name}"))
+    })
 }
 
 fn column<'a, T: 'static>(b: &'a RecordBatch, c: &str, name: &str) -> Result<&'a T, String> {
