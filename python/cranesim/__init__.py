@@ -200,7 +200,7 @@ def run(
         preset=preset,
         set_file=None if set_file is None else os.fspath(set_file),
         timeseries=None if timeseries is None else os.fspath(timeseries),
-        resume=resume if resume == "auto" else ("yes" if resume else "no"),
+        resume=_resume_mode(resume),
         force=force,
         max_failed=float(max_failed),
         progress=progress,
@@ -213,6 +213,17 @@ def run(
         return _run_into(scenario, os.fspath(out), args)
     with tempfile.TemporaryDirectory(prefix="cranesim-run-") as tmp:
         return _run_into(scenario, os.path.join(tmp, "results.parquet"), args)
+
+
+def _resume_mode(resume) -> str:
+    """``resume`` as the extension takes it: ``True``/``False`` or
+    ``"auto"``; anything else (``"maybe"``, ``1``, ``None``) is refused
+    rather than taken by its truthiness."""
+    if resume is True or resume is False:
+        return "yes" if resume else "no"
+    if resume == "auto":
+        return "auto"
+    raise TypeError(f"resume={resume!r}: True, False or \"auto\"")
 
 
 def _run_into(scenario: str, out: str, args: dict) -> pa.Table:
@@ -231,7 +242,8 @@ def _run_into(scenario: str, out: str, args: dict) -> pa.Table:
 def merge(out: PathLike, shards: Iterable[PathLike], force: bool = False) -> int:
     """``cranesim merge OUT SHARD...``: checks that the shard files are the
     complete, disjoint slices of one run and writes the table the unsharded
-    run writes; returns the number of rows.
+    run writes; returns the number of rows. ``shards`` is an iterable of
+    paths, or one path (a file or a directory of shards).
 
     >>> import cranesim, os, shutil, tempfile
     >>> d = tempfile.mkdtemp()
@@ -242,4 +254,7 @@ def merge(out: PathLike, shards: Iterable[PathLike], force: bool = False) -> int
     4
     >>> shutil.rmtree(d)
     """
+    if isinstance(shards, (str, bytes, os.PathLike)):
+        # One path, not an iterable of its characters.
+        shards = [shards]
     return _cranesim.merge(os.fspath(out), [os.fspath(s) for s in shards], force)

@@ -134,6 +134,29 @@ def test_errors_are_the_cli_messages(tmp_path):
         assert str(e.value) == _cli_error(*args), args
 
 
+def test_hostile_arguments_are_refused_or_taken_as_meant(tmp_path):
+    """Issue 38: ``resume`` not a bool nor "auto" is refused (``"maybe"``
+    was taken as True); ``merge(out, "one.parquet")`` takes the string as
+    one path (it iterated its characters); ``out=`` the scenario file is
+    refused with the command line's message, the file left intact."""
+    for bad in ("maybe", "yes", 1, None):
+        with pytest.raises(TypeError, match="resume="):
+            cranesim.run("boom-robustness", cycles=2, out=tmp_path / "r.parquet", resume=bad)
+    assert not (tmp_path / "r.parquet").exists()
+    whole = tmp_path / "whole.parquet"
+    cranesim.run("boom-robustness", cycles=2, out=whole)
+    assert cranesim.merge(tmp_path / "m.parquet", str(whole)) == 2
+    assert cranesim.merge(tmp_path / "m2.parquet", whole) == 2
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(cli("show", "boom-robustness").stdout)
+    before = scenario.read_bytes()
+    with pytest.raises(cranesim.CranesimError) as e:
+        cranesim.run(scenario, cycles=2, out=scenario, force=True)
+    assert str(e.value) == _cli_error("run", str(scenario), "--cycles", "2", "--out", str(scenario), "--force")
+    assert "the output is also the scenario file" in str(e.value)
+    assert scenario.read_bytes() == before
+
+
 def test_the_gil_is_released_while_simulating():
     """A Python thread counts while another simulates: with the GIL held
     through the cycle the counter would stand still."""
