@@ -98,23 +98,7 @@ pub fn run(args: SensitivityArgs) -> Result<u8, String> {
     if morris && !args.channels.is_empty() {
         return Err("--channel: time-resolved indices are Sobol' indices; drop --method morris".into());
     }
-    let morris_unit = if morris {
-        Some(scenarios::sensitivity::use_morris_design(
-            &mut plan,
-            args.trajectories,
-            args.levels,
-        )?)
-    } else {
-        use_saltelli_design(&mut plan, args.base_samples)?;
-        None
-    };
     let tag = if morris { "morris" } else { "sobol" };
-    if !morris && !args.base_samples.is_power_of_two() {
-        eprintln!(
-            "warning: --base-samples {} is not a power of two; the Sobol' points are balanced only at powers of two",
-            args.base_samples
-        );
-    }
     let name = plan.scenario.name.clone();
     let out = args
         .out
@@ -148,6 +132,24 @@ pub fn run(args: SensitivityArgs) -> Result<u8, String> {
     for (p, flag) in &outputs {
         check_parquet_name(p, flag)?;
         check_overwrite(p, flag, args.force)?;
+    }
+    // The design after the outputs are known to be writable: it is the
+    // first work, and the largest allocation.
+    let morris_unit = if morris {
+        Some(scenarios::sensitivity::use_morris_design(
+            &mut plan,
+            args.trajectories,
+            args.levels,
+        )?)
+    } else {
+        use_saltelli_design(&mut plan, args.base_samples)?;
+        None
+    };
+    if !morris && !args.base_samples.is_power_of_two() {
+        eprintln!(
+            "warning: --base-samples {} is not a power of two; the Sobol' points are balanced only at powers of two",
+            args.base_samples
+        );
     }
     let jobs = match args.jobs {
         Some(j) => scenarios::limits::check_jobs(j)?,

@@ -378,6 +378,8 @@ fn a_study_whose_every_evaluation_fails_exits_non_zero() {
 #[test]
 fn designs_too_large_for_memory_are_refused_with_their_size() {
     let short = format!("{}/tests/data/short.toml", env!("CARGO_MANIFEST_DIR"));
+    let d = scratch_dir("hostile-study", "designs");
+    let (out, evals) = (d.join("x.parquet"), d.join("xe.parquet"));
     let t0 = std::time::Instant::now();
     for (case, args, want) in [
         (
@@ -401,10 +403,19 @@ fn designs_too_large_for_memory_are_refused_with_their_size() {
             vec!["--base-samples 100000000", "more than one run takes"],
         ),
     ] {
-        let mut a = vec!["sensitivity", short.as_str(), "--quiet"];
+        let mut a = vec![
+            "sensitivity",
+            short.as_str(),
+            "--quiet",
+            "--out",
+            s(&out),
+            "--evaluations",
+            s(&evals),
+        ];
         a.extend(args);
         let o = cranesim(&a);
         assert_refused(case, &o, &want);
+        assert!(!out.exists() && !evals.exists(), "{case}: nothing written");
     }
     assert!(
         t0.elapsed().as_secs() < 20,
