@@ -59,6 +59,13 @@ fn python(script: &str, src: &Path, dst: &Path) {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
+/// `run SCENARIO --cycles 8 --quiet --out OUT EXTRA...`.
+fn run(scenario: &str, out: &Path, extra: &[&str]) {
+    let mut a = vec!["run", scenario, "--cycles", "8", "--quiet", "--out", s(out)];
+    a.extend(extra);
+    ok(cranesim(&a));
+}
+
 fn json(args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&ok(cranesim(args)).stdout).unwrap()
 }
@@ -68,17 +75,7 @@ fn files_rewritten_by_pyarrow_and_pandas_read_as_the_originals() {
     let d = scratch_dir("arrow-types", "rewrite");
     let sc = format!("{}/tests/data/short.toml", env!("CARGO_MANIFEST_DIR"));
     let (r, ts) = (d.join("r.parquet"), d.join("t.parquet"));
-    ok(cranesim(&[
-        "run",
-        &sc,
-        "--cycles",
-        "8",
-        "--quiet",
-        "--out",
-        s(&r),
-        "--timeseries",
-        s(&ts),
-    ]));
+    run(&sc, &r, &["--timeseries", s(&ts)]);
     let (large, large_ts, pandas) = (
         d.join("large.parquet"),
         d.join("large-t.parquet"),
@@ -137,17 +134,7 @@ fn files_rewritten_by_pyarrow_and_pandas_read_as_the_originals() {
         d.join("s2-large.parquet"),
     );
     for (k, f) in [(1, &s1), (2, &s2)] {
-        ok(cranesim(&[
-            "run",
-            &sc,
-            "--cycles",
-            "8",
-            "--quiet",
-            "--shard",
-            &format!("{k}/2"),
-            "--out",
-            s(f),
-        ]));
+        run(&sc, f, &["--shard", &format!("{k}/2")]);
     }
     python(PYARROW_REWRITE, &s2, &s2_large);
     let merged = d.join("merged.parquet");

@@ -9,7 +9,7 @@
 mod common;
 
 use common::{assert_same_table, cranesim, scratch_dir};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
@@ -129,19 +129,27 @@ fn run_args<'a>(sc: &'a str, out: &'a Path, ts: &'a Path) -> Vec<&'a str> {
 }
 
 /// Makes a state of the parts folder at the given path.
-type Setup = fn(&Path);
+type MakeState = fn(&Path);
+
+/// A scratch folder `name` with the scenario (its path), the tables of
+/// the uninterrupted run (results, time series) and the two files of the
+/// run under test.
+fn uninterrupted(name: &str) -> (PathBuf, String, [PathBuf; 2], [PathBuf; 2]) {
+    let d = scratch_dir("hostile-merge", name);
+    let sc = scenario(&d);
+    let full = [d.join("full.parquet"), d.join("full-ts.parquet")];
+    ok(cranesim(&run_args(&sc, &full[0], &full[1])));
+    let out = [d.join("o.parquet"), d.join("t.parquet")];
+    (d, sc, full, out)
+}
 
 #[test]
 fn an_empty_parts_folder_is_an_empty_interrupted_run() {
-    let d = scratch_dir("hostile-merge", "empty-parts");
-    let sc = scenario(&d);
-    let (full, full_ts) = (d.join("full.parquet"), d.join("full-ts.parquet"));
-    ok(cranesim(&run_args(&sc, &full, &full_ts)));
-    let (out, ts) = (d.join("o.parquet"), d.join("t.parquet"));
+    let (d, sc, [full, full_ts], [out, ts]) = uninterrupted("empty-parts");
     let parts = d.join("o.parquet.parts");
     // The states a kill before the first manifest leaves: an empty folder;
     // and a manifest being written (its temporary file) but not renamed.
-    let states: [(&str, Setup); 3] = [
+    let states: [(&str, MakeState); 3] = [
         ("empty folder", |p| std::fs::create_dir(p).unwrap()),
         ("empty folder, manifest half written", |p| {
             std::fs::create_dir(p).unwrap();
@@ -194,11 +202,7 @@ fn an_empty_parts_folder_is_an_empty_interrupted_run() {
 /// with no cleanup: each gives the uninterrupted run's tables.
 #[test]
 fn sigkill_in_the_first_30_ms_then_resume_gives_the_same_tables_40_times() {
-    let d = scratch_dir("hostile-merge", "early-kill");
-    let sc = scenario(&d);
-    let (full, full_ts) = (d.join("full.parquet"), d.join("full-ts.parquet"));
-    ok(cranesim(&run_args(&sc, &full, &full_ts)));
-    let (out, ts) = (d.join("o.parquet"), d.join("t.parquet"));
+    let (d, sc, [full, full_ts], [out, ts]) = uninterrupted("early-kill");
     let mut seen = std::collections::BTreeMap::<&str, u32>::new();
     for i in 0..40u64 {
         let delay = Duration::from_micros(i * 30_000 / 39);
