@@ -113,7 +113,7 @@ fn optimisation_files_with_bad_values_are_refused_before_any_evaluation() {
         (
             "[set] fixes a variable",
             opt("[set]\n", "[set]\n\"cbv.psi\" = 3.0\n"),
-            vec!["[set] `cbv.psi` is also a [[variable]]"],
+            vec!["[set] `cbv.psi` is both fixed and varied (a [[variable]])"],
         ),
         (
             "load case unknown path",
@@ -128,7 +128,7 @@ fn optimisation_files_with_bad_values_are_refused_before_any_evaluation() {
         (
             "load case fixes a variable",
             format!("{OPT}{}", heavy.replace("geometry.mass\" = 4000.0", "cbv.psi\" = 1.0")),
-            vec!["[load_case \"heavy\" set] `cbv.psi` is also a [[variable]]"],
+            vec!["[load_case \"heavy\" set] `cbv.psi` is both fixed and varied (a [[variable]])"],
         ),
         (
             "duplicate load case",
@@ -213,7 +213,7 @@ fn optimisation_files_with_bad_values_are_refused_before_any_evaluation() {
             format!(
                 "{OPT}{heavy}[load_search]\ncase = \"heavy\"\npath = \"cbv.psi\"\nfrom = 3.0\nstep = 1.0\nto = 1.0\n"
             ),
-            vec!["[load_search] `cbv.psi` is also a [[variable]]"],
+            vec!["[load_search] `cbv.psi` is both fixed and varied (a [[variable]])"],
         ),
         (
             "continuous variable min > max",
@@ -315,7 +315,7 @@ fn the_same_fault_gets_the_same_message_from_run_sensitivity_and_optimize() {
         scenario.replace("[set]\n", "[set]\n\"geometry.mass\" = 3000.0\n"),
     )
     .unwrap();
-    let want = "[set] `geometry.mass` is also in [vary]; keep one";
+    let want = "[set] `geometry.mass` is both fixed and varied (in [vary]); keep one";
     let run = cranesim(&[
         "run",
         s(&sc),

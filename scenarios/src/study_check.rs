@@ -5,7 +5,8 @@
 //! * a fixed value (`[set]`, a load case's `set`): ``[SECTION] `path`:
 //!   unknown parameter of model `M` (did you mean ...)`` or ``[SECTION]
 //!   `path` = v is outside its allowed range [lo, hi] unit``;
-//! * a path both fixed and varied: ``[SECTION] `path` is also VARIED; keep one``;
+//! * a path both fixed and varied: ``[SECTION] `path` is both fixed and
+//!   varied (HOW); keep one``;
 //! * a number that must be finite (weights, bounds, penalties):
 //!   ``FIELD = NaN: WHAT``;
 //! * a lower bound above its upper bound: ``FIELD: LO = a > HI = b, ...``;
@@ -47,7 +48,9 @@ pub fn fixed_value(
 /// silently win over, or lose to, the variation.
 pub fn not_varied(section: &str, path: &str, is_varied: bool, varied: &str) -> Result<(), String> {
     if is_varied {
-        return Err(format!("[{section}] `{path}` is also {varied}; keep one"));
+        return Err(format!(
+            "[{section}] `{path}` is both fixed and varied ({varied}); keep one"
+        ));
     }
     Ok(())
 }
