@@ -59,6 +59,7 @@ pub fn use_saltelli_design(plan: &mut Plan, base_samples: u64) -> Result<(), Str
                 crate::limits::MAX_CYCLES_PER_RUN
             )
         })?;
+    crate::limits::check_design(rows, k, &format!("--base-samples {base_samples}"))?;
     let unit = design(k, base_samples as usize, plan.scenario.seed);
     let mapped: Vec<Vec<f64>> = unit
         .iter()
@@ -200,6 +201,7 @@ pub fn read_indices(path: &Path) -> Result<Vec<IndexRow>, String> {
     let mut out = Vec::new();
     for batch in reader {
         let b = batch.map_err(|e| format!("--sobol {name}: {e}"))?;
+        let b = crate::analysis::arrow_types::canonical_batch(b, &format!("--sobol {name}"))?;
         let col = |c: &str| {
             b.column_by_name(c).ok_or_else(|| {
                 format!("--sobol {name}: no `{c}` column; not an indices file of `cranesim sensitivity`")
@@ -401,6 +403,7 @@ pub fn read_channel_indices(path: &Path) -> Result<Vec<ChannelIndexRow>, String>
     let mut out = Vec::new();
     for batch in reader {
         let b = batch.map_err(|e| format!("--sobol-channels {name}: {e}"))?;
+        let b = crate::analysis::arrow_types::canonical_batch(b, &format!("--sobol-channels {name}"))?;
         let missing = |c: &str| {
             format!("--sobol-channels {name}: no `{c}` column of the right type; not a file of `cranesim sensitivity --channel`")
         };
@@ -456,6 +459,7 @@ pub fn use_morris_design(plan: &mut Plan, trajectories: u64, levels: usize) -> R
         .checked_mul(k as u64 + 1)
         .filter(|r| *r <= crate::limits::MAX_CYCLES_PER_RUN)
         .ok_or_else(|| format!("--trajectories {trajectories}: more evaluations than one run takes"))?;
+    crate::limits::check_design(rows, k, &format!("--trajectories {trajectories}"))?;
     let unit =
         engine::sensitivity::morris::morris_design(k, trajectories as usize, levels, plan.scenario.seed);
     let p = levels as f64;
