@@ -1,15 +1,17 @@
-//! Property-based and bounded fuzz tests of the scenario side (issue 7):
-//! the scenario parser, plan validation, sampling and distributions must
-//! never panic, and whatever they accept must behave (every sample finite
-//! and inside its parameter's declared range); whatever they refuse is a
-//! one-line message.
+//! Property-based and bounded fuzz tests of the study files (issue 7,
+//! issue 38 item 8): the scenario parser (`run`, `sensitivity`), plan
+//! validation, sampling and distributions, and the optimisation file
+//! (`optimize`), must never panic, and whatever they accept must behave
+//! (every sample finite and inside its parameter's declared range; every
+//! weight, limit, bound and budget of an optimisation usable); whatever
+//! they refuse is a one-line message.
 //!
 //! The case counts are CI's fixed budget (a few seconds); `PROPTEST_CASES=100000
 //! cargo test --release -p scenarios --test fuzz_scenario` fuzzes longer.
 
 use proptest::prelude::*;
 use scenarios::distribution::Distribution;
-use scenarios::limits::shard_bounds;
+use scenarios::limits::{shard_bounds, MAX_OPTIMIZATION_SIMULATIONS};
 use scenarios::rng::cycle_stream;
 use scenarios::scenario::{parse, Plan};
 
@@ -96,6 +98,83 @@ fn check_text(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The optimisation files the mutations start from: the built-ins.
+fn optimization_seeds() -> Vec<String> {
+    ["paper3-dcv.toml", "paper3-cbv-dcv.toml"]
+        .iter()
+        .map(|f| std::fs::read_to_string(format!("{}/builtin/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap())
+        .collect()
+}
+
+/// Checks an optimisation file's `text`: parsing never panics; an error is
+/// one line; an accepted file has what the search needs: finite non-zero
+/// weights, finite ordered limits with positive penalties, variables with
+/// finite ordered bounds (or finite values) inside the parameter's range,
+/// fixed values inside theirs, and a budget from 1 to the limit with the
+/// complex's points between n + 1 and it.
+fn check_optimization_text(text: &str) -> Result<(), TestCaseError> {
+    let one_line = |e: &str| -> Result<(), TestCaseError> {
+        prop_assert!(!e.contains('\n'), "multi-line error: {e}");
+        Ok(())
+    };
+    let model = match scenarios::optimize::model_name(text, "fuzz.toml")
+        .and_then(|name| scenarios::models::find(&name))
+    {
+        Ok(m) => m,
+        Err(e) => return one_line(&e),
+    };
+    let f = match scenarios::optimize::parse(text, "fuzz.toml", model) {
+        Ok(f) => f,
+        Err(e) => return one_line(&e),
+    };
+    let params = model.parameters();
+    let range = |path: &str| {
+        params
+            .iter()
+            .find(|e| e.path == path)
+            .map(|e| (e.info.min, e.info.max))
+    };
+    for v in &f.variable {
+        let (lo, hi) = range(&v.path).expect("a variable is a parameter");
+        match (&v.values, v.min, v.max) {
+            (Some(values), _, _) => {
+                prop_assert!(values.iter().all(|x| x.is_finite() && *x >= lo && *x <= hi))
+            }
+            (None, Some(a), Some(b)) => {
+                prop_assert!(a.is_finite() && b.is_finite() && lo <= a && a < b && b <= hi)
+            }
+            _ => prop_assert!(false, "variable {} accepted without bounds or values", v.path),
+        }
+    }
+    let sets = f.set.iter().chain(f.load_case.iter().flat_map(|c| c.set.iter()));
+    for (path, value) in sets {
+        let (lo, hi) = range(path).expect("a fixed value is a parameter");
+        prop_assert!(
+            value.is_finite() && *value >= lo && *value <= hi,
+            "{path} = {value}"
+        );
+    }
+    for t in &f.objective {
+        prop_assert!(t.weight.is_finite() && t.weight != 0.0, "weight {}", t.weight);
+    }
+    for c in &f.constraint {
+        prop_assert!(c.min.is_some() || c.max.is_some());
+        prop_assert!(c.min.into_iter().chain(c.max).all(f64::is_finite));
+        prop_assert!(c.min.zip(c.max).is_none_or(|(a, b)| a <= b));
+        prop_assert!(c.penalty.is_finite() && c.penalty > 0.0, "penalty {}", c.penalty);
+    }
+    if let Some(ls) = &f.load_search {
+        prop_assert!(ls.step.is_finite() && ls.step > 0.0 && ls.to <= ls.from && ls.from.is_finite());
+    }
+    let n = f.variable.len();
+    prop_assert!(f.max_evaluations >= 1);
+    prop_assert!(f.points.is_none_or(|p| p > n && p <= f.max_evaluations));
+    prop_assert!(
+        (f.max_evaluations as u64).saturating_mul(f.load_case.len() as u64) <= MAX_OPTIMIZATION_SIMULATIONS
+    );
+    Ok(())
+}
+
 /// One mutation of a scenario text.
 #[derive(Clone, Debug)]
 enum Mutation {
@@ -177,6 +256,18 @@ proptest! {
             text = apply(&text, m);
         }
         check_text(&text)?;
+    }
+
+    /// Mutated built-in optimisation files: never a panic, never a
+    /// design the search cannot use.
+    #[test]
+    fn mutated_optimization_files_never_panic(seed in 0..2usize, ms in proptest::collection::vec(mutation(), 1..5)) {
+        let seeds = optimization_seeds();
+        let mut text = seeds[seed % seeds.len()].clone();
+        for m in &ms {
+            text = apply(&text, m);
+        }
+        check_optimization_text(&text)?;
     }
 
     /// Arbitrary text and arbitrary TOML-looking lines.
