@@ -76,8 +76,10 @@ pub fn run(
         (best.as_path(), "--best"),
         (plot.as_path(), "--plot"),
     ];
-    let inputs: Vec<(&Path, &str)> = (!origin.starts_with("built-in:"))
-        .then_some((file, "the optimisation file"))
+    let input = crate::run::scenario_input(&origin);
+    let inputs: Vec<(&Path, &str)> = input
+        .as_deref()
+        .map(|p| (p, "the optimisation file"))
         .into_iter()
         .collect();
     crate::outputs::check_outputs(&outputs, &inputs)?;

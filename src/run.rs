@@ -107,7 +107,7 @@ pub fn load_scenario(arg: Option<&str>) -> Result<(String, String), String> {
     ))
 }
 
-/// The scenario file behind a [`load_scenario`] origin (none for a
+/// The study file behind a [`load_scenario`] (or `optimize`) origin (none for a
 /// built-in): an input no output of the command may overwrite.
 pub fn scenario_input(origin: &str) -> Option<PathBuf> {
     (!origin.starts_with("built-in:")).then(|| PathBuf::from(origin))
