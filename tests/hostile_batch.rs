@@ -637,6 +637,11 @@ fn hostile_output_paths() {
     result.unwrap();
 }
 
+/// Cycles of the interrupted runs: the first part (256 cycles) is written
+/// after ~2 s at `--jobs 1`, and the signal 0.2 s later leaves ~400 cycles
+/// to resume (at 1500 the resumes simulated 1200 each, 15 s apiece).
+const RUN_CYCLES: &str = "700";
+
 /// Starts `cranesim run s.toml --out r.parquet` with `extra`, and sends
 /// `signal` once the first part exists; returns the exit code.
 fn interrupt(dir: &Path, extra: &[&str], signal: &str) -> Option<i32> {
@@ -646,7 +651,7 @@ fn interrupt(dir: &Path, extra: &[&str], signal: &str) -> Option<i32> {
             "s.toml",
             "--quiet",
             "--cycles",
-            "1500",
+            RUN_CYCLES,
             "--jobs",
             "1",
             "--out",
@@ -674,7 +679,7 @@ fn hostile_part_directories() {
         "s.toml",
         "--quiet",
         "--cycles",
-        "1500",
+        RUN_CYCLES,
         "--jobs",
         "1",
         "--out",
@@ -728,12 +733,6 @@ fn hostile_part_directories() {
             .unwrap();
         std::thread::sleep(Duration::from_millis(300));
     }
-    fn delete_part(d: &Path) {
-        std::fs::remove_file(d.join("r.parquet.parts/part-000000000000.parquet")).unwrap();
-    }
-    fn staged_leftover(d: &Path) {
-        std::fs::write(d.join(".r.parquet.parts.staging.parquet.partial"), "half written").unwrap();
-    }
     let cases: Vec<Case> = vec![
         Case::error(
             "rerun without --resume",
@@ -742,7 +741,7 @@ fn hostile_part_directories() {
                 "s.toml",
                 "--quiet",
                 "--cycles",
-                "1500",
+                RUN_CYCLES,
                 "--out",
                 "r.parquet",
             ],
@@ -781,7 +780,7 @@ fn hostile_part_directories() {
                 "s.toml",
                 "--quiet",
                 "--cycles",
-                "1500",
+                RUN_CYCLES,
                 "--out",
                 "r.parquet",
                 "--timeseries",
@@ -797,7 +796,7 @@ fn hostile_part_directories() {
                 "s.toml",
                 "--quiet",
                 "--cycles",
-                "1500",
+                RUN_CYCLES,
                 "--out",
                 "r.parquet",
                 "--resume",
@@ -826,14 +825,47 @@ fn hostile_part_directories() {
             &["another cranesim run"],
         )
         .setup(locked),
-        Case::ok("a deleted part is simulated again", &with(&[]), ok_done).setup(delete_part),
-        Case::ok("a staged leftover is removed", &with(&[]), ok_done).setup(staged_leftover),
-        Case::ok("plain --resume", &with(&[]), ok_done),
     ]
     .into_iter()
     .map(|c| c.file("s.toml", short_text()))
     .collect();
     run_group("parts", &root, &cases, &interrupted);
+}
+
+/// The part-directory cases that finish the interrupted run: a test of
+/// their own, so that they run beside the refusals above, and on every
+/// core (`--jobs` is not part of a run's identity), since each simulates
+/// the ~400 cycles left.
+#[test]
+fn resumed_part_directories_finish() {
+    let root = scratch("resumed");
+    let resume = [
+        "run",
+        "s.toml",
+        "--quiet",
+        "--cycles",
+        RUN_CYCLES,
+        "--out",
+        "r.parquet",
+        "--timeseries",
+        "t.parquet",
+        "--resume",
+    ];
+    fn delete_part(d: &Path) {
+        std::fs::remove_file(d.join("r.parquet.parts/part-000000000000.parquet")).unwrap();
+    }
+    fn staged_leftover(d: &Path) {
+        std::fs::write(d.join(".r.parquet.parts.staging.parquet.partial"), "half written").unwrap();
+    }
+    let cases: Vec<Case> = vec![
+        Case::ok("a deleted part is simulated again", &resume, ok_done).setup(delete_part),
+        Case::ok("a staged leftover is removed", &resume, ok_done).setup(staged_leftover),
+        Case::ok("plain --resume", &resume, ok_done),
+    ]
+    .into_iter()
+    .map(|c| c.file("s.toml", short_text()))
+    .collect();
+    run_group("parts, resumed", &root, &cases, &interrupted);
 }
 
 #[test]
