@@ -5,10 +5,10 @@
 //! Run: `cargo bench --bench boom_cycle` (prints a table; no criterion, so a
 //! clean build stays fast).
 
+use engine::mechanics::GRAVITY;
 use engine::sim::RunOptions;
 use offshore::boom::drive::cycle_duration;
 use offshore::boom::mechanism::build_mechanism;
-use offshore::boom::simulate::GRAVITY;
 use offshore::boom::{simulate, BoomParams};
 mod common;
 

@@ -8,9 +8,9 @@
 //! Run: `cargo bench --bench knuckle_cycle` (prints a table).
 
 use engine::mechanics::Vec3;
+use engine::mechanics::GRAVITY;
 use engine::sim::{Model, RunOptions};
 use offshore::knuckle::drive::sequence_duration;
-use offshore::knuckle::mechanism::GRAVITY;
 use offshore::knuckle::simulate::{at_rest, initial_strokes};
 use offshore::knuckle::{with_overrides, KnuckleModel};
 mod common;

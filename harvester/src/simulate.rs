@@ -13,9 +13,6 @@ use engine::hydraulics::Cavitation;
 use engine::mechanics::TwoPointKinematics;
 use engine::sim::{ChannelInfo, LinearlyImplicitEuler, ModelError, Recorder, Recording, RunOptions};
 
-/// Standard gravity [m/s^2] (ISO 80000-3).
-pub const GRAVITY: f64 = 9.80665;
-
 /// Pressure [Pa] on the unloaded side of every cylinder at the start.
 /// Assumption: 1 MPa pre-load (any value holds the crane statically; this
 /// one keeps both chambers well above cavitation).

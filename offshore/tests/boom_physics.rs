@@ -1,9 +1,9 @@
 //! Physics of the paper III boom (issue 2, "What it must show"). Each test
 //! would fail if the physics or the code were wrong; tolerances say why.
 
+use engine::mechanics::GRAVITY;
 use engine::params::Parameters;
 use engine::sim::{CycleOutput, RunOptions};
-use offshore::boom::simulate::GRAVITY;
 use offshore::boom::{simulate, BoomParams};
 
 fn run(prm: &BoomParams, record: Option<f64>) -> CycleOutput {

@@ -218,7 +218,7 @@ fn moving_base() {
     assert!(metric(&still, "energy_balance_error") < 1e-3);
     let a = 1.5;
     let lifted = simulate_with(&prm, Drive::Sequence, Some(&Lift(a)), &opts).unwrap();
-    let g = offshore::knuckle::mechanism::GRAVITY;
+    let g = engine::mechanics::GRAVITY;
     for ch in ["p3_outer", "p3_intermediate", "p2_inner"] {
         let (p0, p1) = (mean(&fixed, ch, 1.0, 9.0), mean(&lifted, ch, 1.0, 9.0));
         let ratio = p1 / p0;

@@ -23,5 +23,13 @@ pub use mechanism::{
 };
 pub use two_point::{TwoPointElement, TwoPointKinematics};
 
+/// Standard acceleration of gravity g_n [m/s^2] (ISO 80000-3; the 3rd
+/// CGPM, 1901): the gravity of every crane and the deep-water dispersion
+/// relation omega^2 = g k of the waves. The one declaration (issue 37 item 3).
+pub const GRAVITY: f64 = 9.80665;
+
+/// Gravity in the world frame [m/s^2]: every model's y axis points up.
+pub const GRAVITY_DOWN: Vec3 = Vec3::new(0.0, -GRAVITY, 0.0);
+
 /// Rotation of rapier's math (base frame to world in [`BaseState`]).
 pub use rapier3d_f64::math::Rotation;

@@ -383,8 +383,7 @@ mod tests {
     use super::*;
     use crate::waves::{SeaRealisation, WaveComponent};
 
-    /// Standard gravity [m/s^2] (ISO 80000-3).
-    const GRAVITY: f64 = 9.80665;
+    use crate::mechanics::GRAVITY;
 
     fn regular(omega: f64, amplitude: f64, direction: f64) -> SeaRealisation {
         SeaRealisation {

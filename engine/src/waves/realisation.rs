@@ -21,8 +21,7 @@
 use super::spectrum::{DirectionSampler, WaveSpectrum};
 use std::f64::consts::PI;
 
-/// Standard gravity [m/s^2] (ISO 80000-3).
-const GRAVITY: f64 = 9.80665;
+use crate::mechanics::GRAVITY;
 
 /// One regular wave component.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,9 +12,8 @@ use super::geometry::{C2Pose, C2Redundancy};
 use super::model::C2ModelParams;
 use crate::common::{dist, Point};
 use crate::rig::{cylinder_masses, member, v3, Chain, Port, Rig, RigCylinder, RigValve};
-use crate::simulate::GRAVITY;
 use crate::trajectory::{pose_off_stops, TipKinematics};
-use engine::mechanics::{BodyId, JointSpec, MechanismBuilder, Vec3};
+use engine::mechanics::{BodyId, JointSpec, MechanismBuilder, Vec3, GRAVITY_DOWN};
 
 /// Clearance of extension 2's own stops beyond the chain's travel [m]
 /// (the chain, not the stop, sets extension 2's position in use).
@@ -24,7 +23,7 @@ const EXT2_STOP_CLEARANCE: f64 = 0.02;
 pub fn build(prm: &C2ModelParams, q: [f64; 3]) -> Rig {
     let c = &prm.crane;
     let common = &prm.common;
-    let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), common.numerics.dt);
+    let mut b = MechanismBuilder::new(GRAVITY_DOWN, common.numerics.dt);
     let (p1, p2) = (c.p1(), c.p2_ref());
     let (tilt, lift, ext) = (c.tilt.spec(), c.lift.spec(), c.extension.spec());
     // The tilt barrels sit on the fixed base: their mass does not move.

@@ -9,9 +9,8 @@ use super::geometry::{C22Pose, C22Redundancy};
 use super::model::C22ModelParams;
 use crate::common::Point;
 use crate::rig::{cylinder_masses, member, v3, Port, Rig, RigCylinder, RigValve, ValveNames};
-use crate::simulate::GRAVITY;
 use crate::trajectory::{pose_off_stops, TipKinematics};
-use engine::mechanics::{BodyId, JointSpec, MechanismBuilder, Vec3};
+use engine::mechanics::{BodyId, JointSpec, MechanismBuilder, Vec3, GRAVITY_DOWN};
 
 /// Names of the C22's functions and their channels and metrics.
 pub const C22_VALVE_NAMES: [ValveNames; 3] = [
@@ -56,7 +55,7 @@ pub const C22_NODE_CHANNELS: [&str; crate::circuit::NODES] = [
 pub fn build(prm: &C22ModelParams, q: [f64; 3]) -> Rig {
     let c = &prm.crane;
     let common = &prm.common;
-    let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), common.numerics.dt);
+    let mut b = MechanismBuilder::new(GRAVITY_DOWN, common.numerics.dt);
     let (p1, k) = (c.p1(), c.knuckle_ref());
     let (lift, luff, pump, ext) = (c.lift.spec(), c.luff.spec(), c.pump.spec(), c.extension.spec());
     // The lift barrel sits on the fixed pillar: its mass does not move.

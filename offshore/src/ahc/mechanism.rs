@@ -12,11 +12,8 @@
 use super::geometry::{BOOM_CYLINDER_BASE, BOOM_CYLINDER_EYE, JIB_CYLINDER_BASE, JIB_CYLINDER_EYE};
 use super::params::AhcParams;
 use engine::mechanics::{
-    BodyId, BodySpec, JointId, JointSpec, Mechanism, MechanismBuilder, TwoPointElement, Vec3,
+    BodyId, BodySpec, JointId, JointSpec, Mechanism, MechanismBuilder, TwoPointElement, Vec3, GRAVITY_DOWN,
 };
-
-/// Standard gravity [m/s^2] (ISO 80000-3).
-pub const GRAVITY: f64 = 9.80665;
 
 /// Mass of each Cardan body at the tip sheave [kg]: numerical only (the
 /// hinges need a body each); 1 kg beside the 3 t payload.
@@ -80,7 +77,7 @@ pub fn build(prm: &AhcParams) -> AhcMechanism {
     let (l1, l2, l3) = (g.pedestal_height, g.boom_length, g.jib_length);
     let half_boom_cyl = 0.5 * prm.boom.mounting.mass;
     let half_jib_cyl = 0.5 * prm.jib.mounting.mass;
-    let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), prm.numerics.dt);
+    let mut b = MechanismBuilder::new(GRAVITY_DOWN, prm.numerics.dt);
     // The platform: its inertia about the slew axis as declared, about the
     // horizontal axes half of it (assumption; the joint takes those loads).
     let i_slew = prm.slew.inertia;

@@ -11,7 +11,7 @@ use super::drive::WinchDrive;
 use super::kinematic::{TipController, TipState};
 use super::landing::LandingSite;
 use super::ledger::{LedgerSamples, RopeState};
-use super::mechanism::{build, AhcMechanism, GRAVITY};
+use super::mechanism::{build, AhcMechanism};
 use super::metrics::{collect, RunSummary, Samples};
 use super::params::{AhcParams, PUMP_MAX_FLOW};
 use super::rope::{stiffness, tension};
@@ -25,7 +25,7 @@ use crate::knuckle::simulate::holding_pressures;
 use crate::sea::sea_and_vessel;
 use crate::tip_compensation::{sensor_stream, world_vertical_velocity};
 use engine::hydraulics::{flow_limited_pressure, ConstantPressureSupply};
-use engine::mechanics::{apply_base_motion, statics, BaseState, Vec3};
+use engine::mechanics::{apply_base_motion, statics, BaseState, Vec3, GRAVITY, GRAVITY_DOWN};
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
 use engine::waves::SeaRealisation;
@@ -147,7 +147,7 @@ pub fn run(
     let dt = prm.numerics.dt;
     let substeps = prm.numerics.substeps.round().max(1.0) as usize;
     let h = dt / substeps as f64;
-    let g_world = Vec3::new(0.0, -GRAVITY, 0.0);
+    let g_world = GRAVITY_DOWN;
     let vessel = sea.map(|(_, v)| v);
     let g0 = vessel.map_or(g_world, |v| {
         let s = v.base_state(0.0);

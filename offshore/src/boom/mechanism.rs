@@ -5,10 +5,9 @@
 //! rod eye C.
 
 use super::params::BoomParams;
-use super::simulate::GRAVITY;
 use engine::mechanics::{
     statics, BodyId, BodySpec, FlexibleMember, JointId, JointSpec, Mechanism, MechanismBuilder,
-    TwoPointElement, Vec3,
+    TwoPointElement, Vec3, GRAVITY, GRAVITY_DOWN,
 };
 
 /// The boom multibody with its hinge and cylinder attachment.
@@ -89,7 +88,7 @@ const SEGMENT_SHARE: f64 = 1e-3;
 /// Builds the boom at stroke `x0` [m], at rest (and, if flexible, in its static deflection).
 pub fn build_mechanism(prm: &BoomParams, x0: f64) -> BoomMechanism {
     let g = &prm.geometry;
-    let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), prm.numerics.dt);
+    let mut b = MechanismBuilder::new(GRAVITY_DOWN, prm.numerics.dt);
     let theta0 = g.angle_at_stroke(x0);
     let flexible = g.bending_compliance > 0.0;
     let (root_mass, root_com) = if flexible {

@@ -14,9 +14,6 @@ use engine::control::Feedforward;
 use engine::hydraulics::{apply_command_deadband, cbv_flow, Cavitation, SpoolState, SpoolStepCoefficients};
 use engine::sim::{CycleOutput, ModelError, Recorder, RunOptions, StiffScheme};
 
-/// Standard gravity [m/s^2] (ISO 80000-3).
-pub const GRAVITY: f64 = 9.80665;
-
 /// Checks combinations the per-parameter ranges cannot express.
 pub fn validate(prm: &BoomParams) -> Result<(), ModelError> {
     let c = &prm.cycle;

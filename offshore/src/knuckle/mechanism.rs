@@ -21,11 +21,8 @@
 use super::geometry::{self as geo, Point};
 use super::params::KnuckleParams;
 use engine::mechanics::{
-    BodyId, BodySpec, JointId, JointSpec, Mechanism, MechanismBuilder, TwoPointElement, Vec3,
+    BodyId, BodySpec, JointId, JointSpec, Mechanism, MechanismBuilder, TwoPointElement, Vec3, GRAVITY_DOWN,
 };
-
-/// Standard gravity [m/s^2] (ISO 80000-3).
-pub const GRAVITY: f64 = 9.80665;
 
 /// The crane's multibody with the handles a run needs.
 pub struct KnuckleMechanism {
@@ -160,7 +157,7 @@ pub fn build(prm: &KnuckleParams) -> KnuckleMechanism {
     let flexible = prm.structure.flexible >= 0.5;
     let bo = &prm.bodies;
     let scale = prm.structure.stiffness_scale;
-    let mut b = MechanismBuilder::new(Vec3::new(0.0, -GRAVITY, 0.0), prm.numerics.dt);
+    let mut b = MechanismBuilder::new(GRAVITY_DOWN, prm.numerics.dt);
     let half = |m: f64| 0.5 * m;
     let (m1, m2, m3) = (
         prm.inner.mounting.mass,

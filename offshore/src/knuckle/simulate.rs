@@ -10,13 +10,13 @@ use super::circuit::{InnerCircuit, PcCircuit, Subsystem};
 use super::compensation::{self, YokeCompensator};
 use super::drive::sequence_duration;
 use super::drive::{Commander, Drive};
-use super::mechanism::{build, KnuckleMechanism, GRAVITY};
+use super::mechanism::{build, KnuckleMechanism};
 use super::metrics::{collect_metrics, declarations, Samples};
 use super::params::KnuckleParams;
 use crate::sea::sea_and_vessel;
 use crate::tip_compensation::sensor_stream;
 use engine::hydraulics::Cylinder;
-use engine::mechanics::{apply_base_motion, base_work, statics, BaseMotion, BaseState, Vec3};
+use engine::mechanics::{apply_base_motion, base_work, statics, BaseMotion, BaseState, Vec3, GRAVITY_DOWN};
 use engine::sim::{CycleOutput, Metric, ModelError, Recorder, RunOptions};
 use engine::vessel::VesselMotion;
 use engine::waves::SeaRealisation;
@@ -199,7 +199,7 @@ fn run(
     let dt = prm.numerics.dt;
     let substeps = prm.numerics.substeps.round().max(1.0) as usize;
     let h = dt / substeps as f64;
-    let g_world = Vec3::new(0.0, -GRAVITY, 0.0);
+    let g_world = GRAVITY_DOWN;
     // At rest on the base as it moves at t = 0: gravity less the base's
     // acceleration, in base coordinates (the rotation terms act on bodies
     // that move with the base and are left to the run).
