@@ -2,7 +2,8 @@
 //! verdict: held-out experiments that leave nothing to fit or count twice,
 //! a nominal model that cannot run, channels in the wrong unit or far off
 //! in level; and a single spike never decides the verdict. Each test fits
-//! one cause only (bulk modulus), so the file runs in seconds.
+//! one cause only (bulk modulus), so the file runs in seconds. Beside
+//! them, every model's cause library against its parameter declarations.
 
 use scenarios::diagnose::evaluate::Evaluator;
 use scenarios::diagnose::{diagnose, split_holdout, DiagnoseOptions, Diagnosis};
@@ -257,4 +258,53 @@ fn a_single_spike_never_decides_the_verdict() {
     }
     let kept = load_spiked(&d, 1500, 500.0e5, "error").unwrap();
     assert_eq!(named(&kept), ["bulk_modulus"]);
+}
+
+/// Every cause of every model frees declared parameters, and its numbers
+/// agree with their declarations (issue 37 item 3: the cause libraries
+/// restate defaults the parameter tables declare): the no-effect value is
+/// the parameter's default, so the nominal model is the model as declared;
+/// the fit's range and start lie inside the declared range, so no fit asks
+/// for a value `--set` would refuse. Fails when a default or a range moves
+/// in a declaration and not in the cause library.
+#[test]
+fn causes_agree_with_the_parameter_declarations() {
+    let mut checked = 0;
+    for model in scenarios::models::all() {
+        let params = model.parameters();
+        for cause in model.causes() {
+            for p in &cause.params {
+                let decl = params.iter().find(|e| e.path == p.path).unwrap_or_else(|| {
+                    panic!(
+                        "{}: cause {} frees {}, which is not a parameter",
+                        model.name(),
+                        cause.name,
+                        p.path
+                    )
+                });
+                let at = format!("{} cause {} ({})", model.name(), cause.name, p.path);
+                assert_eq!(
+                    p.no_effect, decl.value,
+                    "{at}: no-effect value against the declared default"
+                );
+                assert!(
+                    decl.info.min <= p.lo && p.lo < p.hi && p.hi <= decl.info.max,
+                    "{at}: fit range [{}, {}] against the declared [{}, {}]",
+                    p.lo,
+                    p.hi,
+                    decl.info.min,
+                    decl.info.max
+                );
+                assert!(
+                    p.lo <= p.start && p.start <= p.hi,
+                    "{at}: start {} outside [{}, {}]",
+                    p.start,
+                    p.lo,
+                    p.hi
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 20, "only {checked} cause parameters");
 }
