@@ -666,6 +666,21 @@ fn interrupt(dir: &Path, extra: &[&str], signal: &str) -> Option<i32> {
     child.wait().unwrap().code()
 }
 
+/// `run` continuing the interrupted run of [`interrupted`] (on every core:
+/// `--jobs` is not part of a run's identity).
+const RESUME: [&str; 10] = [
+    "run",
+    "s.toml",
+    "--quiet",
+    "--cycles",
+    RUN_CYCLES,
+    "--out",
+    "r.parquet",
+    "--timeseries",
+    "t.parquet",
+    "--resume",
+];
+
 /// An interrupted run in `d` (results and time series), its parts left behind.
 fn interrupted(d: &Path) {
     interrupt(d, &["--timeseries", "t.parquet"], "-TERM");
@@ -674,22 +689,8 @@ fn interrupted(d: &Path) {
 #[test]
 fn hostile_part_directories() {
     let root = scratch("parts");
-    let resume = [
-        "run",
-        "s.toml",
-        "--quiet",
-        "--cycles",
-        RUN_CYCLES,
-        "--jobs",
-        "1",
-        "--out",
-        "r.parquet",
-        "--timeseries",
-        "t.parquet",
-        "--resume",
-    ];
     let with =
-        |extra: &[&'static str]| -> Vec<&'static str> { resume.iter().chain(extra).copied().collect() };
+        |extra: &[&'static str]| -> Vec<&'static str> { RESUME.iter().chain(extra).copied().collect() };
     fn flip_bytes(d: &Path) {
         let p = d.join("r.parquet.parts/part-000000000000.parquet");
         let mut b = std::fs::read(&p).unwrap();
@@ -839,18 +840,6 @@ fn hostile_part_directories() {
 #[test]
 fn resumed_part_directories_finish() {
     let root = scratch("resumed");
-    let resume = [
-        "run",
-        "s.toml",
-        "--quiet",
-        "--cycles",
-        RUN_CYCLES,
-        "--out",
-        "r.parquet",
-        "--timeseries",
-        "t.parquet",
-        "--resume",
-    ];
     fn delete_part(d: &Path) {
         std::fs::remove_file(d.join("r.parquet.parts/part-000000000000.parquet")).unwrap();
     }
@@ -858,9 +847,9 @@ fn resumed_part_directories_finish() {
         std::fs::write(d.join(".r.parquet.parts.staging.parquet.partial"), "half written").unwrap();
     }
     let cases: Vec<Case> = vec![
-        Case::ok("a deleted part is simulated again", &resume, ok_done).setup(delete_part),
-        Case::ok("a staged leftover is removed", &resume, ok_done).setup(staged_leftover),
-        Case::ok("plain --resume", &resume, ok_done),
+        Case::ok("a deleted part is simulated again", &RESUME, ok_done).setup(delete_part),
+        Case::ok("a staged leftover is removed", &RESUME, ok_done).setup(staged_leftover),
+        Case::ok("plain --resume", &RESUME, ok_done),
     ]
     .into_iter()
     .map(|c| c.file("s.toml", short_text()))
