@@ -681,6 +681,16 @@ const RESUME: [&str; 10] = [
     "--resume",
 ];
 
+/// [`RESUME`] with its word `from` replaced by `to`.
+fn resume_with(from: &str, to: &'static str) -> Vec<&'static str> {
+    RESUME.iter().map(|&a| if a == from { to } else { a }).collect()
+}
+
+/// [`RESUME`] without `words`.
+fn resume_without(words: &[&str]) -> Vec<&'static str> {
+    RESUME.iter().copied().filter(|a| !words.contains(a)).collect()
+}
+
 /// An interrupted run in `d` (results and time series), its parts left behind.
 fn interrupted(d: &Path) {
     interrupt(d, &["--timeseries", "t.parquet"], "-TERM");
@@ -737,15 +747,7 @@ fn hostile_part_directories() {
     let cases: Vec<Case> = vec![
         Case::error(
             "rerun without --resume",
-            &[
-                "run",
-                "s.toml",
-                "--quiet",
-                "--cycles",
-                RUN_CYCLES,
-                "--out",
-                "r.parquet",
-            ],
+            &resume_without(&["--timeseries", "t.parquet", "--resume"]),
             &["--resume"],
         ),
         Case::error(
@@ -776,48 +778,17 @@ fn hostile_part_directories() {
         ),
         Case::error(
             "--resume with another --timeseries path",
-            &[
-                "run",
-                "s.toml",
-                "--quiet",
-                "--cycles",
-                RUN_CYCLES,
-                "--out",
-                "r.parquet",
-                "--timeseries",
-                "u.parquet",
-                "--resume",
-            ],
+            &resume_with("t.parquet", "u.parquet"),
             &["different run", "timeseries"],
         ),
         Case::error(
             "--resume without --timeseries",
-            &[
-                "run",
-                "s.toml",
-                "--quiet",
-                "--cycles",
-                RUN_CYCLES,
-                "--out",
-                "r.parquet",
-                "--resume",
-            ],
+            &resume_without(&["--timeseries", "t.parquet"]),
             &["different run", "timeseries"],
         ),
         Case::error(
             "--resume with other cycles",
-            &[
-                "run",
-                "s.toml",
-                "--quiet",
-                "--cycles",
-                "1600",
-                "--out",
-                "r.parquet",
-                "--timeseries",
-                "t.parquet",
-                "--resume",
-            ],
+            &resume_with(RUN_CYCLES, "1600"),
             &["different run", "cycles"],
         ),
         Case::error(

@@ -200,6 +200,12 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     ]
 }
 
+/// Seed file `seed` (modulo their number) with the mutations `ms` applied in turn.
+fn mutated(seeds: &[String], seed: usize, ms: &[Mutation]) -> String {
+    ms.iter()
+        .fold(seeds[seed % seeds.len()].clone(), |text, m| apply(&text, m))
+}
+
 fn apply(text: &str, m: &Mutation) -> String {
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
     let n = lines.len().max(1);
@@ -250,24 +256,14 @@ proptest! {
     /// Mutated real scenario files: never a panic, never an out-of-range sample.
     #[test]
     fn mutated_scenarios_never_panic(seed in 0..3usize, ms in proptest::collection::vec(mutation(), 1..5)) {
-        let seeds = seeds();
-        let mut text = seeds[seed % seeds.len()].clone();
-        for m in &ms {
-            text = apply(&text, m);
-        }
-        check_text(&text)?;
+        check_text(&mutated(&seeds(), seed, &ms))?;
     }
 
     /// Mutated built-in optimisation files: never a panic, never a
     /// design the search cannot use.
     #[test]
     fn mutated_optimization_files_never_panic(seed in 0..2usize, ms in proptest::collection::vec(mutation(), 1..5)) {
-        let seeds = optimization_seeds();
-        let mut text = seeds[seed % seeds.len()].clone();
-        for m in &ms {
-            text = apply(&text, m);
-        }
-        check_optimization_text(&text)?;
+        check_optimization_text(&mutated(&optimization_seeds(), seed, &ms))?;
     }
 
     /// Arbitrary text and arbitrary TOML-looking lines.
